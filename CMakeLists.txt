@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(swarmpilot VERSION 0.1.0 LANGUAGES CXX)
+
+option(SWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWARM_WERROR "Treat compiler warnings as errors" OFF)
+option(SWARM_BUILD_TESTS "Build the tests and benchmarks (needs GTest, Google Benchmark, Node.js)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+# Determinism (DESIGN.md section 2): no fused multiply-add contraction, never -ffast-math.
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
+if(SWARM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SWARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.81 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# A build id that is stored with every recorded session: replay is bit-exact only on the same build.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SWARM_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SWARM_GIT_REV)
+  set(SWARM_GIT_REV "unknown")
+endif()
+set(SWARM_BUILD_ID "${PROJECT_VERSION}-${SWARM_GIT_REV}-${CMAKE_BUILD_TYPE}")
+
+add_subdirectory(sim)
+add_subdirectory(proto)
+add_subdirectory(db)
+add_subdirectory(server)
+
+if(SWARM_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  find_package(benchmark CONFIG REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

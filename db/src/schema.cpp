@@ -1,0 +1,84 @@
+#include "db/schema.hpp"
+
+#include <array>
+#include <string>
+
+namespace db {
+namespace {
+
+// Migration k takes a database from version k to k + 1. Never edit one that has shipped: add a
+// new one, and say in it why (a change that breaks replay of old recordings must say so here).
+constexpr std::array<const char*, 1> kMigrations = {
+    // 0 -> 1: the first schema.
+    R"sql(
+    CREATE TABLE sessions (
+        id            INTEGER PRIMARY KEY,
+        mission_name  TEXT    NOT NULL,
+        scenario_json TEXT    NOT NULL,
+        seed          INTEGER NOT NULL,
+        build_id      TEXT    NOT NULL,
+        tick_hz       REAL    NOT NULL,
+        started_at    TEXT    NOT NULL,
+        ended_at      TEXT,
+        end_reason    TEXT,
+        last_tick     INTEGER NOT NULL DEFAULT 0
+    );
+    CREATE TABLE commands (
+        session_id  INTEGER NOT NULL REFERENCES sessions(id),
+        tick        INTEGER NOT NULL,
+        seq         INTEGER NOT NULL,
+        client      TEXT    NOT NULL,
+        d_speed     REAL    NOT NULL,
+        d_zones     REAL    NOT NULL,
+        d_angle_deg REAL    NOT NULL
+    );
+    CREATE INDEX commands_by_tick ON commands(session_id, tick);
+    CREATE TABLE events (
+        session_id INTEGER NOT NULL REFERENCES sessions(id),
+        tick       INTEGER NOT NULL,
+        kind       TEXT    NOT NULL,
+        payload    TEXT    NOT NULL
+    );
+    CREATE INDEX events_by_tick ON events(session_id, tick);
+    CREATE TABLE keyframes (
+        session_id INTEGER NOT NULL REFERENCES sessions(id),
+        tick       INTEGER NOT NULL,
+        state      BLOB    NOT NULL,
+        PRIMARY KEY (session_id, tick)
+    );
+    CREATE TABLE hashes (
+        session_id INTEGER NOT NULL REFERENCES sessions(id),
+        tick       INTEGER NOT NULL,
+        hash       INTEGER NOT NULL,
+        PRIMARY KEY (session_id, tick)
+    ) WITHOUT ROWID;
+    )sql",
+};
+
+}  // namespace
+
+int current_schema_version() {
+    return static_cast<int>(kMigrations.size());
+}
+
+void migrate(Database& database) {
+    const int found = database.user_version();
+    if (found > current_schema_version()) {
+        throw DatabaseError("database schema version " + std::to_string(found) +
+                            " is newer than this build understands (" +
+                            std::to_string(current_schema_version()) + "); use a newer swarmpilot");
+    }
+    for (int version = found; version < current_schema_version(); ++version) {
+        database.execute("BEGIN IMMEDIATE");
+        try {
+            database.execute(kMigrations[static_cast<std::size_t>(version)]);
+            database.set_user_version(version + 1);
+            database.execute("COMMIT");
+        } catch (...) {
+            database.execute("ROLLBACK");
+            throw;
+        }
+    }
+}
+
+}  // namespace db

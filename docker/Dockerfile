@@ -1,0 +1,37 @@
+# swarmpilot server image. Build from the repository root:
+#   docker build -f docker/Dockerfile -t swarmpilot .
+# Not exercised here: the development machines have no Docker engine (see README).
+
+FROM debian:bookworm AS build
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      cmake ninja-build g++ make git ca-certificates \
+      libboost1.81-dev libeigen3-dev nlohmann-json3-dev libsqlite3-dev libcli11-dev \
+ && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY CMakeLists.txt CMakePresets.json ./
+COPY sim sim
+COPY proto proto
+COPY db db
+COPY server server
+COPY web web
+RUN cmake --preset release -DSWARM_BUILD_TESTS=OFF && cmake --build --preset release
+
+FROM debian:bookworm-slim AS run
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libsqlite3-0 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --home-dir /var/lib/swarmpilot --create-home swarmpilot
+COPY --from=build /src/build/release/server/swarmpilot /usr/local/bin/swarmpilot
+COPY --from=build /src/web /usr/share/swarmpilot/web
+COPY --from=build /src/sim/scenarios /usr/share/swarmpilot/scenarios
+ENV SWARMPILOT_WEB=/usr/share/swarmpilot/web \
+    SWARMPILOT_SCENARIOS=/usr/share/swarmpilot/scenarios
+USER swarmpilot
+WORKDIR /var/lib/swarmpilot
+VOLUME /var/lib/swarmpilot
+EXPOSE 8080
+# Inside a container the server must listen on all interfaces to be reachable through the
+# published port; publish it on loopback (as compose.yaml does) unless you mean otherwise.
+ENTRYPOINT ["swarmpilot", "serve", "--host", "0.0.0.0", "--port", "8080", \
+            "--db", "/var/lib/swarmpilot/swarmpilot.db"]

@@ -1,0 +1,24 @@
+#include "cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+#include "serve_command.hpp"
+
+namespace server {
+
+int run_cli(int argc, char** argv) {
+    CLI::App app{"swarmpilot: steer a robot swarm in real time, watch it, replay it"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", SWARM_BUILD_ID);
+    std::function<int()> run;
+    add_serve_command(app, run);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    return run();
+}
+
+}  // namespace server

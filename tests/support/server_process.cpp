@@ -1,0 +1,132 @@
+#include "server_process.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <regex>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace testing_support {
+
+std::string swarmpilot_binary() {
+    const char* bin = std::getenv("SWARMPILOT_BIN");
+    if (!bin)
+        throw std::runtime_error("SWARMPILOT_BIN is not set");
+    return bin;
+}
+
+ServerProcess::ServerProcess(std::vector<std::string> extra_args,
+                             std::chrono::seconds startup_timeout) {
+    std::vector<std::string> args = {swarmpilot_binary(), "serve", "--port", "0"};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    std::vector<char*> argv;
+    for (auto& a : args)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    int pipe_fds[2];
+    if (pipe(pipe_fds) != 0)
+        throw std::runtime_error("pipe failed");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
+    posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
+    const int rc = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(pipe_fds[1]);
+    stdout_fd_ = pipe_fds[0];
+    if (rc != 0)
+        throw std::runtime_error("cannot start " + args[0]);
+
+    const std::regex url(R"(console: http://[^:]+:(\d+)/)");
+    const auto deadline = std::chrono::steady_clock::now() + startup_timeout;
+    std::smatch match;
+    while (!std::regex_search(output_, match, url)) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+            deadline - std::chrono::steady_clock::now());
+        pollfd pfd{stdout_fd_, POLLIN, 0};
+        if (left.count() <= 0 || poll(&pfd, 1, static_cast<int>(left.count())) <= 0) {
+            stop(SIGKILL);
+            throw std::runtime_error("server did not start; output: " + output_);
+        }
+        char chunk[512];
+        const ssize_t n = read(stdout_fd_, chunk, sizeof chunk);
+        if (n <= 0) {
+            stop(SIGKILL);
+            throw std::runtime_error("server exited during start; output: " + output_);
+        }
+        output_.append(chunk, static_cast<std::size_t>(n));
+    }
+    port_ = static_cast<std::uint16_t>(std::stoi(match[1].str()));
+}
+
+ServerProcess::~ServerProcess() {
+    if (pid_ > 0)
+        stop(SIGKILL);
+    if (stdout_fd_ >= 0)
+        close(stdout_fd_);
+}
+
+int ServerProcess::stop(int signal) {
+    if (pid_ <= 0)
+        return 0;
+    kill(pid_, signal);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    char chunk[512];
+    ssize_t n;
+    while ((n = read(stdout_fd_, chunk, sizeof chunk)) > 0) {
+        output_.append(chunk, static_cast<std::size_t>(n));
+    }
+    return status;
+}
+
+HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(port);
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        close(fd);
+        throw std::runtime_error("cannot connect to port " + std::to_string(port));
+    }
+    std::size_t sent = 0;
+    while (sent < raw_request.size()) {
+        const ssize_t n = send(fd, raw_request.data() + sent, raw_request.size() - sent, 0);
+        if (n <= 0)
+            break;
+        sent += static_cast<std::size_t>(n);
+    }
+    std::string reply;
+    char chunk[4096];
+    ssize_t n;
+    while ((n = recv(fd, chunk, sizeof chunk, 0)) > 0)
+        reply.append(chunk, static_cast<size_t>(n));
+    close(fd);
+    HttpReply out;
+    const auto end_of_headers = reply.find("\r\n\r\n");
+    if (reply.rfind("HTTP/1.1 ", 0) != 0 || end_of_headers == std::string::npos)
+        return out;
+    out.status = std::stoi(reply.substr(9, 3));
+    out.headers = reply.substr(0, end_of_headers);
+    out.body = reply.substr(end_of_headers + 4);
+    return out;
+}
+
+HttpReply http_get(std::uint16_t port, const std::string& target) {
+    return http_raw(port,
+                    "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+}
+
+}  // namespace testing_support

@@ -1,0 +1,47 @@
+#pragma once
+// Starts `swarmpilot serve` (or any subcommand) as a child process on an ephemeral loopback port
+// and stops it when the object goes away. The binary's path comes from SWARMPILOT_BIN.
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace testing_support {
+
+std::string swarmpilot_binary();
+
+class ServerProcess {
+  public:
+    // Runs `swarmpilot serve --port 0 <extra>` and waits for it to print its console URL.
+    explicit ServerProcess(std::vector<std::string> extra_args,
+                           std::chrono::seconds startup_timeout = std::chrono::seconds(20));
+    ~ServerProcess();
+    ServerProcess(const ServerProcess&) = delete;
+    ServerProcess& operator=(const ServerProcess&) = delete;
+
+    std::uint16_t port() const { return port_; }
+    const std::string& output() const { return output_; }
+    // Sends `signal` and waits; returns the exit status as from waitpid (WIFEXITED etc.).
+    int stop(int signal);
+
+  private:
+    pid_t pid_ = -1;
+    int stdout_fd_ = -1;
+    std::uint16_t port_ = 0;
+    std::string output_;
+};
+
+struct HttpReply {
+    int status = 0;
+    std::string headers;
+    std::string body;
+};
+
+// One blocking HTTP/1.1 request over loopback (Connection: close), raw bytes so that malformed
+// requests can be sent too. `raw_request` is sent as it is.
+HttpReply http_raw(std::uint16_t port, const std::string& raw_request);
+HttpReply http_get(std::uint16_t port, const std::string& target);
+
+}  // namespace testing_support

@@ -1,0 +1,60 @@
+#include "db/schema.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace {
+
+std::filesystem::path temp_db(const char* name) {
+    auto path = std::filesystem::temp_directory_path() /
+                (std::string("swarmpilot-") + name + "-" + std::to_string(::getpid()) + ".db");
+    std::filesystem::remove(path);
+    return path;
+}
+
+}  // namespace
+
+TEST(Schema, NewDatabaseIsBroughtToTheCurrentVersion) {
+    db::Database database(":memory:");
+    EXPECT_EQ(database.user_version(), 0);
+    db::migrate(database);
+    EXPECT_EQ(database.user_version(), db::current_schema_version());
+    EXPECT_NO_THROW(database.execute("SELECT id, seed, build_id FROM sessions"));
+}
+
+TEST(Schema, MigratingTwiceChangesNothing) {
+    const auto path = temp_db("twice");
+    {
+        db::Database database(path.string());
+        db::migrate(database);
+        database.execute(
+            "INSERT INTO sessions (mission_name, scenario_json, seed, build_id, tick_hz, "
+            "started_at) VALUES ('m', '{}', 1, 'b', 30, 'now')");
+    }
+    db::Database reopened(path.string());
+    db::migrate(reopened);
+    EXPECT_EQ(reopened.user_version(), db::current_schema_version());
+    std::filesystem::remove(path);
+}
+
+TEST(Schema, NewerDatabaseIsRefusedWithAClearMessage) {
+    db::Database database(":memory:");
+    database.set_user_version(db::current_schema_version() + 1);
+    try {
+        db::migrate(database);
+        FAIL() << "a newer schema was accepted";
+    } catch (const db::DatabaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("newer than this build"), std::string::npos);
+    }
+    EXPECT_EQ(database.user_version(), db::current_schema_version() + 1);
+}
+
+TEST(Schema, UnopenablePathNamesThePath) {
+    try {
+        db::Database database("/nonexistent-dir/x/y.db");
+        FAIL();
+    } catch (const db::DatabaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x/y.db"), std::string::npos);
+    }
+}
