@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "run_command.hpp"
 #include "serve_command.hpp"
 
 namespace server {
@@ -13,6 +14,7 @@ int run_cli(int argc, char** argv) {
     app.set_version_flag("--version", SWARM_BUILD_ID);
     std::function<int()> run;
     add_serve_command(app, run);
+    add_run_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@ swarm_unit_test(proto swarm_proto)
 swarm_unit_test(db swarm_db)
 swarm_unit_test(server swarm_server)
 target_link_libraries(proto_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sim_tests PRIVATE nlohmann_json::nlohmann_json)
 
 # Support for tests that drive the real executable.
 add_library(test_support STATIC support/server_process.cpp)
@@ -21,7 +22,7 @@ target_include_directories(test_support PUBLIC support)
 
 file(GLOB integration_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(integration_tests ${integration_sources})
-target_link_libraries(integration_tests PRIVATE test_support GTest::gtest_main)
+target_link_libraries(integration_tests PRIVATE test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 add_dependencies(integration_tests swarmpilot)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration

@@ -10,12 +10,29 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <regex>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 extern char** environ;
 
 namespace testing_support {
+namespace {
+
+// The port in the server's "console: http://HOST:PORT/" line, once a whole line is there.
+std::uint16_t announced_port(const std::string& output) {
+    const auto at = output.find("console: http://");
+    if (at == std::string::npos)
+        return 0;
+    const auto end = output.find('\n', at);
+    if (end == std::string::npos)
+        return 0;
+    const auto colon = output.rfind(':', end);
+    return static_cast<std::uint16_t>(std::atoi(output.c_str() + colon + 1));
+}
+
+}  // namespace
 
 std::string swarmpilot_binary() {
     const char* bin = std::getenv("SWARMPILOT_BIN");
@@ -47,10 +64,8 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args,
     if (rc != 0)
         throw std::runtime_error("cannot start " + args[0]);
 
-    const std::regex url(R"(console: http://[^:]+:(\d+)/)");
     const auto deadline = std::chrono::steady_clock::now() + startup_timeout;
-    std::smatch match;
-    while (!std::regex_search(output_, match, url)) {
+    while (!(port_ = announced_port(output_))) {
         const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
             deadline - std::chrono::steady_clock::now());
         pollfd pfd{stdout_fd_, POLLIN, 0};
@@ -66,7 +81,6 @@ ServerProcess::ServerProcess(std::vector<std::string> extra_args,
         }
         output_.append(chunk, static_cast<std::size_t>(n));
     }
-    port_ = static_cast<std::uint16_t>(std::stoi(match[1].str()));
 }
 
 ServerProcess::~ServerProcess() {
@@ -127,6 +141,42 @@ HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
 HttpReply http_get(std::uint16_t port, const std::string& target) {
     return http_raw(port,
                     "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+}
+
+}  // namespace testing_support
+
+namespace testing_support {
+
+CommandResult run_swarmpilot(const std::string& args) {
+    CommandResult result;
+    const std::string command = swarmpilot_binary() + " " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe)
+        return result;
+    char chunk[4096];
+    std::size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, pipe)) > 0)
+        result.output.append(chunk, n);
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::string fresh_temp_dir(const std::string& tag) {
+    static int counter = 0;
+    const auto dir =
+        std::filesystem::temp_directory_path() /
+        ("swarmpilot-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir.string();
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 }  // namespace testing_support

@@ -45,3 +45,21 @@ HttpReply http_raw(std::uint16_t port, const std::string& raw_request);
 HttpReply http_get(std::uint16_t port, const std::string& target);
 
 }  // namespace testing_support
+
+namespace testing_support {
+
+struct CommandResult {
+    int exit_code = -1;
+    std::string output;  // stdout and stderr together
+};
+
+// Runs `swarmpilot <args>` through the shell (args are passed as written) and waits for it.
+CommandResult run_swarmpilot(const std::string& args);
+
+// A fresh empty folder under the temporary directory, named after `tag`.
+std::string fresh_temp_dir(const std::string& tag);
+
+// The whole file as a string ("" when it cannot be read).
+std::string read_file(const std::string& path);
+
+}  // namespace testing_support

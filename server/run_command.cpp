@@ -1,0 +1,117 @@
+#include "run_command.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "run_output.hpp"
+#include "sim/worker_pool.hpp"
+
+namespace server {
+namespace {
+
+struct RunArgs {
+    std::string scenario;
+    std::optional<std::uint64_t> seed;
+    std::uint64_t ticks = 3000;
+    bool until_goal = false;
+    std::uint64_t max_ticks = 30000;
+    std::string pilot = "none";
+    std::string out = "run-out";
+    int threads = 1;
+    std::uint64_t csv_every = 1;
+};
+
+// Reports progress on stderr about once a second, so long runs show they are alive.
+class Progress {
+  public:
+    explicit Progress(std::uint64_t total) : total_(total) {}
+    void update(std::uint64_t tick) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_ < std::chrono::seconds(1))
+            return;
+        last_ = now;
+        std::cerr << "swarmpilot run: tick " << tick << " / " << total_ << " ("
+                  << (100 * tick / std::max<std::uint64_t>(1, total_)) << "%)\n";
+    }
+
+  private:
+    std::uint64_t total_;
+    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+int run(const RunArgs& args) {
+    try {
+        sim::Scenario scenario = sim::load_scenario(args.scenario);
+        if (args.seed)
+            scenario.seed = *args.seed;
+        sim::WorkerPool pool(args.threads);
+        sim::SimulationOptions options;
+        if (args.threads > 1)
+            options.parallel_for = pool.parallel_for();
+        sim::Simulation simulation(scenario, options);
+
+        const std::filesystem::path out(args.out);
+        std::filesystem::create_directories(out);
+        TrajectoryWriter trajectories(out / "trajectories.csv");
+        const sim::RunLimits limits{args.ticks, args.until_goal, args.max_ticks};
+        Progress progress(args.until_goal ? args.max_ticks : args.ticks);
+        const auto started = std::chrono::steady_clock::now();
+        const sim::RunReport report =
+            sim::run_headless(simulation, limits, nullptr, [&](const sim::Simulation& s) {
+                if (s.tick() % args.csv_every == 0)
+                    trajectories.write(s);
+                progress.update(s.tick());
+            });
+        trajectories.close();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+        nlohmann::json metrics = metrics_json(report);
+        metrics["scenario"] = scenario.name;
+        metrics["seed"] = scenario.seed;
+        metrics["pilot"] = args.pilot;
+        write_text_file(out / "metrics.json", metrics.dump(2) + "\n");
+        std::cerr << "swarmpilot run: " << report.ticks << " ticks of " << scenario.name << " in "
+                  << seconds << " s; goal " << (report.goal_reached ? "reached" : "not reached")
+                  << "; wrote " << (out / "metrics.json").string() << " and "
+                  << (out / "trajectories.csv").string() << "\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot run: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, std::function<int()>& action) {
+    auto args = std::make_shared<RunArgs>();
+    auto* cmd = app.add_subcommand("run", "Run a scenario headless, faster than real time");
+    cmd->add_option("--scenario", args->scenario, "Scenario file, or a shipped scenario's name")
+        ->required();
+    cmd->add_option("--seed", args->seed, "Override the scenario's seed");
+    auto* ticks = cmd->add_option("--ticks", args->ticks, "Ticks to run")->capture_default_str();
+    auto* until =
+        cmd->add_flag("--until-goal", args->until_goal, "Stop when every robot is in the goal box");
+    cmd->add_option("--max-ticks", args->max_ticks, "With --until-goal: give up after this many")
+        ->capture_default_str()
+        ->needs(until);
+    ticks->excludes(until);
+    cmd->add_option("--pilot", args->pilot, "Who steers: none")
+        ->check(CLI::IsMember({"none"}))
+        ->capture_default_str();
+    cmd->add_option("--out", args->out, "Folder for metrics.json and trajectories.csv")
+        ->capture_default_str();
+    cmd->add_option("--threads", args->threads,
+                    "Threads for the simulation (results are identical)")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--csv-every", args->csv_every, "Write every Nth tick to trajectories.csv")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000}))
+        ->capture_default_str();
+    cmd->callback([&action, args] { action = [args] { return run(*args); }; });
+}
+
+}  // namespace server

@@ -1,0 +1,96 @@
+#pragma once
+// The swarm behaviour of the paper's section II, one robot at a time: the directional vectors of
+// repulsion, orientation and attraction (eq. 1-3), their combination by priority with obstacle
+// avoidance first (eq. 4), the steering angle limited by the turning rate (eq. 5), and the final
+// angle that mixes in the operator's command through the fuzzy weight mu (eq. 10).
+#include <array>
+#include <optional>
+
+#include "sim/geometry.hpp"
+
+namespace sim {
+
+// Zone radii in metres, 0 < zor <= zoo <= zoa (at zone scale 1 in a scenario; the current radii
+// of one robot here).
+struct ZoneRadii {
+    double zor = 0.6;  // repulsion
+    double zoo = 1.5;  // orientation
+    double zoa = 4.0;  // attraction
+};
+
+inline ZoneRadii scaled(const ZoneRadii& z, double scale) {
+    return {z.zor * scale, z.zoo * scale, z.zoa * scale};
+}
+
+// One robot's perceived neighbours, summed by zone. A neighbour at distance d lies in ZOR when
+// d < zor, in ZOO when zor <= d < zoo, in ZOA when zoo <= d < zoa; it is not perceived at all
+// when farther, when it sits exactly on the robot (d = 0), or when it is in the blind angle
+// behind (the angle between the robot's direction and the offset exceeds half the field of view).
+class ZoneSums {
+  public:
+    // `direction`: the robot's unit direction of movement; `cos_half_fov`: cos(fov / 2), -1 for a
+    // full 360 degree view.
+    ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov);
+
+    // `offset` = p_j - p_i; `other_direction`: robot j's unit direction of movement.
+    // Inline: called for every candidate neighbour of every robot, and most are out of range.
+    void add(const Vec2& offset, const Vec2& other_direction) {
+        const double d2 = offset.squaredNorm();
+        if (d2 < zoa2_ && d2 != 0.0)
+            add_perceived(offset, other_direction, d2);
+    }
+
+    int count_r() const { return n_r_; }
+    int count_o() const { return n_o_; }
+    int count_a() const { return n_a_; }
+    Vec2 repulsion() const;    // eq. 1: v_R
+    Vec2 attraction() const;   // eq. 2: v_A
+    Vec2 orientation() const;  // eq. 3: v_O
+
+    // Mean distance to the 4 nearest perceived neighbours, each missing one counted as zoa.
+    double separation() const;
+    // Whether a perceived neighbour is closer than `distance` (robots touching: 2 radii).
+    bool nearest_closer_than(double distance) const { return nearest_[0] < distance; }
+
+  private:
+    void add_perceived(const Vec2& offset, const Vec2& other_direction, double d2);
+
+    Vec2 direction_;
+    ZoneRadii radii_;
+    double zoa2_;
+    double cos_half_fov_;
+    int n_r_ = 0, n_o_ = 0, n_a_ = 0;
+    Vec2 sum_r_ = Vec2::Zero(), sum_o_ = Vec2::Zero(), sum_a_ = Vec2::Zero();
+    std::array<double, 4> nearest_;  // ascending
+};
+
+// Which case of eq. 4 decided v_C.
+enum class SteeringRule {
+    obstacle,
+    repulsion,
+    orientation,
+    attraction,
+    orientation_attraction,
+    none
+};
+
+struct Combined {
+    Vec2 v_c;
+    SteeringRule rule;
+};
+
+// Eq. 4. `away_from_obstacle`: the unit vector from the nearest obstacle point in ZOR to the
+// robot, when there is one. With nobody perceived and no obstacle, v_C = direction (rule none).
+Combined combine_directions(const ZoneSums& sums, const Vec2& direction,
+                            const std::optional<Vec2>& away_from_obstacle);
+
+// Eq. 5: the signed angle from `direction` to `v_c` (plus `noise` radians, Couzin's rotational
+// noise, before the limit) clamped to [-max_turn, max_turn]. A zero v_c keeps the heading.
+double steering_angle(const Vec2& direction, const Vec2& v_c, double max_turn, double noise = 0.0);
+
+// Eq. 10: alpha = (alpha_s + mu * d_angle) / (1 + mu), radians; mu >= 0.
+inline double final_angle(double alpha_s, double mu, double d_angle) {
+    return (alpha_s + mu * d_angle) / (1.0 + mu);
+}
+
+}  // namespace sim

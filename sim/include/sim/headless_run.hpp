@@ -1,0 +1,66 @@
+#pragma once
+// Running a scenario to the end without a clock (`swarmpilot run`, the lab): as fast as the CPU
+// allows, with an optional scripted pilot, measuring the metrics of DESIGN.md section 3. No I/O:
+// the caller observes each tick and writes what it wants.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "sim/simulation.hpp"
+
+namespace sim {
+
+// What the console shows of the swarm, and so all that a pilot may look at.
+struct SwarmView {
+    std::uint64_t tick = 0;
+    double time = 0;                     // s
+    Vec2 centroid = Vec2::Zero();        // m
+    Vec2 mean_direction = Vec2::Zero();  // unit, or zero when headings cancel
+    double mean_speed = 0;               // m/s
+    double mean_zone_scale = 1;
+};
+
+SwarmView view_of(const Simulation& simulation);
+
+// A stand-in for the person at the console.
+class Pilot {
+  public:
+    virtual ~Pilot() = default;
+    // Called once per tick; what it returns is broadcast and applied in the next step.
+    virtual std::optional<ManualCommand> command(const SwarmView& view) = 0;
+};
+
+struct RunLimits {
+    std::uint64_t ticks = 0;      // run exactly this many ticks (when until_goal is false)
+    bool until_goal = false;      // stop at the first tick with every robot in the goal box
+    std::uint64_t max_ticks = 0;  // with until_goal: give up after this many
+};
+
+struct RunReport {
+    std::uint64_t ticks = 0;
+    double sim_time = 0;
+    int robots = 0;
+    bool goal_reached = false;
+    std::optional<std::uint64_t> goal_tick;
+    int robots_in_goal = 0;
+    std::uint64_t wall_contacts = 0;
+    std::uint64_t robot_contacts = 0;
+    double polarization = 0;            // mean over the last quarter of the ticks
+    double angular_momentum = 0;        // mean over the last quarter of the ticks
+    double mean_mu = 0;                 // over every robot and tick
+    double largest_group_fraction = 0;  // at the end
+    double coverage_m2 = 0;
+    double path_deviation_m = 0;  // mean distance of the centroid from the route polyline
+    std::uint64_t state_hash = 0;
+};
+
+// Called with the simulation at tick 0 and after every step.
+using TickObserver = std::function<void(const Simulation&)>;
+
+RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* pilot = nullptr,
+                       const TickObserver& observer = {});
+
+int robots_in_box(const Simulation& simulation, const Box& box);
+
+}  // namespace sim

@@ -1,0 +1,27 @@
+#pragma once
+// The operator's broadcast (paper section III-A, DESIGN.md section 2): speed and zone radii as
+// fractional changes (eq. 6-9), heading as a relative angle that eq. 10 weighs by mu.
+#include <string>
+
+namespace sim {
+
+struct ManualCommand {
+    double d_speed = 0.0;      // fraction: 0.02 speeds up by 2 %; |d_speed| < 1
+    double d_zones = 0.0;      // fraction applied to all three radii; |d_zones| < 1
+    double d_angle_deg = 0.0;  // degrees, counter-clockwise positive; |d_angle_deg| <= 45
+
+    bool is_zero() const { return d_speed == 0.0 && d_zones == 0.0 && d_angle_deg == 0.0; }
+};
+
+inline constexpr double kMaxCommandAngleDeg = 45.0;
+
+// "" when the command is acceptable, else what is wrong with which field, e.g.
+// "d_angle_deg: must be within [-45, 45], got 50". Nothing is ever clamped into range.
+std::string validate_command(const ManualCommand& command);
+
+// Two commands that arrive within one tick act as one: angles add, factors multiply
+// ((1 + a)(1 + b) - 1), so merging is associative and the order of arrival does not matter
+// beyond rounding.
+ManualCommand merge_commands(const ManualCommand& first, const ManualCommand& second);
+
+}  // namespace sim

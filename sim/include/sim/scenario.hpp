@@ -1,0 +1,78 @@
+#pragma once
+// Scenario files (DESIGN.md section 2): the world, the swarm, the controller, the route and the
+// goal of one mission, as JSON. Loading is strict: an unknown key, a wrong type or a value out of
+// range is a ScenarioError whose message names the key path and the problem, e.g.
+// "swarm.zones.zoa: must be >= zoo (1.5), got 1".
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/behavior.hpp"
+#include "sim/fuzzy.hpp"
+#include "sim/world.hpp"
+
+namespace sim {
+
+class ScenarioError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+struct SwarmDef {
+    int count = 10;                          // robots, 1 .. 1,000,000
+    Box spawn;                               // robots start uniformly at random in this box
+    std::optional<double> heading_deg = 90;  // start heading; nullopt: uniformly random
+    double speed = 0.5;                      // m/s at the start, within [min_speed, max_speed]
+    double min_speed = 0.0;                  // m/s, the lower limit of eq. 6
+    double max_speed = 2.0;                  // m/s, the upper limit of eq. 6
+    double robot_radius = 0.15;              // m, robots are discs
+    ZoneRadii zones;                         // at zone scale 1
+    double zone_scale_min = 0.25;            // limits of the zone scale that eq. 7-9 change, and
+    double zone_scale_max = 4.0;             // zone_scale_min <= 1 <= zone_scale_max
+    double turn_rate_deg_s = 120;            // theta of eq. 5 is turn_rate * dt, > 0
+    double fov_deg = 360;                    // field of view, (0, 360]; the rest is blind, behind
+    double noise_rad = 0.0;                  // s.d. of the rotational noise per tick, radians, >= 0
+};
+
+// Which manual channels a robot with its link down loses. The angle is always lost (the
+// paper's experiment); speed and zones only when listed in `control.lost_channels`.
+struct ControlDef {
+    bool lost_speed = false;
+    bool lost_zones = false;
+    std::vector<int> failed_links;  // robots whose link is down from the start
+};
+
+// A point of the operator's route and the zone scale wanted there.
+struct Waypoint {
+    Vec2 position;
+    double zone_scale = 1.0;
+};
+
+struct Scenario {
+    std::string name;
+    WorldDef world;
+    SwarmDef swarm;
+    FuzzyDef fuzzy;
+    ControlDef control;
+    double dt = 1.0 / 30.0;  // s, (0, 1]
+    std::uint64_t seed = 1;
+    std::vector<Waypoint> route;
+    std::optional<Box> goal;  // the mission is accomplished when every robot is inside
+    std::string source_json;  // the text it was loaded from (recorded with every session)
+};
+
+// Parses scenario JSON. `source` names it in error messages (a file name, say).
+Scenario parse_scenario(std::string_view json_text, std::string_view source = "scenario");
+
+// Loads a scenario from a file path, or by name from the shipped scenarios (sim/scenarios, or
+// the folder in $SWARMPILOT_SCENARIOS): "zigzag" and "zigzag.json" both find zigzag.json.
+Scenario load_scenario(const std::string& path_or_name);
+
+// The folder of shipped scenarios.
+std::filesystem::path scenario_dir();
+
+}  // namespace sim

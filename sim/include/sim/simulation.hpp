@@ -1,0 +1,118 @@
+#pragma once
+// The swarm simulation: one scenario, advanced one fixed tick at a time (DESIGN.md section 2).
+//
+// A tick has two phases so that no robot sees a half-updated neighbour:
+//   1. sense and decide, for every robot from the previous state only: zones (eq. 1-3),
+//      the nearest obstacle point, combination (eq. 4), steering angle (eq. 5), the fuzzy
+//      weight mu and the final angle (eq. 10). This phase may run on several threads.
+//   2. act: turn, apply the command's speed and zone changes (eq. 6-9, clamped to the
+//      scenario's limits), move without ever crossing a wall, count contacts.
+// Same scenario + seed + commands per tick => the same state, bit for bit, on the same build.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "sim/manual_command.hpp"
+#include "sim/neighbor_grid.hpp"
+#include "sim/scenario.hpp"
+
+namespace sim {
+
+struct RobotState {
+    Vec2 position;          // m
+    double heading = 0;     // rad, (-pi, pi], counter-clockwise from +x
+    double speed = 0;       // m/s
+    double zone_scale = 1;  // the current radii are the scenario's zones times this
+    bool link_up = true;    // receives the operator's broadcast
+    bool touching_wall = false;
+    bool touching_robot = false;
+};
+
+// What phase 1 decided for a robot in the last tick (for metrics, plots and frames).
+struct RobotDecision {
+    double alpha_s = 0;            // rad, eq. 5
+    double alpha = 0;              // rad, applied this tick (eq. 10, or alpha_s)
+    double mu = 0;                 // fuzzy weight of the manual angle, [0, mu_max]
+    double obstacle_distance = 0;  // m to the nearest wall point, r_ZOA when none within it
+    double separation = 0;         // m, mean distance to the 4 nearest (missing: r_ZOA)
+    SteeringRule rule = SteeringRule::none;
+};
+
+struct ContactCounts {
+    std::uint64_t wall = 0;   // times a robot began touching a wall
+    std::uint64_t robot = 0;  // times a robot began touching another robot (a pair counts twice)
+};
+
+// Runs body(begin, end) over disjoint ranges covering [0, count), possibly concurrently.
+using ParallelFor = std::function<void(std::size_t count,
+                                       const std::function<void(std::size_t, std::size_t)>& body)>;
+
+enum class NeighborSearch { grid, all_pairs };  // all_pairs: the O(N^2) reference
+
+struct SimulationOptions {
+    ParallelFor parallel_for;  // empty: one thread
+    NeighborSearch search = NeighborSearch::grid;
+};
+
+// The complete mutable state: enough to resume a run exactly (keyframes).
+struct SimulationState {
+    std::uint64_t tick = 0;
+    std::vector<RobotState> robots;
+    ContactCounts contacts;
+};
+
+class Simulation {
+  public:
+    // Places the swarm: uniformly in the spawn box, clear of walls and of each other where
+    // possible, from the scenario's seed. Throws ScenarioError when the spawn box has no room.
+    explicit Simulation(Scenario scenario, SimulationOptions options = {});
+
+    // Advances one tick; `command` is what the robots with a working link receive this tick.
+    // The command must have passed validate_command().
+    void step(const ManualCommand& command = {});
+
+    std::uint64_t tick() const { return state_.tick; }
+    double time() const { return static_cast<double>(state_.tick) * scenario_.dt; }
+    std::span<const RobotState> robots() const { return state_.robots; }
+    std::span<const RobotDecision> decisions() const { return decisions_; }
+    const ContactCounts& contacts() const { return state_.contacts; }
+    const Scenario& scenario() const { return scenario_; }
+    const World& world() const { return world_; }
+    const FuzzyController& fuzzy() const { return fuzzy_; }
+
+    // Cuts or restores one robot's link; false (and nothing changes) when there is no such robot.
+    bool set_link(int robot, bool up);
+
+    const SimulationState& state() const { return state_; }
+    // Resumes from a state taken from a simulation of the same scenario; false (and nothing
+    // changes) when the robot count differs.
+    bool restore(const SimulationState& state);
+
+    // 64-bit FNV-1a over the whole state (tick, every robot's every field, contact counts).
+    std::uint64_t state_hash() const;
+
+  private:
+    void spawn();
+    void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
+    void act(std::size_t begin, std::size_t end, const ManualCommand& command);
+    template <class Visit>
+    void for_each_candidate(std::size_t i, Visit&& visit) const;
+    void run_parallel(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);
+
+    Scenario scenario_;
+    SimulationOptions options_;
+    World world_;
+    FuzzyController fuzzy_;
+    SimulationState state_;
+    std::vector<RobotDecision> decisions_;
+    std::vector<Vec2> positions_;                         // phase-1 snapshot for the grid
+    std::vector<Vec2> directions_;                        // unit headings of the previous state
+    std::vector<Vec2> slot_positions_, slot_directions_;  // the same, in grid slot order
+    std::vector<std::uint8_t> began_wall_, began_robot_;
+    NeighborGrid grid_;
+    double max_turn_ = 0;
+    double cos_half_fov_ = -1;
+};
+
+}  // namespace sim

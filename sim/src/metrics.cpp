@@ -1,0 +1,121 @@
+#include "sim/metrics.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace sim {
+namespace {
+
+class UnionFind {
+  public:
+    explicit UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
+        std::iota(parent_.begin(), parent_.end(), 0u);
+    }
+    std::uint32_t find(std::uint32_t x) {
+        while (parent_[x] != x)
+            x = parent_[x] = parent_[parent_[x]];
+        return x;
+    }
+    void unite(std::uint32_t a, std::uint32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a == b)
+            return;
+        if (size_[a] < size_[b])
+            std::swap(a, b);
+        parent_[b] = a;
+        size_[a] += size_[b];
+    }
+    std::uint32_t largest() const { return *std::max_element(size_.begin(), size_.end()); }
+
+  private:
+    std::vector<std::uint32_t> parent_;
+    std::vector<std::uint32_t> size_;
+};
+
+}  // namespace
+
+Vec2 centroid(std::span<const RobotState> robots) {
+    Vec2 sum = Vec2::Zero();
+    for (const RobotState& r : robots)
+        sum += r.position;
+    return robots.empty() ? sum : Vec2(sum / static_cast<double>(robots.size()));
+}
+
+Vec2 mean_direction(std::span<const RobotState> robots) {
+    Vec2 sum = Vec2::Zero();
+    for (const RobotState& r : robots)
+        sum += unit_from_heading(r.heading);
+    const double n = sum.norm();
+    return n > 1e-12 ? Vec2(sum / n) : Vec2::Zero();
+}
+
+double polarization(std::span<const RobotState> robots) {
+    if (robots.empty())
+        return 0.0;
+    Vec2 sum = Vec2::Zero();
+    for (const RobotState& r : robots)
+        sum += unit_from_heading(r.heading);
+    return sum.norm() / static_cast<double>(robots.size());
+}
+
+double angular_momentum(std::span<const RobotState> robots) {
+    if (robots.empty())
+        return 0.0;
+    const Vec2 c = centroid(robots);
+    double sum = 0.0;
+    for (const RobotState& r : robots) {
+        const Vec2 offset = r.position - c;
+        const double d = offset.norm();
+        if (d > 0.0)
+            sum += cross(offset / d, unit_from_heading(r.heading));
+    }
+    return std::abs(sum) / static_cast<double>(robots.size());
+}
+
+double largest_group_fraction(std::span<const RobotState> robots, const ZoneRadii& zones) {
+    if (robots.empty())
+        return 0.0;
+    std::vector<Vec2> positions;
+    double cell = 0.0;
+    Box bounds{robots[0].position.x(), robots[0].position.y(), robots[0].position.x(),
+               robots[0].position.y()};
+    for (const RobotState& r : robots) {
+        positions.push_back(r.position);
+        cell = std::max(cell, zones.zoa * r.zone_scale);
+        bounds = {std::min(bounds.x0, r.position.x()), std::min(bounds.y0, r.position.y()),
+                  std::max(bounds.x1, r.position.x()), std::max(bounds.y1, r.position.y())};
+    }
+    bounds.x1 = std::max(bounds.x1, bounds.x0 + cell);
+    bounds.y1 = std::max(bounds.y1, bounds.y0 + cell);
+    NeighborGrid grid;
+    grid.rebuild(positions, bounds, cell);
+    UnionFind groups(robots.size());
+    for (std::uint32_t i = 0; i < robots.size(); ++i) {
+        const double zoa = zones.zoa * robots[i].zone_scale;
+        for (std::uint32_t j : grid.neighbors_within(positions, i, zoa))
+            groups.unite(i, j);
+    }
+    return static_cast<double>(groups.largest()) / static_cast<double>(robots.size());
+}
+
+CoverageMap::CoverageMap(const Box& bounds, double cell_m)
+    : bounds_(bounds),
+      cell_(cell_m),
+      nx_(std::max(1, static_cast<int>(std::ceil(bounds.width() / cell_m)))),
+      ny_(std::max(1, static_cast<int>(std::ceil(bounds.height() / cell_m)))),
+      visited_(static_cast<std::size_t>(nx_) * ny_, 0) {}
+
+void CoverageMap::mark(std::span<const RobotState> robots) {
+    for (const RobotState& r : robots) {
+        const int x =
+            std::clamp(static_cast<int>((r.position.x() - bounds_.x0) / cell_), 0, nx_ - 1);
+        const int y =
+            std::clamp(static_cast<int>((r.position.y() - bounds_.y0) / cell_), 0, ny_ - 1);
+        std::uint8_t& v = visited_[static_cast<std::size_t>(y) * nx_ + x];
+        covered_ += v == 0;
+        v = 1;
+    }
+}
+
+}  // namespace sim

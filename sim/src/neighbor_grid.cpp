@@ -1,0 +1,53 @@
+#include "sim/neighbor_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sim {
+
+int NeighborGrid::cell_x(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - bounds_.x0) / cell_)), 0, nx_ - 1);
+}
+
+int NeighborGrid::cell_y(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - bounds_.y0) / cell_)), 0, ny_ - 1);
+}
+
+void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m) {
+    constexpr double kMaxCells = 4.0e6;
+    bounds_ = bounds;
+    cell_ = std::max(cell_m, std::sqrt(bounds.width() * bounds.height() / kMaxCells));
+    nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / cell_)));
+    ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / cell_)));
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+
+    start_.assign(cells + 1, 0);
+    cell_of_.resize(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const auto c =
+            static_cast<std::uint32_t>(cell_y(positions[i].y()) * nx_ + cell_x(positions[i].x()));
+        cell_of_[i] = c;
+        ++start_[c + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c)
+        start_[c + 1] += start_[c];
+    items_.resize(positions.size());
+    next_.assign(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        items_[next_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+}
+
+std::vector<std::uint32_t> NeighborGrid::neighbors_within(std::span<const Vec2> positions,
+                                                          std::uint32_t i, double radius) const {
+    std::vector<std::uint32_t> out;
+    const double r2 = radius * radius;
+    for_each_candidate(positions[i], [&](std::uint32_t j) {
+        if (j != i && (positions[j] - positions[i]).squaredNorm() < r2)
+            out.push_back(j);
+    });
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace sim

@@ -1,0 +1,424 @@
+#include "sim/scenario.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace sim {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem) {
+    throw ScenarioError(path + ": " + problem);
+}
+
+std::string number_text(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+// A JSON object being read: remembers which keys were read so that any other key is an error.
+class Node {
+  public:
+    Node(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+        if (!j_.is_object())
+            fail(path_, "must be an object");
+    }
+
+    std::string path_of(const std::string& key) const {
+        return path_.empty() ? key : path_ + "." + key;
+    }
+
+    bool has(const std::string& key) const { return j_.contains(key); }
+
+    const json& get(const std::string& key) {
+        if (!j_.contains(key))
+            fail(path_of(key), "is required");
+        used_.insert(key);
+        return j_.at(key);
+    }
+
+    Node object(const std::string& key) { return Node(get(key), path_of(key)); }
+
+    double number(const std::string& key, double lo, double hi) {
+        const json& v = get(key);
+        if (!v.is_number())
+            fail(path_of(key), "must be a number");
+        const double x = v.get<double>();
+        if (!std::isfinite(x) || x < lo || x > hi) {
+            fail(path_of(key), "must be in [" + number_text(lo) + ", " + number_text(hi) +
+                                   "], got " + number_text(x));
+        }
+        return x;
+    }
+
+    double number_or(const std::string& key, double fallback, double lo, double hi) {
+        return has(key) ? number(key, lo, hi) : fallback;
+    }
+
+    std::string string(const std::string& key) {
+        const json& v = get(key);
+        if (!v.is_string())
+            fail(path_of(key), "must be a string");
+        return v.get<std::string>();
+    }
+
+    const json& array(const std::string& key) {
+        const json& v = get(key);
+        if (!v.is_array())
+            fail(path_of(key), "must be an array");
+        return v;
+    }
+
+    std::vector<std::string> keys() const {
+        std::vector<std::string> out;
+        for (const auto& item : j_.items())
+            out.push_back(item.key());
+        return out;
+    }
+
+    void finish() const {
+        for (const auto& item : j_.items()) {
+            if (!used_.count(item.key()))
+                fail(path_of(item.key()), "unknown key");
+        }
+    }
+
+  private:
+    const json& j_;
+    std::string path_;
+    std::set<std::string> used_;
+};
+
+std::string index_path(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+}
+
+std::vector<double> numbers(const json& v, const std::string& path, std::size_t count) {
+    if (!v.is_array() || v.size() != count) {
+        fail(path, "must be an array of " + std::to_string(count) + " numbers");
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) {
+            fail(index_path(path, i), "must be a finite number");
+        }
+        out.push_back(v[i].get<double>());
+    }
+    return out;
+}
+
+Box read_box(const json& v, const std::string& path) {
+    const auto n = numbers(v, path, 4);
+    if (!(n[2] > n[0] && n[3] > n[1]))
+        fail(path, "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
+    return {n[0], n[1], n[2], n[3]};
+}
+
+bool box_inside(const Box& inner, const Box& outer) {
+    return inner.x0 >= outer.x0 && inner.y0 >= outer.y0 && inner.x1 <= outer.x1 &&
+           inner.y1 <= outer.y1;
+}
+
+WorldDef read_world(Node world) {
+    WorldDef def;
+    def.bounds = read_box(world.get("bounds"), world.path_of("bounds"));
+    if (world.has("walls")) {
+        const json& walls = world.array("walls");
+        for (std::size_t i = 0; i < walls.size(); ++i) {
+            const auto path = index_path("world.walls", i);
+            const auto n = numbers(walls[i], path, 4);
+            const Segment s{{n[0], n[1]}, {n[2], n[3]}};
+            if ((s.b - s.a).norm() <= 0.0)
+                fail(path, "a wall needs two distinct end points");
+            def.walls.push_back(s);
+        }
+    }
+    if (world.has("obstacles")) {
+        const json& obstacles = world.array("obstacles");
+        for (std::size_t i = 0; i < obstacles.size(); ++i) {
+            const auto path = index_path("world.obstacles", i);
+            Node obstacle(obstacles[i], path);
+            Polygon polygon;
+            if (obstacle.has("box") == obstacle.has("polygon")) {
+                fail(path, "must have exactly one of \"box\" or \"polygon\"");
+            }
+            if (obstacle.has("box")) {
+                const auto n = numbers(obstacle.get("box"), path + ".box", 4);
+                if (!(n[2] > 0 && n[3] > 0))
+                    fail(path + ".box", "must be [cx, cy, w, h] with w, h > 0");
+                const double hx = n[2] / 2, hy = n[3] / 2;
+                polygon.points = {{n[0] - hx, n[1] - hy},
+                                  {n[0] + hx, n[1] - hy},
+                                  {n[0] + hx, n[1] + hy},
+                                  {n[0] - hx, n[1] + hy}};
+            } else {
+                const json& points = obstacle.array("polygon");
+                if (points.size() < 3)
+                    fail(path + ".polygon", "needs at least 3 points");
+                for (std::size_t k = 0; k < points.size(); ++k) {
+                    const auto n = numbers(points[k], index_path(path + ".polygon", k), 2);
+                    polygon.points.emplace_back(n[0], n[1]);
+                }
+            }
+            obstacle.finish();
+            def.obstacles.push_back(std::move(polygon));
+        }
+    }
+    world.finish();
+    return def;
+}
+
+SwarmDef read_swarm(Node swarm, const Box& bounds) {
+    SwarmDef def;
+    const double count = swarm.number("count", 1, 1'000'000);
+    if (count != std::floor(count))
+        fail("swarm.count", "must be a whole number");
+    def.count = static_cast<int>(count);
+    Node spawn = swarm.object("spawn");
+    def.spawn = read_box(spawn.get("box"), "swarm.spawn.box");
+    if (!box_inside(def.spawn, bounds))
+        fail("swarm.spawn.box", "must lie inside world.bounds");
+    spawn.finish();
+    if (swarm.has("heading_deg")) {
+        const json& h = swarm.get("heading_deg");
+        if (h.is_string() && h.get<std::string>() == "random") {
+            def.heading_deg.reset();
+        } else {
+            def.heading_deg = swarm.number("heading_deg", -360, 360);
+        }
+    }
+    def.min_speed = swarm.number_or("min_speed", def.min_speed, 0, 100);
+    def.max_speed = swarm.number_or("max_speed", def.max_speed, 0, 100);
+    if (def.max_speed < def.min_speed)
+        fail("swarm.max_speed", "must be >= min_speed");
+    def.speed = swarm.number_or("speed", def.speed, 0, 100);
+    if (def.speed < def.min_speed || def.speed > def.max_speed) {
+        fail("swarm.speed", "must be within [min_speed, max_speed], got " + number_text(def.speed));
+    }
+    def.robot_radius = swarm.number_or("robot_radius", def.robot_radius, 1e-3, 10);
+    if (swarm.has("zones")) {
+        Node zones = swarm.object("zones");
+        def.zones.zor = zones.number("zor", 1e-3, 1000);
+        def.zones.zoo = zones.number("zoo", 1e-3, 1000);
+        def.zones.zoa = zones.number("zoa", 1e-3, 1000);
+        if (def.zones.zoo < def.zones.zor) {
+            fail("swarm.zones.zoo", "must be >= zor (" + number_text(def.zones.zor) + "), got " +
+                                        number_text(def.zones.zoo));
+        }
+        if (def.zones.zoa < def.zones.zoo) {
+            fail("swarm.zones.zoa", "must be >= zoo (" + number_text(def.zones.zoo) + "), got " +
+                                        number_text(def.zones.zoa));
+        }
+        zones.finish();
+    }
+    if (swarm.has("zone_scale")) {
+        const auto n = numbers(swarm.get("zone_scale"), "swarm.zone_scale", 2);
+        if (!(n[0] > 0 && n[0] <= 1 && n[1] >= 1 && n[1] <= 100)) {
+            fail("swarm.zone_scale", "must be [min, max] with 0 < min <= 1 <= max <= 100");
+        }
+        def.zone_scale_min = n[0];
+        def.zone_scale_max = n[1];
+    }
+    def.turn_rate_deg_s = swarm.number_or("turn_rate_deg_s", def.turn_rate_deg_s, 1e-3, 36000);
+    def.fov_deg = swarm.number_or("fov_deg", def.fov_deg, 1e-3, 360);
+    def.noise_rad = swarm.number_or("noise_rad", def.noise_rad, 0, 10);
+    swarm.finish();
+    return def;
+}
+
+int term_index(const std::vector<FuzzyTerm>& terms, const json& name, const std::string& path) {
+    if (!name.is_string())
+        fail(path, "must be a term name");
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+        if (terms[i].name == name.get<std::string>())
+            return static_cast<int>(i);
+    }
+    fail(path, "no term named \"" + name.get<std::string>() + "\"");
+}
+
+std::vector<FuzzyTerm> read_terms(Node node) {
+    std::vector<FuzzyTerm> terms;
+    // A json object iterates in key order, so term order does not depend on the file's layout.
+    for (const auto& key : node.keys()) {
+        const auto n = numbers(node.get(key), node.path_of(key), 3);
+        terms.push_back({key, {n[0], n[1], n[2]}});
+    }
+    return terms;
+}
+
+FuzzyDef read_fuzzy(Node fuzzy) {
+    FuzzyDef def = default_fuzzy();
+    if (fuzzy.has("distance"))
+        def.distance = read_terms(fuzzy.object("distance"));
+    if (fuzzy.has("separation"))
+        def.separation = read_terms(fuzzy.object("separation"));
+    if (fuzzy.has("integrity"))
+        def.integrity = read_terms(fuzzy.object("integrity"));
+    if (fuzzy.has("rules")) {
+        def.rules.clear();
+        const json& rules = fuzzy.array("rules");
+        for (std::size_t r = 0; r < rules.size(); ++r) {
+            const auto path = index_path("fuzzy.rules", r);
+            Node rule(rules[r], path);
+            Node condition = rule.object("if");
+            FuzzyRule out;
+            if (condition.has("distance")) {
+                out.distance =
+                    term_index(def.distance, condition.get("distance"), path + ".if.distance");
+            }
+            if (condition.has("separation")) {
+                out.separation = term_index(def.separation, condition.get("separation"),
+                                            path + ".if.separation");
+            }
+            condition.finish();
+            out.integrity = term_index(def.integrity, rule.get("then"), path + ".then");
+            rule.finish();
+            def.rules.push_back(out);
+        }
+    }
+    def.mu_max = fuzzy.number_or("mu_max", def.mu_max, 0, 100);
+    fuzzy.finish();
+    if (auto problem = validate_fuzzy(def); !problem.empty())
+        throw ScenarioError(problem);
+    return def;
+}
+
+ControlDef read_control(Node control, int robot_count) {
+    ControlDef def;
+    if (control.has("lost_channels")) {
+        const json& channels = control.array("lost_channels");
+        bool angle = false;
+        for (std::size_t i = 0; i < channels.size(); ++i) {
+            const auto path = index_path("control.lost_channels", i);
+            const std::string c = channels[i].is_string() ? channels[i].get<std::string>() : "";
+            if (c == "angle")
+                angle = true;
+            else if (c == "speed")
+                def.lost_speed = true;
+            else if (c == "zones")
+                def.lost_zones = true;
+            else
+                fail(path, "must be \"angle\", \"speed\" or \"zones\"");
+        }
+        if (!angle)
+            fail("control.lost_channels", "must include \"angle\" (a failed link never steers)");
+    }
+    if (control.has("failed_links")) {
+        const json& links = control.array("failed_links");
+        std::set<int> seen;
+        for (std::size_t i = 0; i < links.size(); ++i) {
+            const auto path = index_path("control.failed_links", i);
+            if (!links[i].is_number_integer())
+                fail(path, "must be a robot index");
+            const auto robot = links[i].get<long long>();
+            if (robot < 0 || robot >= robot_count) {
+                fail(path, "robot " + std::to_string(robot) + " does not exist (swarm.count is " +
+                               std::to_string(robot_count) + ")");
+            }
+            if (!seen.insert(static_cast<int>(robot)).second)
+                fail(path, "listed twice");
+            def.failed_links.push_back(static_cast<int>(robot));
+        }
+    }
+    control.finish();
+    return def;
+}
+
+std::vector<Waypoint> read_route(const json& route, const Scenario& s) {
+    if (!route.is_array())
+        fail("route", "must be an array of [x, y, zone_scale]");
+    std::vector<Waypoint> out;
+    for (std::size_t i = 0; i < route.size(); ++i) {
+        const auto path = index_path("route", i);
+        const auto n = numbers(route[i], path, 3);
+        if (!s.world.bounds.contains({n[0], n[1]}))
+            fail(path, "must lie inside world.bounds");
+        if (n[2] < s.swarm.zone_scale_min || n[2] > s.swarm.zone_scale_max) {
+            fail(index_path(path, 2), "zone scale must be within swarm.zone_scale");
+        }
+        out.push_back({{n[0], n[1]}, n[2]});
+    }
+    return out;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view json_text, std::string_view source) {
+    try {
+        json root;
+        try {
+            root = json::parse(json_text);
+        } catch (const json::parse_error& e) {
+            throw ScenarioError(std::string("not valid JSON: ") + e.what());
+        }
+        Scenario s;
+        Node top(root, "");
+        s.name = top.string("name");
+        if (s.name.empty() || s.name.size() > 64)
+            fail("name", "must be 1 to 64 characters");
+        s.world = read_world(top.object("world"));
+        s.swarm = read_swarm(top.object("swarm"), s.world.bounds);
+        s.fuzzy = top.has("fuzzy") ? read_fuzzy(top.object("fuzzy")) : default_fuzzy();
+        s.control =
+            top.has("control") ? read_control(top.object("control"), s.swarm.count) : ControlDef{};
+        if (top.has("sim")) {
+            Node simulation = top.object("sim");
+            s.dt = simulation.number_or("dt", s.dt, 1e-4, 1.0);
+            const double seed = simulation.number_or("seed", 1, 0, 9007199254740991.0);
+            if (seed != std::floor(seed))
+                fail("sim.seed", "must be a whole number");
+            s.seed = static_cast<std::uint64_t>(seed);
+            simulation.finish();
+        }
+        if (top.has("route"))
+            s.route = read_route(top.get("route"), s);
+        if (top.has("goal")) {
+            Node goal = top.object("goal");
+            s.goal = read_box(goal.get("box"), "goal.box");
+            if (!box_inside(*s.goal, s.world.bounds))
+                fail("goal.box", "must lie inside world.bounds");
+            goal.finish();
+        }
+        top.finish();
+        s.source_json = std::string(json_text);
+        return s;
+    } catch (const ScenarioError& e) {
+        throw ScenarioError(std::string(source) + ": " + e.what());
+    } catch (const json::exception& e) {
+        throw ScenarioError(std::string(source) + ": " + e.what());
+    }
+}
+
+std::filesystem::path scenario_dir() {
+    if (const char* env = std::getenv("SWARMPILOT_SCENARIOS"))
+        return env;
+    return SWARM_SCENARIO_DIR;
+}
+
+Scenario load_scenario(const std::string& path_or_name) {
+    std::filesystem::path path(path_or_name);
+    if (!std::filesystem::exists(path)) {
+        path = scenario_dir() / path_or_name;
+        if (path.extension() != ".json")
+            path += ".json";
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw ScenarioError(path_or_name + ": no such scenario file (nor a shipped scenario in " +
+                            scenario_dir().string() + ")");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (text.str().size() > 4 * 1024 * 1024)
+        throw ScenarioError(path.string() + ": larger than 4 MiB");
+    return parse_scenario(text.str(), path.string());
+}
+
+}  // namespace sim

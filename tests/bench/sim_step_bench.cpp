@@ -1,0 +1,62 @@
+// Step time against swarm size at the open field's spawn density (30 robots in 100 m^2), the
+// grid neighbour search against the all-pairs reference. Run with `make bench` (release).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "sim/simulation.hpp"
+#include "sim/worker_pool.hpp"
+
+namespace {
+
+constexpr double kDensity = 0.3;  // robots per m^2, as open_field.json spawns them
+
+sim::Scenario field_of(int count) {
+    sim::Scenario s = sim::load_scenario("open_field");
+    const double side = std::sqrt(count / kDensity) + 2.0;
+    s.world.bounds = {0, 0, side, side};
+    s.swarm.count = count;
+    s.swarm.spawn = {1, 1, side - 1, side - 1};
+    s.route.clear();
+    s.goal.reset();
+    return s;
+}
+
+void step_time(benchmark::State& state, sim::NeighborSearch search, int threads) {
+    const int count = static_cast<int>(state.range(0));
+    sim::WorkerPool pool(threads);
+    sim::SimulationOptions options;
+    options.search = search;
+    if (threads > 1)
+        options.parallel_for = pool.parallel_for();
+    sim::Simulation simulation(field_of(count), options);
+    for (int t = 0; t < 10; ++t)
+        simulation.step();  // past the spawn transient
+    sim::ManualCommand command;
+    command.d_angle_deg = 2.0;
+    for (auto _ : state) {
+        simulation.step(command);
+        benchmark::DoNotOptimize(simulation.state().tick);
+    }
+    // Shown with an SI prefix: "700n" is 700 ns of wall time per robot and tick.
+    state.counters["per_robot_tick"] = benchmark::Counter(
+        count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_StepGrid(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, 1);
+}
+void BM_StepGrid2Threads(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, 2);
+}
+void BM_StepAllPairs(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::all_pairs, 1);
+}
+
+}  // namespace
+
+BENCHMARK(BM_StepGrid)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepGrid2Threads)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepAllPairs)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
