@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "fuzzy_command.hpp"
 #include "run_command.hpp"
 #include "serve_command.hpp"
 
@@ -15,6 +16,7 @@ int run_cli(int argc, char** argv) {
     std::function<int()> run;
     add_serve_command(app, run);
     add_run_command(app, run);
+    add_fuzzy_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

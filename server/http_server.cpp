@@ -90,7 +90,7 @@ http::message_generator handle_request(const http::request<http::string_body>& r
 
 // One HTTP connection: read a request, answer it, repeat while keep-alive.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
-  public:
+public:
     HttpSession(tcp::socket&& socket, const ServerOptions& options)
         : stream_(std::move(socket)), options_(options) {}
 
@@ -99,7 +99,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
                        beast::bind_front_handler(&HttpSession::read, shared_from_this()));
     }
 
-  private:
+private:
     void read() {
         parser_.emplace();
         parser_->header_limit(static_cast<std::uint32_t>(options_.max_header_bytes));

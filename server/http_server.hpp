@@ -18,7 +18,7 @@ struct ServerOptions {
 };
 
 class HttpServer {
-  public:
+public:
     // Binds and listens; throws std::runtime_error naming the address when it cannot.
     explicit HttpServer(ServerOptions options);
     ~HttpServer();
@@ -31,7 +31,7 @@ class HttpServer {
     // Thread-safe.
     void stop();
 
-  private:
+private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

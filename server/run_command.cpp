@@ -1,11 +1,15 @@
 #include "run_command.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_output.hpp"
+#include "sim/pilots.hpp"
 #include "sim/worker_pool.hpp"
 
 namespace server {
@@ -18,6 +22,7 @@ struct RunArgs {
     bool until_goal = false;
     std::uint64_t max_ticks = 30000;
     std::string pilot = "none";
+    int fail_links = 0;
     std::string out = "run-out";
     int threads = 1;
     std::uint64_t csv_every = 1;
@@ -25,7 +30,7 @@ struct RunArgs {
 
 // Reports progress on stderr about once a second, so long runs show they are alive.
 class Progress {
-  public:
+public:
     explicit Progress(std::uint64_t total) : total_(total) {}
     void update(std::uint64_t tick) {
         const auto now = std::chrono::steady_clock::now();
@@ -36,16 +41,53 @@ class Progress {
                   << (100 * tick / std::max<std::uint64_t>(1, total_)) << "%)\n";
     }
 
-  private:
+private:
     std::uint64_t total_;
     std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+
+std::unique_ptr<sim::Pilot> make_pilot(const std::string& spec, const sim::Scenario& scenario) {
+    if (spec == "none")
+        return nullptr;
+    if (spec == "route") {
+        if (scenario.route.empty()) {
+            throw std::runtime_error("--pilot route: scenario " + scenario.name + " has no route");
+        }
+        return std::make_unique<sim::RoutePilot>(scenario.route, scenario.dt);
+    }
+    const std::string file = spec.substr(std::string("script:").size());
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw std::runtime_error("--pilot script: cannot read " + file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    try {
+        return std::make_unique<sim::ScriptPilot>(text.str());
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(file + ": " + e.what());
+    }
+}
+
+// Adds K robots chosen from the seed to the scenario's failed links.
+void fail_links(sim::Scenario& scenario, int k) {
+    if (k > scenario.swarm.count) {
+        throw std::runtime_error("--fail-links " + std::to_string(k) + ": the swarm has only " +
+                                 std::to_string(scenario.swarm.count) + " robots");
+    }
+    auto& failed = scenario.control.failed_links;
+    for (int robot : sim::pick_robots(scenario.seed, scenario.swarm.count, k)) {
+        if (std::find(failed.begin(), failed.end(), robot) == failed.end())
+            failed.push_back(robot);
+    }
+}
 
 int run(const RunArgs& args) {
     try {
         sim::Scenario scenario = sim::load_scenario(args.scenario);
         if (args.seed)
             scenario.seed = *args.seed;
+        fail_links(scenario, args.fail_links);
+        const auto pilot = make_pilot(args.pilot, scenario);
         sim::WorkerPool pool(args.threads);
         sim::SimulationOptions options;
         if (args.threads > 1)
@@ -59,7 +101,7 @@ int run(const RunArgs& args) {
         Progress progress(args.until_goal ? args.max_ticks : args.ticks);
         const auto started = std::chrono::steady_clock::now();
         const sim::RunReport report =
-            sim::run_headless(simulation, limits, nullptr, [&](const sim::Simulation& s) {
+            sim::run_headless(simulation, limits, pilot.get(), [&](const sim::Simulation& s) {
                 if (s.tick() % args.csv_every == 0)
                     trajectories.write(s);
                 progress.update(s.tick());
@@ -72,6 +114,7 @@ int run(const RunArgs& args) {
         metrics["scenario"] = scenario.name;
         metrics["seed"] = scenario.seed;
         metrics["pilot"] = args.pilot;
+        metrics["failed_links"] = scenario.control.failed_links;
         write_text_file(out / "metrics.json", metrics.dump(2) + "\n");
         std::cerr << "swarmpilot run: " << report.ticks << " ticks of " << scenario.name << " in "
                   << seconds << " s; goal " << (report.goal_reached ? "reached" : "not reached")
@@ -99,8 +142,18 @@ void add_run_command(CLI::App& app, std::function<int()>& action) {
         ->capture_default_str()
         ->needs(until);
     ticks->excludes(until);
-    cmd->add_option("--pilot", args->pilot, "Who steers: none")
-        ->check(CLI::IsMember({"none"}))
+    cmd->add_option("--pilot", args->pilot,
+                    "Who steers: none, route (follows the scenario's route) or script:FILE "
+                    "(JSON lines {tick, d_speed, d_zones, d_angle_deg})")
+        ->check([](const std::string& v) {
+            return v == "none" || v == "route" || v.rfind("script:", 0) == 0
+                       ? std::string()
+                       : std::string("must be none, route or script:FILE");
+        })
+        ->capture_default_str();
+    cmd->add_option("--fail-links", args->fail_links,
+                    "Cut the links of K robots chosen from the seed")
+        ->check(CLI::Range(0, 1000000))
         ->capture_default_str();
     cmd->add_option("--out", args->out, "Folder for metrics.json and trajectories.csv")
         ->capture_default_str();

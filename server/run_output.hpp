@@ -21,7 +21,7 @@ std::string hash_hex(std::uint64_t hash);
 // Numbers are the shortest text that reads back to the same double, so equal runs give
 // byte-identical files.
 class TrajectoryWriter {
-  public:
+public:
     // Throws std::runtime_error naming the path when it cannot be created.
     explicit TrajectoryWriter(const std::filesystem::path& path);
     ~TrajectoryWriter();
@@ -32,7 +32,7 @@ class TrajectoryWriter {
     // Flushes and closes; throws when the disk refused any of it.
     void close();
 
-  private:
+private:
     std::FILE* file_ = nullptr;
     std::filesystem::path path_;
 };

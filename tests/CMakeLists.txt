@@ -28,6 +28,17 @@ gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIME
                      PROPERTIES LABELS integration
                                 ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
 
+# The fuzzy controller against the reference engine fuzzylite (Debian's libfuzzylite-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+add_library(fuzzylite_support STATIC support/fuzzylite_engine.cpp)
+target_include_directories(fuzzylite_support PUBLIC support)
+target_link_libraries(fuzzylite_support PUBLIC swarm_sim PkgConfig::FUZZYLITE)
+add_executable(reference_tests reference/fuzzylite_reference_test.cpp)
+target_link_libraries(reference_tests PRIVATE fuzzylite_support GTest::gtest_main)
+gtest_discover_tests(reference_tests TEST_PREFIX "reference." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit)
+
 # Module boundaries (DESIGN.md section 1): Debian puts Boost in /usr/include, so the compiler
 # cannot hide it from sim/proto/db; this check fails the build's tests when one includes it.
 add_test(NAME layering.module_boundaries

@@ -7,7 +7,7 @@ namespace sim {
 namespace {
 
 class UnionFind {
-  public:
+public:
     explicit UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
         std::iota(parent_.begin(), parent_.end(), 0u);
     }
@@ -28,7 +28,7 @@ class UnionFind {
     }
     std::uint32_t largest() const { return *std::max_element(size_.begin(), size_.end()); }
 
-  private:
+private:
     std::vector<std::uint32_t> parent_;
     std::vector<std::uint32_t> size_;
 };

@@ -25,7 +25,7 @@ std::string number_text(double v) {
 
 // A JSON object being read: remembers which keys were read so that any other key is an error.
 class Node {
-  public:
+public:
     Node(const json& j, std::string path) : j_(j), path_(std::move(path)) {
         if (!j_.is_object())
             fail(path_, "must be an object");
@@ -90,7 +90,7 @@ class Node {
         }
     }
 
-  private:
+private:
     const json& j_;
     std::string path_;
     std::set<std::string> used_;

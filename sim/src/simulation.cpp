@@ -13,7 +13,7 @@ namespace {
 constexpr int kSpawnAttempts = 200;
 
 class Fnv1a {
-  public:
+public:
     template <class T>
     void add(const T& value) {
         unsigned char bytes[sizeof(T)];
@@ -24,13 +24,13 @@ class Fnv1a {
     }
     std::uint64_t value() const { return hash_; }
 
-  private:
+private:
     std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
 // Cells of side 2r over the spawn box: whether a new robot would overlap one already placed.
 class SpawnOccupancy {
-  public:
+public:
     explicit SpawnOccupancy(double radius) : radius_(radius) {}
     bool overlaps(const Vec2& p) const {
         const auto [cx, cy] = cell(p);
@@ -52,7 +52,7 @@ class SpawnOccupancy {
         cells_[key(cx, cy)].push_back(p);
     }
 
-  private:
+private:
     std::pair<long long, long long> cell(const Vec2& p) const {
         return {static_cast<long long>(std::floor(p.x() / (2 * radius_))),
                 static_cast<long long>(std::floor(p.y() / (2 * radius_)))};
@@ -64,6 +64,20 @@ class SpawnOccupancy {
 };
 
 }  // namespace
+
+std::vector<int> pick_robots(std::uint64_t seed, int count, int k) {
+    std::vector<std::pair<std::uint64_t, int>> order;
+    for (int i = 0; i < count; ++i) {
+        order.emplace_back(
+            random_bits({seed, 0, static_cast<std::uint32_t>(i), RandomPurpose::link_choice}), i);
+    }
+    std::sort(order.begin(), order.end());
+    std::vector<int> picked;
+    for (int i = 0; i < std::clamp(k, 0, count); ++i)
+        picked.push_back(order[i].second);
+    std::sort(picked.begin(), picked.end());
+    return picked;
+}
 
 Simulation::Simulation(Scenario scenario, SimulationOptions options)
     : scenario_(std::move(scenario)),

@@ -13,7 +13,7 @@ namespace testing_support {
 std::string swarmpilot_binary();
 
 class ServerProcess {
-  public:
+public:
     // Runs `swarmpilot serve --port 0 <extra>` and waits for it to print its console URL.
     explicit ServerProcess(std::vector<std::string> extra_args,
                            std::chrono::seconds startup_timeout = std::chrono::seconds(20));
@@ -26,7 +26,7 @@ class ServerProcess {
     // Sends `signal` and waits; returns the exit status as from waitpid (WIFEXITED etc.).
     int stop(int signal);
 
-  private:
+private:
     pid_t pid_ = -1;
     int stdout_fd_ = -1;
     std::uint16_t port_ = 0;

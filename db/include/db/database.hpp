@@ -9,12 +9,12 @@ struct sqlite3;
 namespace db {
 
 class DatabaseError : public std::runtime_error {
-  public:
+public:
     using std::runtime_error::runtime_error;
 };
 
 class Database {
-  public:
+public:
     // Opens (creating if missing) the file at `path`; ":memory:" for an in-memory database.
     explicit Database(const std::string& path);
     ~Database();
@@ -28,7 +28,7 @@ class Database {
 
     sqlite3* handle() { return handle_; }
 
-  private:
+private:
     sqlite3* handle_ = nullptr;
 };
 

@@ -27,7 +27,7 @@ inline ZoneRadii scaled(const ZoneRadii& z, double scale) {
 // when farther, when it sits exactly on the robot (d = 0), or when it is in the blind angle
 // behind (the angle between the robot's direction and the offset exceeds half the field of view).
 class ZoneSums {
-  public:
+public:
     // `direction`: the robot's unit direction of movement; `cos_half_fov`: cos(fov / 2), -1 for a
     // full 360 degree view.
     ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov);
@@ -52,7 +52,7 @@ class ZoneSums {
     // Whether a perceived neighbour is closer than `distance` (robots touching: 2 radii).
     bool nearest_closer_than(double distance) const { return nearest_[0] < distance; }
 
-  private:
+private:
     void add_perceived(const Vec2& offset, const Vec2& other_direction, double d2);
 
     Vec2 direction_;

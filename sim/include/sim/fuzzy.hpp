@@ -54,7 +54,7 @@ struct FuzzyTrace {
 };
 
 class FuzzyController {
-  public:
+public:
     explicit FuzzyController(FuzzyDef def);
 
     // Both inputs are clamped to [0, 1]. Returns the centroid of the aggregated output; 0 when no
@@ -65,7 +65,7 @@ class FuzzyController {
     }
     const FuzzyDef& def() const { return def_; }
 
-  private:
+private:
     FuzzyDef def_;
 };
 

@@ -25,7 +25,7 @@ SwarmView view_of(const Simulation& simulation);
 
 // A stand-in for the person at the console.
 class Pilot {
-  public:
+public:
     virtual ~Pilot() = default;
     // Called once per tick; what it returns is broadcast and applied in the next step.
     virtual std::optional<ManualCommand> command(const SwarmView& view) = 0;

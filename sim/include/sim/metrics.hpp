@@ -26,12 +26,12 @@ double largest_group_fraction(std::span<const RobotState> robots, const ZoneRadi
 // The area of free space visited: the world cut into square cells of `cell_m`, a cell counted
 // once a robot's centre has been in it.
 class CoverageMap {
-  public:
+public:
     explicit CoverageMap(const Box& bounds, double cell_m = 0.5);
     void mark(std::span<const RobotState> robots);
     double covered_m2() const { return static_cast<double>(covered_) * cell_ * cell_; }
 
-  private:
+private:
     Box bounds_;
     double cell_;
     int nx_, ny_;

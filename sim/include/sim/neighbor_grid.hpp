@@ -11,7 +11,7 @@
 namespace sim {
 
 class NeighborGrid {
-  public:
+public:
     // Buckets `positions` (all inside `bounds`, or clamped to its edge cells) into square cells
     // of side `cell_m` (> 0). The grid keeps at most ~4M cells, growing the cells if needed.
     void rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m);
@@ -47,7 +47,7 @@ class NeighborGrid {
     // The robot in each slot.
     std::span<const std::uint32_t> items() const { return items_; }
 
-  private:
+private:
     int cell_x(double x) const;
     int cell_y(double y) const;
 

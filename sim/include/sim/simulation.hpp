@@ -62,8 +62,12 @@ struct SimulationState {
     ContactCounts contacts;
 };
 
+// K distinct robots out of `count`, chosen by the seed alone (the same K for the same seed,
+// the K of a larger K among them), in ascending order. 0 <= k <= count.
+std::vector<int> pick_robots(std::uint64_t seed, int count, int k);
+
 class Simulation {
-  public:
+public:
     // Places the swarm: uniformly in the spawn box, clear of walls and of each other where
     // possible, from the scenario's seed. Throws ScenarioError when the spawn box has no room.
     explicit Simulation(Scenario scenario, SimulationOptions options = {});
@@ -92,7 +96,7 @@ class Simulation {
     // 64-bit FNV-1a over the whole state (tick, every robot's every field, contact counts).
     std::uint64_t state_hash() const;
 
-  private:
+private:
     void spawn();
     void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
     void act(std::size_t begin, std::size_t end, const ManualCommand& command);

@@ -14,7 +14,7 @@
 namespace sim {
 
 class WorkerPool {
-  public:
+public:
     // `threads` >= 1 (the calling thread counts as one).
     explicit WorkerPool(int threads);
     ~WorkerPool();
@@ -25,7 +25,7 @@ class WorkerPool {
     ParallelFor parallel_for();
     int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
-  private:
+private:
     void run(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);
     void work(std::size_t index);
 

@@ -28,7 +28,7 @@ struct Motion {
 };
 
 class World {
-  public:
+public:
     // `cell_size_m` (> 0): the side of the grid cells over the segments. About the largest query
     // radius is a good choice; 0 picks one from the world's size.
     explicit World(WorldDef def, double cell_size_m = 0.0);
@@ -48,7 +48,7 @@ class World {
     // inside an obstacle.
     bool is_free(const Vec2& p, double radius) const;
 
-  private:
+private:
     template <class Visit>
     void for_each_segment_near(const Vec2& lo, const Vec2& hi, Visit&& visit) const;
     int cell_x(double x) const;

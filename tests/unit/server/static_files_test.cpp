@@ -7,7 +7,7 @@
 namespace fs = std::filesystem;
 
 class StaticFiles : public ::testing::Test {
-  protected:
+protected:
     void SetUp() override {
         base_ = fs::temp_directory_path() / ("swarmpilot-static-" + std::to_string(::getpid()));
         fs::remove_all(base_);

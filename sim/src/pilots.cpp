@@ -1,0 +1,95 @@
+#include "sim/pilots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace sim {
+
+RoutePilot::RoutePilot(std::vector<Waypoint> route, double dt)
+    : RoutePilot(std::move(route), dt, Params{}) {}
+
+RoutePilot::RoutePilot(std::vector<Waypoint> route, double dt, Params params)
+    : route_(std::move(route)),
+      params_(params),
+      period_ticks_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(1.0 / (params.command_hz * dt))))) {}
+
+std::optional<ManualCommand> RoutePilot::command(const SwarmView& view) {
+    if (route_.empty() || view.tick % period_ticks_ != 0)
+        return std::nullopt;
+    while (next_ + 1 < route_.size() &&
+           (route_[next_].position - view.centroid).norm() < params_.arrive_m) {
+        ++next_;
+    }
+    const Waypoint& target = route_[next_];
+    ManualCommand command;
+    const Vec2 to_target = target.position - view.centroid;
+    if (view.mean_direction.squaredNorm() > 0.0 && to_target.norm() > 1e-9) {
+        const double error_deg = rad_to_deg(signed_angle(view.mean_direction, to_target));
+        command.d_angle_deg =
+            std::clamp(params_.gain * error_deg, -params_.max_angle_deg, params_.max_angle_deg);
+    }
+    const double wanted = target.zone_scale / view.mean_zone_scale - 1.0;
+    command.d_zones = std::clamp(wanted, -params_.max_zone_step, params_.max_zone_step);
+    if (std::abs(command.d_zones) < 1e-3)
+        command.d_zones = 0.0;
+    return command;
+}
+
+namespace {
+
+double field_or_zero(const nlohmann::json& line, const char* key, std::size_t number) {
+    if (!line.contains(key))
+        return 0.0;
+    if (!line[key].is_number()) {
+        throw std::invalid_argument("line " + std::to_string(number) + ": " + key +
+                                    ": must be a number");
+    }
+    return line[key].get<double>();
+}
+
+}  // namespace
+
+ScriptPilot::ScriptPilot(const std::string& jsonl_text) {
+    std::istringstream in(jsonl_text);
+    std::string text;
+    for (std::size_t number = 1; std::getline(in, text); ++number) {
+        if (text.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+        const auto line = nlohmann::json::parse(text, nullptr, false);
+        const std::string where = "line " + std::to_string(number) + ": ";
+        if (!line.is_object())
+            throw std::invalid_argument(where + "must be a JSON object");
+        for (const auto& item : line.items()) {
+            const auto& k = item.key();
+            if (k != "tick" && k != "d_speed" && k != "d_zones" && k != "d_angle_deg") {
+                throw std::invalid_argument(where + k + ": unknown key");
+            }
+        }
+        if (!line.contains("tick") || !line["tick"].is_number_unsigned()) {
+            throw std::invalid_argument(where + "tick: must be a whole number >= 0");
+        }
+        const ManualCommand command{field_or_zero(line, "d_speed", number),
+                                    field_or_zero(line, "d_zones", number),
+                                    field_or_zero(line, "d_angle_deg", number)};
+        if (auto problem = validate_command(command); !problem.empty()) {
+            throw std::invalid_argument(where + problem);
+        }
+        const auto tick = line["tick"].get<std::uint64_t>();
+        const auto [it, fresh] = commands_.try_emplace(tick, command);
+        if (!fresh)
+            it->second = merge_commands(it->second, command);
+    }
+}
+
+std::optional<ManualCommand> ScriptPilot::command(const SwarmView& view) {
+    const auto it = commands_.find(view.tick);
+    if (it == commands_.end())
+        return std::nullopt;
+    return it->second;
+}
+
+}  // namespace sim
