@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "fuzzy_command.hpp"
+#include "lab_command.hpp"
 #include "run_command.hpp"
 #include "serve_command.hpp"
 
@@ -17,6 +18,7 @@ int run_cli(int argc, char** argv) {
     add_serve_command(app, run);
     add_run_command(app, run);
     add_fuzzy_command(app, run);
+    add_lab_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

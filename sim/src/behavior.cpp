@@ -51,13 +51,20 @@ double ZoneSums::separation() const {
 }
 
 Combined combine_directions(const ZoneSums& sums, const Vec2& direction,
-                            const std::optional<Vec2>& away_from_obstacle) {
+                            const std::optional<Vec2>& away_from_obstacle,
+                            Combination combination) {
     if (away_from_obstacle)
         return {*away_from_obstacle, SteeringRule::obstacle};
     if (sums.count_r() > 0)
         return {sums.repulsion(), SteeringRule::repulsion};
     const bool o = sums.count_o() > 0, a = sums.count_a() > 0;
     if (o && a) {
+        if (combination == Combination::couzin) {
+            const Vec2 o = sums.orientation(), a = sums.attraction();
+            const Vec2 o_unit = o.norm() > 0 ? Vec2(o.normalized()) : o;
+            const Vec2 a_unit = a.norm() > 0 ? Vec2(a.normalized()) : a;
+            return {0.5 * (o_unit + a_unit), SteeringRule::orientation_attraction};
+        }
         return {0.5 * (sums.orientation() + sums.attraction()),
                 SteeringRule::orientation_attraction};
     }

@@ -119,3 +119,18 @@ void CoverageMap::mark(std::span<const RobotState> robots) {
 }
 
 }  // namespace sim
+
+namespace sim {
+
+double CoverageMap::covered_m2_in(const Box& region) const {
+    std::uint64_t cells = 0;
+    for (int y = 0; y < ny_; ++y) {
+        for (int x = 0; x < nx_; ++x) {
+            const Vec2 centre(bounds_.x0 + (x + 0.5) * cell_, bounds_.y0 + (y + 0.5) * cell_);
+            cells += visited_[static_cast<std::size_t>(y) * nx_ + x] && region.contains(centre);
+        }
+    }
+    return static_cast<double>(cells) * cell_ * cell_;
+}
+
+}  // namespace sim

@@ -229,6 +229,14 @@ SwarmDef read_swarm(Node swarm, const Box& bounds) {
     def.turn_rate_deg_s = swarm.number_or("turn_rate_deg_s", def.turn_rate_deg_s, 1e-3, 36000);
     def.fov_deg = swarm.number_or("fov_deg", def.fov_deg, 1e-3, 360);
     def.noise_rad = swarm.number_or("noise_rad", def.noise_rad, 0, 10);
+    if (swarm.has("combine")) {
+        const std::string combine = swarm.string("combine");
+        if (combine == "couzin") {
+            def.combine = Combination::couzin;
+        } else if (combine != "paper") {
+            fail("swarm.combine", "must be \"paper\" or \"couzin\"");
+        }
+    }
     swarm.finish();
     return def;
 }

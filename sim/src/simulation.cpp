@@ -184,7 +184,7 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         if (wall && obstacle_distance < radii.zor && obstacle_distance > 0.0) {
             away = (p - *wall) / obstacle_distance;
         }
-        const Combined combined = combine_directions(sums, dir, away);
+        const Combined combined = combine_directions(sums, dir, away, swarm.combine);
         double noise = 0.0;
         if (swarm.noise_rad > 0.0) {
             const RandomKey key{scenario_.seed, state_.tick, static_cast<std::uint32_t>(i),
@@ -233,14 +233,25 @@ void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& co
 
 void Simulation::step(const ManualCommand& command) {
     const std::size_t n = state_.robots.size();
-    double cell = 0.0;
+    double scale = 0.0;
+    Box extent{positions_.empty() ? 0.0 : state_.robots[0].position.x(),
+               positions_.empty() ? 0.0 : state_.robots[0].position.y(), 0.0, 0.0};
+    extent.x1 = extent.x0;
+    extent.y1 = extent.y0;
     for (std::size_t i = 0; i < n; ++i) {
-        positions_[i] = state_.robots[i].position;
+        const Vec2& p = state_.robots[i].position;
+        positions_[i] = p;
         directions_[i] = unit_from_heading(state_.robots[i].heading);
-        cell = std::max(cell, state_.robots[i].zone_scale);
+        scale = std::max(scale, state_.robots[i].zone_scale);
+        extent = {std::min(extent.x0, p.x()), std::min(extent.y0, p.y()),
+                  std::max(extent.x1, p.x()), std::max(extent.y1, p.y())};
     }
     if (options_.search == NeighborSearch::grid) {
-        grid_.rebuild(positions_, scenario_.world.bounds, cell * scenario_.swarm.zones.zoa);
+        // Over the swarm's extent, not the world's: a small swarm in a huge world stays cheap.
+        const double cell = scale * scenario_.swarm.zones.zoa;
+        extent.x1 = std::max(extent.x1, extent.x0 + cell);
+        extent.y1 = std::max(extent.y1, extent.y0 + cell);
+        grid_.rebuild(positions_, extent, cell);
         const auto items = grid_.items();
         slot_positions_.resize(n);
         slot_directions_.resize(n);

@@ -79,10 +79,17 @@ struct Combined {
     SteeringRule rule;
 };
 
+// How eq. 4 averages orientation and attraction when both zones are occupied.
+enum class Combination {
+    paper,   // 1/2 (v_O + v_A) of the means, exactly as eq. 4 (the default)
+    couzin,  // 1/2 (v_O / |v_O| + v_A / |v_A|), as Couzin et al. (2002) do; for validation
+};
+
 // Eq. 4. `away_from_obstacle`: the unit vector from the nearest obstacle point in ZOR to the
 // robot, when there is one. With nobody perceived and no obstacle, v_C = direction (rule none).
 Combined combine_directions(const ZoneSums& sums, const Vec2& direction,
-                            const std::optional<Vec2>& away_from_obstacle);
+                            const std::optional<Vec2>& away_from_obstacle,
+                            Combination combination = Combination::paper);
 
 // Eq. 5: the signed angle from `direction` to `v_c` (plus `noise` radians, Couzin's rotational
 // noise, before the limit) clamped to [-max_turn, max_turn]. A zero v_c keeps the heading.

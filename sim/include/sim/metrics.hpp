@@ -30,6 +30,8 @@ public:
     explicit CoverageMap(const Box& bounds, double cell_m = 0.5);
     void mark(std::span<const RobotState> robots);
     double covered_m2() const { return static_cast<double>(covered_) * cell_ * cell_; }
+    // The covered area of the cells whose centres lie in `region`.
+    double covered_m2_in(const Box& region) const;
 
 private:
     Box bounds_;

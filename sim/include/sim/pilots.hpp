@@ -17,7 +17,7 @@ class RoutePilot : public Pilot {
 public:
     struct Params {
         double command_hz = 10;       // commands per second
-        double gain = 0.5;            // d_angle per degree of heading error
+        double gain = 0.3;            // d_angle per degree of heading error
         double max_angle_deg = 20;    // |d_angle_deg| per command, <= 45
         double max_zone_step = 0.01;  // |d_zones| per command, < 1
         double arrive_m = 1.5;        // m: waypoint reached

@@ -36,6 +36,7 @@ struct SwarmDef {
     double turn_rate_deg_s = 120;            // theta of eq. 5 is turn_rate * dt, > 0
     double fov_deg = 360;                    // field of view, (0, 360]; the rest is blind, behind
     double noise_rad = 0.0;                  // s.d. of the rotational noise per tick, radians, >= 0
+    Combination combine = Combination::paper;  // "paper" (eq. 4) or "couzin" (validation)
 };
 
 // Which manual channels a robot with its link down loses. The angle is always lost (the

@@ -152,3 +152,16 @@ TEST(Behavior, Eq10FinalAngleWeighsTheCommandByMu) {
     EXPECT_DOUBLE_EQ(sim::final_angle(0.1, 3.0, -0.5), (0.1 - 1.5) / 4);  // (0.1 + 3 * -0.5) / 4
     EXPECT_DOUBLE_EQ(sim::final_angle(0.2, 1.0, 0.0), 0.1);  // continuous broadcast, no command
 }
+
+TEST(Behavior, CouzinCombinationNormalisesBeforeAveraging) {
+    sim::ZoneSums sums(kEast, kRadii, -1.0);
+    sums.add({1.5, 0}, {0, 1});   // v_O = (0, 1)
+    sums.add({1.6, 0}, {0, -1});  // v_O = (0, 0): cancelled headings ...
+    sums.add({0, 1.4}, {1, 0});   // ... plus (1, 0): v_O = (1/3, 0)
+    sums.add({0, 2.5}, kEast);    // v_A = (0, 1)
+    const auto paper = sim::combine_directions(sums, kEast, std::nullopt);
+    const auto couzin =
+        sim::combine_directions(sums, kEast, std::nullopt, sim::Combination::couzin);
+    expect_vec(paper.v_c, {1.0 / 6.0, 0.5});
+    expect_vec(couzin.v_c, {0.5, 0.5});
+}

@@ -1,0 +1,382 @@
+#include "lab_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "run_output.hpp"
+#include "sim/experiments.hpp"
+#include "svg_plot.hpp"
+
+namespace server {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LabArgs {
+    std::string experiment;
+    int seeds = 10;
+    double couzin_step = 3.0;
+    std::string out = "lab-out";
+};
+
+constexpr std::uint64_t kMaxTicks = 12000;  // 400 s at dt 1/30: a run that is not there gave up
+constexpr double kPx = 9;                   // pixels per metre in the maps
+
+// One experiment's contribution to index.html and to the summary on stdout.
+struct Section {
+    std::string html;
+};
+
+std::string fmt(double v, int digits = 2) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+    return buffer;
+}
+
+void progress(const std::string& what, int done, int total) {
+    std::cerr << "swarmpilot lab: " << what << " " << done << "/" << total << "\n";
+}
+
+std::string html_table(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows) {
+    std::string out = "<table><tr>";
+    for (const auto& h : header)
+        out += "<th>" + h + "</th>";
+    out += "</tr>";
+    for (const auto& row : rows) {
+        out += "<tr>";
+        for (const auto& cell : row)
+            out += "<td>" + cell + "</td>";
+        out += "</tr>";
+    }
+    return out + "</table>";
+}
+
+void print_table(const std::string& title, const std::vector<std::string>& header,
+                 const std::vector<std::vector<std::string>>& rows) {
+    std::cout << "\n" << title << "\n";
+    for (const auto& h : header)
+        std::printf("%-18s", h.c_str());
+    std::printf("\n");
+    for (const auto& row : rows) {
+        for (const auto& cell : row)
+            std::printf("%-18s", cell.c_str());
+        std::printf("\n");
+    }
+}
+
+// A map panel of `world` with the robots' paths, optionally the route, at (0, top).
+void draw_map(Svg& svg, double top, const sim::Scenario& scenario,
+              const std::vector<std::vector<sim::Vec2>>& paths, bool route_only,
+              const std::string& title) {
+    const sim::Box& b = scenario.world.bounds;
+    const Frame f{b.x0, b.x1, b.y0, b.y1, 60, top + 24, b.width() * kPx, b.height() * kPx};
+    svg.text(f.left + f.width / 2, top + 16, title, 13, "middle", "font-weight=\"bold\"");
+    svg.world(f, scenario.world);
+    if (scenario.goal) {
+        const sim::Box& g = *scenario.goal;
+        svg.rect(f.px(g.x0), f.py(g.y1), g.width() * kPx, g.height() * kPx, "#2ca02c", "none",
+                 0.12);
+    }
+    std::vector<sim::Vec2> route;
+    for (const auto& w : scenario.route)
+        route.push_back(w.position);
+    if (route_only) {
+        svg.polyline(f, route, "#d62728", 2.5);
+        svg.arrow_head(f, route, "#d62728");
+    } else {
+        svg.polyline(f, route, "#999", 1, "5 4");
+        for (std::size_t i = 0; i < paths.size(); ++i) {
+            svg.polyline(f, paths[i], palette(i), 1.2);
+            svg.arrow_head(f, paths[i], palette(i));
+        }
+    }
+    svg.axes(f, "x (m)", "y (m)", 4);
+}
+
+void write_paths_csv(const fs::path& path, const std::vector<sim::ManoeuvreRun>& runs, double dt,
+                     int sample_every) {
+    std::ostringstream csv;
+    csv << "failed_links,seed,robot,t_s,x,y\n";
+    for (const auto& run : runs) {
+        for (std::size_t i = 0; i < run.paths.size(); ++i) {
+            for (std::size_t k = 0; k < run.paths[i].size(); ++k) {
+                csv << run.failed_links << "," << run.seed << "," << i << ","
+                    << fmt(static_cast<double>(k) * sample_every * dt, 3) << ","
+                    << fmt(run.paths[i][k].x(), 3) << "," << fmt(run.paths[i][k].y(), 3) << "\n";
+            }
+        }
+    }
+    write_text_file(path, csv.str());
+}
+
+Section fig5(const LabArgs& args, const fs::path& out) {
+    const sim::Scenario scenario = sim::load_scenario("zigzag");
+    const std::vector<sim::Box> rooms = {{0, 0, 40, 20}, {0, 40, 40, 60}};
+    std::vector<sim::ManoeuvreRun> runs;
+    std::ostringstream csv;
+    csv << "seed,success,time_to_goal_s,wall_contacts,robot_contacts,rooms_covered_m2\n";
+    int successes = 0;
+    double time_sum = 0, contacts = 0, covered = 0;
+    for (int seed = 1; seed <= args.seeds; ++seed) {
+        progress("fig5 seed", seed, args.seeds);
+        auto run =
+            sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), 0, kMaxTicks, 10, rooms);
+        successes += run.report.goal_reached;
+        time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
+        contacts += static_cast<double>(run.report.wall_contacts);
+        covered += run.rooms_covered_m2;
+        csv << seed << "," << run.report.goal_reached << "," << fmt(run.time_to_goal_s, 1) << ","
+            << run.report.wall_contacts << "," << run.report.robot_contacts << ","
+            << fmt(run.rooms_covered_m2, 1) << "\n";
+        runs.push_back(std::move(run));
+    }
+    write_text_file(out / "fig5.csv", csv.str());
+    write_paths_csv(out / "fig5_trajectories.csv", {runs.front()}, scenario.dt, 10);
+    Svg svg(40 * kPx + 100, 60 * kPx + 70);
+    draw_map(svg, 0, scenario, runs.front().paths, false,
+             "Fig. 5: 10 robots through the zigzag corridor (seed 1)");
+    write_text_file(out / "fig5.svg", svg.str());
+
+    const std::vector<std::string> header = {"seeds", "success", "mean time (s)",
+                                             "wall contacts/run", "rooms covered (m2)"};
+    const std::vector<std::vector<std::string>> rows = {
+        {"1-" + std::to_string(args.seeds),
+         std::to_string(successes) + "/" + std::to_string(args.seeds),
+         successes ? fmt(time_sum / successes, 1) : "-", fmt(contacts / args.seeds, 1),
+         fmt(covered / args.seeds, 1)}};
+    print_table("fig5 (zigzag, route pilot)", header, rows);
+    return {"<h2>Fig. 5: manoeuvring through a narrow corridor</h2><img src=\"fig5.svg\">" +
+            html_table(header, rows) + "<p>Data: fig5.csv, fig5_trajectories.csv</p>"};
+}
+
+Section fig6(const LabArgs& args, const fs::path& out) {
+    const sim::Scenario scenario = sim::load_scenario("two_obstacles");
+    std::ostringstream csv;
+    csv << "failed_links,seed,success,time_to_goal_s,path_deviation_m\n";
+    std::vector<std::vector<std::string>> rows;
+    std::vector<sim::ManoeuvreRun> first_runs;
+    const std::vector<int> failures = {0, 5, 8, 9};
+    for (int failed : failures) {
+        int successes = 0;
+        double deviation = 0, time_sum = 0;
+        for (int seed = 1; seed <= args.seeds; ++seed) {
+            progress("fig6 failed links " + std::to_string(failed) + ", seed", seed, args.seeds);
+            auto run = sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), failed,
+                                          kMaxTicks, 10);
+            successes += run.report.goal_reached;
+            deviation += run.report.path_deviation_m / args.seeds;
+            time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
+            csv << failed << "," << seed << "," << run.report.goal_reached << ","
+                << fmt(run.time_to_goal_s, 1) << "," << fmt(run.report.path_deviation_m, 3) << "\n";
+            if (seed == 1)
+                first_runs.push_back(std::move(run));
+        }
+        rows.push_back({std::to_string(failed) + "/10",
+                        std::to_string(successes) + "/" + std::to_string(args.seeds),
+                        fmt(deviation, 2), successes ? fmt(time_sum / successes, 1) : "-"});
+    }
+    write_text_file(out / "fig6.csv", csv.str());
+    write_paths_csv(out / "fig6_trajectories.csv", first_runs, scenario.dt, 10);
+    const double panel = 40 * kPx + 70;
+    Svg svg(40 * kPx + 100, panel * 5);
+    draw_map(svg, 0, scenario, {}, true, "Desired manoeuvre");
+    for (std::size_t k = 0; k < first_runs.size(); ++k) {
+        draw_map(svg, panel * static_cast<double>(k + 1), scenario, first_runs[k].paths, false,
+                 std::to_string(failures[k]) + " of 10 links failed (seed 1)");
+    }
+    write_text_file(out / "fig6.svg", svg.str());
+    const std::vector<std::string> header = {"links failed", "success", "path deviation (m)",
+                                             "mean time (s)"};
+    print_table("fig6 (two_obstacles, route pilot, seeds 1-" + std::to_string(args.seeds) + ")",
+                header, rows);
+    return {"<h2>Fig. 6: robustness to communication failures</h2><img src=\"fig6.svg\">" +
+            html_table(header, rows) + "<p>Data: fig6.csv, fig6_trajectories.csv</p>"};
+}
+
+// One Fig. 7 panel: mu (left axis) and a distance (right axis) over time, forced times shaded.
+void draw_trace(Svg& svg, double top, const sim::Fig7Result& r, bool obstacle,
+                const std::string& title) {
+    const double t_end = r.trace.back().t;
+    double d_max = 0;
+    for (const auto& p : r.trace)
+        d_max = std::max(d_max, obstacle ? p.d_o : p.d_n);
+    const Frame f{0, t_end, 0, 1.0, 70, top + 30, 620, 200};
+    const Frame fd{0, t_end, 0, std::ceil(d_max), 70, top + 30, 620, 200};
+    svg.text(f.left + f.width / 2, top + 18, title, 13, "middle", "font-weight=\"bold\"");
+    for (std::size_t k = 0; k < r.trace.size(); ++k) {
+        if (r.trace[k].forced) {
+            const double dt = k + 1 < r.trace.size() ? r.trace[k + 1].t - r.trace[k].t : 0;
+            svg.rect(f.px(r.trace[k].t), f.top, dt / t_end * f.width + 0.5, f.height, "#ffd27f",
+                     "none", 0.5);
+        }
+    }
+    std::vector<sim::Vec2> mu, d;
+    for (const auto& p : r.trace) {
+        mu.emplace_back(p.t, p.mu);
+        d.emplace_back(p.t, obstacle ? p.d_o : p.d_n);
+    }
+    svg.polyline(fd, d, "#1f77b4", 1.5);
+    svg.polyline(f, mu, "#d62728", 1.8);
+    svg.axes(f, "time (s)", "mu", 5);
+    svg.right_axis(
+        fd, obstacle ? "d_O, distance to obstacle (m)" : "d_N, mean distance to 4 nearest (m)");
+    svg.legend(
+        f.left + 10, f.top + 14,
+        {{"#d62728", "mu (fuzzy weight of the operator's angle)"},
+         {"#1f77b4", obstacle ? "d_O (m)" : "d_N (m)"},
+         {"#ffd27f", obstacle ? "driven toward the obstacle" : "driven away from the swarm"}});
+}
+
+void write_trace_csv(const fs::path& path, const sim::Fig7Result& r) {
+    std::ostringstream csv;
+    csv << "t_s,mu,d_n_m,d_o_m,forced\n";
+    for (const auto& p : r.trace) {
+        csv << fmt(p.t, 3) << "," << fmt(p.mu, 5) << "," << fmt(p.d_n, 4) << "," << fmt(p.d_o, 4)
+            << "," << p.forced << "\n";
+    }
+    write_text_file(path, csv.str());
+}
+
+Section fig7(const LabArgs&, const fs::path& out) {
+    progress("fig7 run", 1, 2);
+    const auto a = sim::fig7_separation(1);
+    progress("fig7 run", 2, 2);
+    const auto b = sim::fig7_obstacle(1);
+    write_trace_csv(out / "fig7a.csv", a);
+    write_trace_csv(out / "fig7b.csv", b);
+    Svg svg(800, 560);
+    draw_trace(svg, 0, a, false, "Fig. 7a: a robot separated from the swarm twice");
+    draw_trace(svg, 280, b, true, "Fig. 7b: a robot driven toward an obstacle");
+    write_text_file(out / "fig7.svg", svg.str());
+    const std::vector<std::string> header = {"case", "mean mu before", "mean mu during"};
+    const std::vector<std::vector<std::string>> rows = {
+        {"(a) separated", fmt(a.mu_before, 3), fmt(a.mu_during, 3)},
+        {"(b) near obstacle", fmt(b.mu_before, 3), fmt(b.mu_during, 3)}};
+    print_table(
+        "fig7 (seed 1; before: 5 s before; during: the farthest half of each separation, "
+        "or within 1 m of the obstacle)",
+        header, rows);
+    return {"<h2>Fig. 7: the fuzzy controller's response</h2><img src=\"fig7.svg\">" +
+            html_table(header, rows) + "<p>Data: fig7a.csv, fig7b.csv</p>"};
+}
+
+Section couzin(const LabArgs& args, const fs::path& out) {
+    std::vector<double> steps;
+    for (double d = 0; d <= 15.0 + 1e-9; d += args.couzin_step)
+        steps.push_back(d);
+    const int seeds = std::max(1, (args.seeds + 4) / 5);
+    std::vector<sim::CouzinCell> cells;
+    std::ostringstream csv;
+    csv << "d_ro_m,d_ra_m,polarization,angular_momentum,state\n";
+    int done = 0;
+    for (double d_ro : steps) {
+        for (double d_ra : steps) {
+            progress("couzin cell", ++done, static_cast<int>(steps.size() * steps.size()));
+            cells.push_back(sim::couzin_cell(d_ro, d_ra, seeds, 2000));
+            const auto& c = cells.back();
+            csv << d_ro << "," << d_ra << "," << fmt(c.polarization, 4) << ","
+                << fmt(c.angular_momentum, 4) << "," << c.state << "\n";
+        }
+    }
+    write_text_file(out / "couzin.csv", csv.str());
+    const double cell_px = 52;
+    const double side = cell_px * static_cast<double>(steps.size());
+    Svg svg(2 * side + 220, side + 110);
+    for (int panel = 0; panel < 2; ++panel) {
+        const double left = 70 + panel * (side + 90);
+        svg.text(left + side / 2, 20, panel == 0 ? "polarization p" : "angular momentum m", 13,
+                 "middle", "font-weight=\"bold\"");
+        for (std::size_t k = 0; k < cells.size(); ++k) {
+            const auto& c = cells[k];
+            const double x = left + cell_px * static_cast<double>(k % steps.size());
+            const double y = 30 + side - cell_px * static_cast<double>(k / steps.size() + 1);
+            const double v = panel == 0 ? c.polarization : c.angular_momentum;
+            svg.rect(x, y, cell_px, cell_px, heat(v), "white");
+            svg.text(x + cell_px / 2, y + cell_px / 2 - 2, fmt(v, 2), 11);
+            const std::string abbrev = c.state == "swarm"              ? "S"
+                                       : c.state == "torus"            ? "T"
+                                       : c.state == "dynamic parallel" ? "DP"
+                                                                       : "HP";
+            svg.text(x + cell_px / 2, y + cell_px / 2 + 12, abbrev, 10);
+        }
+        const double half = args.couzin_step / 2;
+        const Frame f{-half, 15 + half, -half, 15 + half, left, 30, side, side};
+        svg.axes(f, "delta r_a (m)", "delta r_o (m)", 6);
+    }
+    write_text_file(out / "couzin.svg", svg.str());
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& c : cells) {
+        rows.push_back({fmt(c.d_ro, 0), fmt(c.d_ra, 0), fmt(c.polarization, 3),
+                        fmt(c.angular_momentum, 3), c.state});
+    }
+    const std::vector<std::string> header = {"d_ro (m)", "d_ra (m)", "p", "m", "state"};
+    print_table(
+        "couzin (N = 100, seeds 1-" + std::to_string(seeds) + ", mean over the last 50 s of 200 s)",
+        header, rows);
+    return {
+        "<h2>Couzin et al. (2002): collective states</h2><img src=\"couzin.svg\"><p>S swarm, "
+        "T torus, DP dynamic parallel, HP highly parallel (p &lt; 0.5: torus when m &gt; 0.5, "
+        "else swarm; p &gt; 0.9: highly parallel; otherwise dynamic parallel)</p>" +
+        html_table(header, rows) + "<p>Data: couzin.csv</p>"};
+}
+
+int run_lab(const LabArgs& args) {
+    try {
+        const fs::path out(args.out);
+        fs::create_directories(out);
+        std::vector<Section> sections;
+        const bool all = args.experiment == "all";
+        if (all || args.experiment == "fig5")
+            sections.push_back(fig5(args, out));
+        if (all || args.experiment == "fig6")
+            sections.push_back(fig6(args, out));
+        if (all || args.experiment == "fig7")
+            sections.push_back(fig7(args, out));
+        if (all || args.experiment == "couzin")
+            sections.push_back(couzin(args, out));
+        std::string html =
+            "<!doctype html><html><head><meta charset=\"utf-8\"><title>swarmpilot lab</title>"
+            "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}"
+            "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
+            "padding:4px 8px}img{max-width:100%}</style></head><body><h1>swarmpilot lab</h1>"
+            "<p>Seeds 1-" +
+            std::to_string(args.seeds) + ". Rerun: <code>swarmpilot lab " + args.experiment +
+            " --seeds " + std::to_string(args.seeds) + "</code></p>";
+        for (const auto& s : sections)
+            html += s.html;
+        write_text_file(out / "index.html", html + "</body></html>\n");
+        std::cerr << "swarmpilot lab: wrote " << (out / "index.html").string() << "\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot lab: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace
+
+void add_lab_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<LabArgs>();
+    auto* cmd =
+        app.add_subcommand("lab", "Rerun the paper's experiments into CSV, SVG and index.html");
+    cmd->add_option("experiment", args->experiment, "fig5, fig6, fig7, couzin or all")
+        ->required()
+        ->check(CLI::IsMember({"fig5", "fig6", "fig7", "couzin", "all"}));
+    cmd->add_option("--seeds", args->seeds,
+                    "Seeds per condition (couzin uses one seed per 5 of these)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--couzin-step", args->couzin_step,
+                    "Grid step of the Couzin sweep over d_ro and d_ra, 0-15 m")
+        ->check(CLI::Range(1.0, 15.0))
+        ->capture_default_str();
+    cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+    cmd->callback([&run, args] { run = [args] { return run_lab(*args); }; });
+}
+
+}  // namespace server

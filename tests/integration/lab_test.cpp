@@ -1,0 +1,137 @@
+// `swarmpilot lab` through the command line: the paper's experiments with small seed counts,
+// checked against what the paper claims (issue 5's thresholds).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "server_process.hpp"
+
+using testing_support::fresh_temp_dir;
+using testing_support::read_file;
+using testing_support::run_swarmpilot;
+
+namespace {
+
+// The rows of a CSV file as maps from column name to text.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    std::stringstream hs(line);
+    for (std::string h; std::getline(hs, h, ',');)
+        header.push_back(h);
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::stringstream ls(line);
+        std::map<std::string, std::string> row;
+        std::string cell;
+        for (std::size_t k = 0; k < header.size() && std::getline(ls, cell, ','); ++k)
+            row[header[k]] = cell;
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+std::string lab(const std::string& experiment, const std::string& extra = "") {
+    const auto out = fresh_temp_dir("lab-" + experiment);
+    const auto r = run_swarmpilot("lab " + experiment + " --out " + out + " " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return out;
+}
+
+void expect_figure(const std::string& path) {
+    const auto svg = read_file(path);
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << path;
+    EXPECT_NE(svg.find("<polyline"), std::string::npos) << path;
+    EXPECT_NE(svg.find("(m)"), std::string::npos) << path << ": axes with units";
+}
+
+}  // namespace
+
+TEST(Lab, Fig5TheSwarmGetsThroughTheZigzagInAtLeastNineOfTenSeeds) {
+    const auto out = lab("fig5", "--seeds 10");
+    const auto rows = read_csv(out + "/fig5.csv");
+    ASSERT_EQ(rows.size(), 10u);
+    int successes = 0;
+    for (const auto& row : rows)
+        successes += row.at("success") == "1";
+    EXPECT_GE(successes, 9);
+    expect_figure(out + "/fig5.svg");
+    EXPECT_GT(read_csv(out + "/fig5_trajectories.csv").size(), 1000u);
+}
+
+TEST(Lab, Fig6NineFailedLinksStillManoeuvreAndDeviateMore) {
+    const auto out = lab("fig6", "--seeds 10");
+    const auto rows = read_csv(out + "/fig6.csv");
+    ASSERT_EQ(rows.size(), 40u);
+    std::map<int, int> successes;
+    std::map<int, double> deviation;
+    for (const auto& row : rows) {
+        const int failed = std::stoi(row.at("failed_links"));
+        successes[failed] += row.at("success") == "1";
+        deviation[failed] += std::stod(row.at("path_deviation_m")) / 10.0;
+    }
+    EXPECT_GE(successes[9], 8);
+    EXPECT_GT(deviation[9], deviation[0]);
+    expect_figure(out + "/fig6.svg");
+}
+
+TEST(Lab, Fig7MuDropsWhileSeparatedAndNearTheObstacle) {
+    const auto out = lab("fig7");
+    auto mean_mu = [](const std::vector<std::map<std::string, std::string>>& rows, auto pick) {
+        double sum = 0;
+        int n = 0;
+        for (const auto& row : rows) {
+            if (pick(row)) {
+                sum += std::stod(row.at("mu"));
+                ++n;
+            }
+        }
+        EXPECT_GT(n, 10);
+        return n ? sum / n : 0.0;
+    };
+    const auto a = read_csv(out + "/fig7a.csv");
+    const auto t = [](const auto& row) { return std::stod(row.at("t_s")); };
+    const double before_a = mean_mu(a, [&](const auto& r) { return t(r) >= 15 && t(r) < 20; });
+    const double separated = mean_mu(a, [&](const auto& r) {
+        return r.at("forced") == "1" && ((t(r) >= 22 && t(r) < 24) || (t(r) >= 62 && t(r) < 64));
+    });
+    EXPECT_LT(separated, before_a);
+    // And handed back: after the robot has rejoined, mu is up again.
+    const double after_a = mean_mu(a, [&](const auto& r) { return t(r) >= 90; });
+    EXPECT_GT(after_a, separated);
+
+    const auto b = read_csv(out + "/fig7b.csv");
+    const double before_b = mean_mu(b, [&](const auto& r) { return t(r) >= 10 && t(r) < 15; });
+    const double near =
+        mean_mu(b, [&](const auto& r) { return t(r) >= 15 && std::stod(r.at("d_o_m")) < 1.0; });
+    EXPECT_LT(near, before_b);
+    expect_figure(out + "/fig7.svg");
+    const auto index = read_file(out + "/index.html");
+    EXPECT_NE(index.find("fig7.svg"), std::string::npos);
+    EXPECT_NE(index.find("<table>"), std::string::npos);
+}
+
+TEST(Lab, CouzinNoOrientationZoneIsDisorderedALargeOneIsParallel) {
+    const auto out = lab("couzin", "--seeds 1 --couzin-step 15");
+    const auto rows = read_csv(out + "/couzin.csv");
+    ASSERT_EQ(rows.size(), 4u);  // d_ro, d_ra in {0, 15}
+    for (const auto& row : rows) {
+        const double p = std::stod(row.at("polarization"));
+        if (row.at("d_ro_m") == "0") {
+            EXPECT_LT(p, 0.5) << "d_ra " << row.at("d_ra_m");
+        } else {
+            EXPECT_GT(p, 0.9) << "d_ra " << row.at("d_ra_m");
+        }
+    }
+    EXPECT_NE(read_file(out + "/couzin.svg").find("polarization p"), std::string::npos);
+}
+
+TEST(Lab, UnknownExperimentIsAUsageError) {
+    const auto r = run_swarmpilot("lab fig8");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("fig8"), std::string::npos);
+}
