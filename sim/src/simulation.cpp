@@ -136,6 +136,13 @@ void Simulation::spawn() {
     for (int robot : scenario_.control.failed_links) {
         state_.robots[static_cast<std::size_t>(robot)].link_up = false;
     }
+    refresh_directions();
+}
+
+void Simulation::refresh_directions() {
+    for (std::size_t i = 0; i < state_.robots.size(); ++i) {
+        directions_[i] = unit_from_heading(state_.robots[i].heading);
+    }
 }
 
 // visit(p_j, v_j) for the candidate neighbours j of robot i, robot i itself included (its
@@ -220,7 +227,9 @@ void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& co
             robot.zone_scale = std::clamp(robot.zone_scale * (1.0 + command.d_zones),
                                           swarm.zone_scale_min, swarm.zone_scale_max);  // eq. 7-9
         }
-        const Vec2 delta = unit_from_heading(robot.heading) * (robot.speed * scenario_.dt);
+        // Phase 1 is over: nobody reads the old direction any more.
+        directions_[i] = unit_from_heading(robot.heading);
+        const Vec2 delta = directions_[i] * (robot.speed * scenario_.dt);
         const Motion motion = world_.move_disc(robot.position, delta, swarm.robot_radius);
         robot.position = motion.end;
         began_wall_[i] = motion.touching && !robot.touching_wall;
@@ -241,7 +250,6 @@ void Simulation::step(const ManualCommand& command) {
     for (std::size_t i = 0; i < n; ++i) {
         const Vec2& p = state_.robots[i].position;
         positions_[i] = p;
-        directions_[i] = unit_from_heading(state_.robots[i].heading);
         scale = std::max(scale, state_.robots[i].zone_scale);
         extent = {std::min(extent.x0, p.x()), std::min(extent.y0, p.y()),
                   std::max(extent.x1, p.x()), std::max(extent.y1, p.y())};
@@ -280,6 +288,7 @@ bool Simulation::restore(const SimulationState& state) {
     if (state.robots.size() != state_.robots.size())
         return false;
     state_ = state;
+    refresh_directions();
     return true;
 }
 

@@ -80,6 +80,9 @@ public:
     double time() const { return static_cast<double>(state_.tick) * scenario_.dt; }
     std::span<const RobotState> robots() const { return state_.robots; }
     std::span<const RobotDecision> decisions() const { return decisions_; }
+    // Each robot's unit direction of movement (cos, sin of its heading), kept up to date so that
+    // readers need no trigonometry.
+    std::span<const Vec2> directions() const { return directions_; }
     const ContactCounts& contacts() const { return state_.contacts; }
     const Scenario& scenario() const { return scenario_; }
     const World& world() const { return world_; }
@@ -98,6 +101,7 @@ public:
 
 private:
     void spawn();
+    void refresh_directions();
     void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
     void act(std::size_t begin, std::size_t end, const ManualCommand& command);
     template <class Visit>
@@ -110,8 +114,8 @@ private:
     FuzzyController fuzzy_;
     SimulationState state_;
     std::vector<RobotDecision> decisions_;
-    std::vector<Vec2> positions_;                         // phase-1 snapshot for the grid
-    std::vector<Vec2> directions_;                        // unit headings of the previous state
+    std::vector<Vec2> positions_;   // phase-1 snapshot for the grid
+    std::vector<Vec2> directions_;  // unit headings of the current state (kept by act())
     std::vector<Vec2> slot_positions_, slot_directions_;  // the same, in grid slot order
     std::vector<std::uint8_t> began_wall_, began_robot_;
     NeighborGrid grid_;

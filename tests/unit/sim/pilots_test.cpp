@@ -63,5 +63,8 @@ TEST(RoutePilot, CommandsAtTenHertzBoundedAndTowardTheWaypoint) {
     ASSERT_TRUE(c);
     EXPECT_EQ(pilot.waypoint(), 1u);
     EXPECT_LT(c->d_zones, 0.0);
-    EXPECT_NEAR(c->d_angle_deg, 0.5 * sim::rad_to_deg(sim::signed_angle({0, 1}, {0.5, 10})), 1e-9);
+    EXPECT_NEAR(
+        c->d_angle_deg,
+        sim::RoutePilot::Params{}.gain * sim::rad_to_deg(sim::signed_angle({0, 1}, {0.5, 10})),
+        1e-9);
 }

@@ -1,0 +1,74 @@
+#pragma once
+// Binary state frames (PROTOCOL.md "State frames"): an 80-byte header with the swarm summary,
+// then 8 bytes a robot, little-endian, positions and headings quantised to 16 bits.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "proto/messages.hpp"
+#include "sim/simulation.hpp"
+
+namespace proto {
+
+inline constexpr std::uint32_t kFrameMagic = 0x46505753;  // "SWPF"
+inline constexpr std::uint8_t kFrameVersion = 1;
+inline constexpr std::size_t kFrameHeaderBytes = 80;
+inline constexpr std::size_t kRobotRecordBytes = 8;
+
+enum class FrameKind : std::uint8_t { live = 1, replay = 2 };
+
+namespace robot_flags {
+inline constexpr std::uint8_t link_down = 1;
+inline constexpr std::uint8_t obstacle_in_zor = 2;
+inline constexpr std::uint8_t in_contact = 4;
+}  // namespace robot_flags
+
+struct SwarmSummary {
+    float centroid_x = 0, centroid_y = 0;  // m
+    float mean_heading = 0;                // rad
+    float mean_mu = 0, min_mu = 0;
+    float mean_speed = 0;  // m/s
+    float mean_zone_scale = 1;
+    float polarization = 0;
+};
+
+// A robot as it travels: quantised (see PROTOCOL.md for the steps).
+struct RobotRecord {
+    std::uint16_t x = 0, y = 0, heading = 0;
+    std::uint8_t mu = 0, flags = 0;
+};
+
+struct StateFrame {
+    FrameKind kind = FrameKind::live;
+    std::uint16_t flags = 0;  // bit 0: paused
+    std::uint64_t tick = 0;
+    double time = 0;                 // s
+    float bounds[4] = {0, 0, 1, 1};  // x0, y0, x1, y1 (m)
+    float mu_max = 1;
+    SwarmSummary summary;
+    std::vector<RobotRecord> robots;
+
+    // The dequantised values of robot i.
+    double x(std::size_t i) const;
+    double y(std::size_t i) const;
+    double heading(std::size_t i) const;
+    double mu(std::size_t i) const;
+};
+
+// Quantises the simulation's current state.
+StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused);
+
+// The frame's bytes (appended to `out`, which is cleared first).
+void encode_frame(const StateFrame& frame, std::string& out);
+std::string encode_frame(const StateFrame& frame);
+
+struct FrameError {
+    std::string message;
+};
+
+// Never throws; a FrameError says what is wrong (magic, version, kind, length).
+std::variant<StateFrame, FrameError> decode_frame(std::string_view bytes) noexcept;
+
+}  // namespace proto

@@ -1,0 +1,96 @@
+#pragma once
+// JSON control messages (PROTOCOL.md): client messages parsed and validated into typed structs,
+// server messages built. Nothing here throws on bad input: a parse gives a message or an error
+// whose text names the field.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "proto/error.hpp"
+#include "sim/manual_command.hpp"
+
+namespace proto {
+
+inline constexpr std::size_t kMaxTextMessageBytes = 4096;
+inline constexpr int kMaxJsonDepth = 8;
+inline constexpr std::size_t kMaxNameBytes = 64;
+inline constexpr std::size_t kMaxTokenBytes = 128;
+inline constexpr std::size_t kMaxLinkRobots = 10000;
+
+enum class Role { observer, operator_ };
+
+struct Hello {
+    Role role = Role::observer;
+    std::optional<std::string> token;
+    std::optional<std::string> name;
+    std::optional<std::int64_t> mission;
+    std::optional<std::int64_t> replay;  // set: a replay viewer (role is ignored)
+};
+struct Command {
+    std::int64_t seq = 0;
+    sim::ManualCommand command;
+};
+struct TakeControl {};
+struct ReleaseControl {};
+struct SetLinks {
+    std::vector<std::int64_t> robots;
+    bool up = false;
+};
+enum class MissionVerb { pause, resume, reset };
+struct MissionAction {
+    MissionVerb action = MissionVerb::pause;
+};
+enum class ReplayVerb { play, pause, seek, speed };
+struct ReplayControl {
+    ReplayVerb action = ReplayVerb::play;
+    std::optional<std::int64_t> tick;  // seek
+    std::optional<double> speed;       // speed, 0.25 .. 16
+};
+struct Ping {
+    double t = 0;
+};
+
+using ClientMessage = std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks,
+                                   MissionAction, ReplayControl, Ping>;
+
+struct ParseError {
+    ErrorCode code = ErrorCode::bad_json;
+    std::string message;
+    std::optional<std::int64_t> ref_seq;
+};
+
+using ParseResult = std::variant<ClientMessage, ParseError>;
+
+// Parses one client text message. Never throws.
+ParseResult parse_client_message(std::string_view text) noexcept;
+
+// The canonical JSON text of a client message (what proto.js builds; round-trips through
+// parse_client_message).
+std::string encode_client_message(const ClientMessage& message);
+
+// Server messages.
+struct MissionInfo {
+    std::int64_t id = 0;
+    std::string name;
+    std::string scenario;
+    double tick_hz = 30;
+};
+struct ClientInfo {
+    std::int64_t id = 0;
+    std::string name;
+    std::string role;  // observer, operator, replay
+};
+
+std::string make_welcome(std::int64_t client_id, const std::string& role,
+                         const MissionInfo& mission, std::optional<std::int64_t> pilot);
+std::string make_ack(std::int64_t seq, std::uint64_t tick);
+std::string make_presence(const std::vector<ClientInfo>& clients,
+                          std::optional<std::int64_t> pilot);
+std::string make_event(const std::string& kind, std::uint64_t tick,
+                       const std::string& extra_json = "{}");
+std::string make_pong(double t, double server_time);
+
+}  // namespace proto

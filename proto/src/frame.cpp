@@ -1,0 +1,192 @@
+#include "proto/frame.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "sim/metrics.hpp"
+
+namespace proto {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+template <class T>
+void put(std::string& out, std::size_t at, T value) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big)
+        std::reverse(bytes, bytes + sizeof(T));
+    std::memcpy(out.data() + at, bytes, sizeof(T));
+}
+
+template <class T>
+T get(std::string_view in, std::size_t at) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, in.data() + at, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big)
+        std::reverse(bytes, bytes + sizeof(T));
+    T value;
+    std::memcpy(&value, bytes, sizeof(T));
+    return value;
+}
+
+// Nearest step, clamped to [0, 65535]; truncating x + 0.5 rounds half up for x >= 0 without a
+// libm call (this runs for every robot of every frame).
+std::uint16_t quantise(double v, double lo, double hi) {
+    if (!(hi > lo))
+        return 0;
+    const double q = std::clamp((v - lo) / (hi - lo) * 65535.0, 0.0, 65535.0);
+    return static_cast<std::uint16_t>(q + 0.5);
+}
+
+}  // namespace
+
+double StateFrame::x(std::size_t i) const {
+    return bounds[0] + robots[i].x / 65535.0 * (bounds[2] - bounds[0]);
+}
+double StateFrame::y(std::size_t i) const {
+    return bounds[1] + robots[i].y / 65535.0 * (bounds[3] - bounds[1]);
+}
+double StateFrame::heading(std::size_t i) const {
+    return robots[i].heading / 65536.0 * kTwoPi - std::numbers::pi;
+}
+double StateFrame::mu(std::size_t i) const {
+    return robots[i].mu / 255.0 * mu_max;
+}
+
+StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused) {
+    const auto robots = simulation.robots();
+    const auto decisions = simulation.decisions();
+    const sim::Box& b = simulation.scenario().world.bounds;
+    StateFrame f;
+    f.kind = kind;
+    f.flags = paused ? 1 : 0;
+    f.tick = simulation.tick();
+    f.time = simulation.time();
+    f.bounds[0] = static_cast<float>(b.x0);
+    f.bounds[1] = static_cast<float>(b.y0);
+    f.bounds[2] = static_cast<float>(b.x1);
+    f.bounds[3] = static_cast<float>(b.y1);
+    const double mu_max = std::max(simulation.scenario().fuzzy.mu_max, 1e-9);
+    f.mu_max = static_cast<float>(simulation.scenario().fuzzy.mu_max);
+    f.robots.resize(robots.size());
+    double mu_sum = 0, mu_min = robots.empty() ? 0 : decisions[0].mu, speed = 0, scale = 0;
+    sim::Vec2 centroid = sim::Vec2::Zero(), direction = sim::Vec2::Zero();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        const sim::RobotState& r = robots[i];
+        const double mu = decisions[i].mu;
+        RobotRecord& out = f.robots[i];
+        out.x = quantise(r.position.x(), f.bounds[0], f.bounds[2]);
+        out.y = quantise(r.position.y(), f.bounds[1], f.bounds[3]);
+        const double turn = (r.heading + std::numbers::pi) / kTwoPi * 65536.0;  // >= 0
+        out.heading = static_cast<std::uint16_t>(static_cast<std::uint32_t>(turn + 0.5) & 0xffff);
+        out.mu = static_cast<std::uint8_t>(std::clamp(mu / mu_max * 255.0, 0.0, 255.0) + 0.5);
+        out.flags = static_cast<std::uint8_t>(
+            (r.link_up ? 0 : robot_flags::link_down) |
+            (decisions[i].rule == sim::SteeringRule::obstacle ? robot_flags::obstacle_in_zor : 0) |
+            (r.touching_wall || r.touching_robot ? robot_flags::in_contact : 0));
+        mu_sum += mu;
+        mu_min = std::min(mu_min, mu);
+        speed += r.speed;
+        scale += r.zone_scale;
+        centroid += r.position;
+        direction += simulation.directions()[i];
+    }
+    const double n = std::max<double>(1, static_cast<double>(robots.size()));
+    f.summary = {static_cast<float>(centroid.x() / n),
+                 static_cast<float>(centroid.y() / n),
+                 static_cast<float>(std::atan2(direction.y(), direction.x())),
+                 static_cast<float>(mu_sum / n),
+                 static_cast<float>(mu_min),
+                 static_cast<float>(speed / n),
+                 static_cast<float>(scale / n),
+                 static_cast<float>(direction.norm() / n)};
+    return f;
+}
+
+void encode_frame(const StateFrame& f, std::string& out) {
+    out.assign(kFrameHeaderBytes + kRobotRecordBytes * f.robots.size(), '\0');
+    put<std::uint32_t>(out, 0, kFrameMagic);
+    put<std::uint8_t>(out, 4, kFrameVersion);
+    put<std::uint8_t>(out, 5, static_cast<std::uint8_t>(f.kind));
+    put<std::uint16_t>(out, 6, f.flags);
+    put<std::uint64_t>(out, 8, f.tick);
+    put<double>(out, 16, f.time);
+    put<std::uint32_t>(out, 24, static_cast<std::uint32_t>(f.robots.size()));
+    for (int k = 0; k < 4; ++k)
+        put<float>(out, 28 + 4 * k, f.bounds[k]);
+    put<float>(out, 44, f.mu_max);
+    const float summary[8] = {f.summary.centroid_x,      f.summary.centroid_y,
+                              f.summary.mean_heading,    f.summary.mean_mu,
+                              f.summary.min_mu,          f.summary.mean_speed,
+                              f.summary.mean_zone_scale, f.summary.polarization};
+    for (int k = 0; k < 8; ++k)
+        put<float>(out, 48 + 4 * k, summary[k]);
+    std::size_t at = kFrameHeaderBytes;
+    for (const RobotRecord& r : f.robots) {
+        put<std::uint16_t>(out, at, r.x);
+        put<std::uint16_t>(out, at + 2, r.y);
+        put<std::uint16_t>(out, at + 4, r.heading);
+        put<std::uint8_t>(out, at + 6, r.mu);
+        put<std::uint8_t>(out, at + 7, r.flags);
+        at += kRobotRecordBytes;
+    }
+}
+
+std::string encode_frame(const StateFrame& frame) {
+    std::string out;
+    encode_frame(frame, out);
+    return out;
+}
+
+std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept {
+    try {
+        if (in.size() < kFrameHeaderBytes) {
+            return FrameError{"frame: " + std::to_string(in.size()) +
+                              " bytes, shorter than the 80-byte header"};
+        }
+        if (get<std::uint32_t>(in, 0) != kFrameMagic)
+            return FrameError{"frame: wrong magic"};
+        if (get<std::uint8_t>(in, 4) != kFrameVersion) {
+            return FrameError{"frame: version " + std::to_string(get<std::uint8_t>(in, 4)) +
+                              " is not 1"};
+        }
+        const auto kind = get<std::uint8_t>(in, 5);
+        if (kind != 1 && kind != 2)
+            return FrameError{"frame: kind " + std::to_string(kind) + " is not 1 or 2"};
+        const auto count = get<std::uint32_t>(in, 24);
+        if (in.size() !=
+            kFrameHeaderBytes + kRobotRecordBytes * static_cast<std::uint64_t>(count)) {
+            return FrameError{"frame: " + std::to_string(in.size()) + " bytes do not hold " +
+                              std::to_string(count) + " robots"};
+        }
+        StateFrame f;
+        f.kind = static_cast<FrameKind>(kind);
+        f.flags = get<std::uint16_t>(in, 6);
+        f.tick = get<std::uint64_t>(in, 8);
+        f.time = get<double>(in, 16);
+        for (int k = 0; k < 4; ++k)
+            f.bounds[k] = get<float>(in, 28 + 4 * k);
+        f.mu_max = get<float>(in, 44);
+        float s[8];
+        for (int k = 0; k < 8; ++k)
+            s[k] = get<float>(in, 48 + 4 * k);
+        f.summary = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
+        f.robots.resize(count);
+        std::size_t at = kFrameHeaderBytes;
+        for (RobotRecord& r : f.robots) {
+            r = {get<std::uint16_t>(in, at), get<std::uint16_t>(in, at + 2),
+                 get<std::uint16_t>(in, at + 4), get<std::uint8_t>(in, at + 6),
+                 get<std::uint8_t>(in, at + 7)};
+            at += kRobotRecordBytes;
+        }
+        return f;
+    } catch (const std::exception& e) {
+        return FrameError{std::string("frame: ") + e.what()};
+    }
+}
+
+}  // namespace proto

@@ -1,0 +1,376 @@
+#include "proto/messages.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+namespace proto {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kMaxSafeInteger = 9007199254740991.0;  // 2^53 - 1
+
+struct Failure {
+    ParseError error;
+};
+
+[[noreturn]] void fail(ErrorCode code, std::string message,
+                       std::optional<std::int64_t> ref_seq = std::nullopt) {
+    throw Failure{{code, std::move(message), ref_seq}};
+}
+
+// Nesting depth of objects and arrays, strings skipped; stops counting past the limit.
+int nesting_depth(std::string_view text) {
+    int depth = 0, deepest = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '{' || c == '[') {
+            deepest = std::max(deepest, ++depth);
+            if (deepest > kMaxJsonDepth)
+                return deepest;
+        } else if (c == '}' || c == ']') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
+// The fields of one message, read with their type checks; anything left unread is an error.
+class Fields {
+public:
+    Fields(const json& j, std::string type) : j_(j), type_(std::move(type)) {
+        used_.insert("type");
+    }
+
+    std::string path(const char* key) const { return type_ + "." + key; }
+    bool has(const char* key) const { return j_.contains(key); }
+
+    const json& get(const char* key) {
+        if (!j_.contains(key))
+            fail(ErrorCode::bad_value, path(key) + ": is required", ref_seq);
+        used_.insert(key);
+        return j_.at(key);
+    }
+
+    double number(const char* key) {
+        const json& v = get(key);
+        if (!v.is_number())
+            fail(ErrorCode::bad_value, path(key) + ": must be a number", ref_seq);
+        const double x = v.get<double>();
+        if (!std::isfinite(x))
+            fail(ErrorCode::bad_value, path(key) + ": must be finite", ref_seq);
+        return x;
+    }
+
+    std::int64_t integer(const char* key, std::int64_t min) {
+        const json& v = get(key);
+        if (!v.is_number_integer() || std::abs(v.get<double>()) > kMaxSafeInteger) {
+            fail(ErrorCode::bad_value, path(key) + ": must be an integer", ref_seq);
+        }
+        const auto x = v.get<std::int64_t>();
+        if (x < min) {
+            fail(ErrorCode::bad_value, path(key) + ": must be >= " + std::to_string(min), ref_seq);
+        }
+        return x;
+    }
+
+    std::string string(const char* key, std::size_t max_bytes) {
+        const json& v = get(key);
+        if (!v.is_string())
+            fail(ErrorCode::bad_value, path(key) + ": must be a string", ref_seq);
+        auto s = v.get<std::string>();
+        if (s.size() > max_bytes) {
+            fail(ErrorCode::bad_value,
+                 path(key) + ": longer than " + std::to_string(max_bytes) + " bytes", ref_seq);
+        }
+        return s;
+    }
+
+    std::string choice(const char* key, std::initializer_list<const char*> options) {
+        const std::string s = string(key, 32);
+        std::string list;
+        for (const char* o : options) {
+            if (s == o)
+                return s;
+            list += std::string(list.empty() ? "" : ", ") + o;
+        }
+        fail(ErrorCode::bad_value, path(key) + ": must be one of " + list, ref_seq);
+    }
+
+    void finish() const {
+        for (const auto& item : j_.items()) {
+            if (!used_.count(item.key())) {
+                fail(ErrorCode::bad_value, path(item.key().c_str()) + ": unknown field", ref_seq);
+            }
+        }
+    }
+
+    std::optional<std::int64_t> ref_seq;
+
+private:
+    const json& j_;
+    std::string type_;
+    std::set<std::string> used_;
+};
+
+Hello parse_hello(Fields& f) {
+    Hello h;
+    if (f.has("name"))
+        h.name = f.string("name", kMaxNameBytes);
+    if (f.has("replay")) {
+        h.replay = f.integer("replay", 1);
+        f.finish();
+        return h;
+    }
+    if (f.has("role"))
+        h.role = f.choice("role", {"observer", "operator"}) == "operator" ? Role::operator_
+                                                                          : Role::observer;
+    if (f.has("token"))
+        h.token = f.string("token", kMaxTokenBytes);
+    if (f.has("mission"))
+        h.mission = f.integer("mission", 1);
+    f.finish();
+    if (h.role == Role::operator_ && !h.token) {
+        fail(ErrorCode::bad_value, "hello.token: is required for the operator role");
+    }
+    return h;
+}
+
+Command parse_command(Fields& f) {
+    Command c;
+    c.seq = f.integer("seq", 0);
+    f.ref_seq = c.seq;
+    if (f.has("d_speed"))
+        c.command.d_speed = f.number("d_speed");
+    if (f.has("d_zones"))
+        c.command.d_zones = f.number("d_zones");
+    if (f.has("d_angle_deg"))
+        c.command.d_angle_deg = f.number("d_angle_deg");
+    f.finish();
+    if (auto problem = sim::validate_command(c.command); !problem.empty()) {
+        fail(ErrorCode::bad_value, "command." + problem, c.seq);
+    }
+    return c;
+}
+
+SetLinks parse_set_links(Fields& f) {
+    SetLinks s;
+    const json& robots = f.get("robots");
+    if (!robots.is_array())
+        fail(ErrorCode::bad_value, "set_links.robots: must be an array");
+    if (robots.size() > kMaxLinkRobots) {
+        fail(ErrorCode::bad_value, "set_links.robots: at most 10000 robots");
+    }
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        if (!robots[i].is_number_integer() || robots[i].get<double>() < 0 ||
+            robots[i].get<double>() > kMaxSafeInteger) {
+            fail(ErrorCode::bad_value,
+                 "set_links.robots[" + std::to_string(i) + "]: must be a robot index");
+        }
+        s.robots.push_back(robots[i].get<std::int64_t>());
+    }
+    const json& up = f.get("up");
+    if (!up.is_boolean())
+        fail(ErrorCode::bad_value, "set_links.up: must be true or false");
+    s.up = up.get<bool>();
+    f.finish();
+    return s;
+}
+
+ReplayControl parse_replay(Fields& f) {
+    ReplayControl r;
+    const std::string action = f.choice("action", {"play", "pause", "seek", "speed"});
+    if (action == "play")
+        r.action = ReplayVerb::play;
+    if (action == "pause")
+        r.action = ReplayVerb::pause;
+    if (action == "seek") {
+        r.action = ReplayVerb::seek;
+        r.tick = f.integer("tick", 0);
+    }
+    if (action == "speed") {
+        r.action = ReplayVerb::speed;
+        r.speed = f.number("speed");
+        if (*r.speed < 0.25 || *r.speed > 16) {
+            fail(ErrorCode::bad_value, "replay.speed: must be within [0.25, 16]");
+        }
+    }
+    f.finish();
+    return r;
+}
+
+ClientMessage parse_object(const json& j) {
+    if (!j.contains("type"))
+        fail(ErrorCode::unknown_type, "type: is required");
+    if (!j["type"].is_string())
+        fail(ErrorCode::unknown_type, "type: must be a string");
+    const std::string type = j["type"].get<std::string>();
+    Fields f(j, type);
+    if (type == "hello")
+        return parse_hello(f);
+    if (type == "command")
+        return parse_command(f);
+    if (type == "take_control" || type == "release_control") {
+        f.finish();
+        if (type == "take_control")
+            return TakeControl{};
+        return ReleaseControl{};
+    }
+    if (type == "set_links")
+        return parse_set_links(f);
+    if (type == "mission") {
+        const std::string a = f.choice("action", {"pause", "resume", "reset"});
+        f.finish();
+        return MissionAction{a == "pause"    ? MissionVerb::pause
+                             : a == "resume" ? MissionVerb::resume
+                                             : MissionVerb::reset};
+    }
+    if (type == "replay")
+        return parse_replay(f);
+    if (type == "ping") {
+        Ping p{f.number("t")};
+        f.finish();
+        return p;
+    }
+    fail(ErrorCode::unknown_type, "unknown type \"" + type.substr(0, 32) + "\"");
+}
+
+// Integral values as JSON integers, so that C++ and JavaScript write the same text.
+json number(double v) {
+    if (v == std::trunc(v) && std::abs(v) <= kMaxSafeInteger)
+        return static_cast<std::int64_t>(v);
+    return v;
+}
+
+std::string dump(const json& j) {
+    return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace
+
+ParseResult parse_client_message(std::string_view text) noexcept {
+    try {
+        if (text.size() > kMaxTextMessageBytes) {
+            return ParseError{ErrorCode::too_large,
+                              "message is " + std::to_string(text.size()) +
+                                  " bytes; the limit is " + std::to_string(kMaxTextMessageBytes),
+                              std::nullopt};
+        }
+        if (nesting_depth(text) > kMaxJsonDepth) {
+            return ParseError{ErrorCode::bad_json, "nested deeper than 8 levels", std::nullopt};
+        }
+        const json j = json::parse(text, nullptr, false);
+        if (j.is_discarded())
+            return ParseError{ErrorCode::bad_json, "not valid JSON", std::nullopt};
+        if (!j.is_object())
+            return ParseError{ErrorCode::bad_json, "must be a JSON object", std::nullopt};
+        return parse_object(j);
+    } catch (const Failure& f) {
+        return f.error;
+    } catch (const std::exception& e) {
+        return ParseError{ErrorCode::bad_json, std::string("cannot parse: ") + e.what(),
+                          std::nullopt};
+    }
+}
+
+std::string encode_client_message(const ClientMessage& message) {
+    json j;
+    std::visit(
+        [&](const auto& m) {
+            using T = std::decay_t<decltype(m)>;
+            if constexpr (std::is_same_v<T, Hello>) {
+                j["type"] = "hello";
+                if (m.name)
+                    j["name"] = *m.name;
+                if (m.replay) {
+                    j["replay"] = *m.replay;
+                } else {
+                    j["role"] = m.role == Role::operator_ ? "operator" : "observer";
+                    if (m.token)
+                        j["token"] = *m.token;
+                    if (m.mission)
+                        j["mission"] = *m.mission;
+                }
+            } else if constexpr (std::is_same_v<T, Command>) {
+                j = {{"type", "command"},
+                     {"seq", m.seq},
+                     {"d_speed", number(m.command.d_speed)},
+                     {"d_zones", number(m.command.d_zones)},
+                     {"d_angle_deg", number(m.command.d_angle_deg)}};
+            } else if constexpr (std::is_same_v<T, TakeControl>) {
+                j["type"] = "take_control";
+            } else if constexpr (std::is_same_v<T, ReleaseControl>) {
+                j["type"] = "release_control";
+            } else if constexpr (std::is_same_v<T, SetLinks>) {
+                j = {{"type", "set_links"}, {"robots", m.robots}, {"up", m.up}};
+            } else if constexpr (std::is_same_v<T, MissionAction>) {
+                j = {{"type", "mission"},
+                     {"action", m.action == MissionVerb::pause    ? "pause"
+                                : m.action == MissionVerb::resume ? "resume"
+                                                                  : "reset"}};
+            } else if constexpr (std::is_same_v<T, ReplayControl>) {
+                static constexpr const char* kVerbs[] = {"play", "pause", "seek", "speed"};
+                j = {{"type", "replay"}, {"action", kVerbs[static_cast<int>(m.action)]}};
+                if (m.tick)
+                    j["tick"] = *m.tick;
+                if (m.speed)
+                    j["speed"] = number(*m.speed);
+            } else {
+                j = {{"type", "ping"}, {"t", number(m.t)}};
+            }
+        },
+        message);
+    return dump(j);
+}
+
+std::string make_welcome(std::int64_t client_id, const std::string& role,
+                         const MissionInfo& mission, std::optional<std::int64_t> pilot) {
+    return dump({{"type", "welcome"},
+                 {"protocol", kProtocolVersion},
+                 {"client_id", client_id},
+                 {"role", role},
+                 {"mission",
+                  {{"id", mission.id},
+                   {"name", mission.name},
+                   {"scenario", mission.scenario},
+                   {"tick_hz", number(mission.tick_hz)}}},
+                 {"pilot", pilot ? json(*pilot) : json(nullptr)}});
+}
+
+std::string make_ack(std::int64_t seq, std::uint64_t tick) {
+    return dump({{"type", "ack"}, {"seq", seq}, {"tick", tick}});
+}
+
+std::string make_presence(const std::vector<ClientInfo>& clients,
+                          std::optional<std::int64_t> pilot) {
+    json list = json::array();
+    for (const auto& c : clients)
+        list.push_back({{"id", c.id}, {"name", c.name}, {"role", c.role}});
+    return dump(
+        {{"type", "presence"}, {"clients", list}, {"pilot", pilot ? json(*pilot) : json(nullptr)}});
+}
+
+std::string make_event(const std::string& kind, std::uint64_t tick, const std::string& extra_json) {
+    json j = json::parse(extra_json, nullptr, false);
+    if (!j.is_object())
+        j = json::object();
+    j["type"] = "event";
+    j["kind"] = kind;
+    j["tick"] = tick;
+    return dump(j);
+}
+
+std::string make_pong(double t, double server_time) {
+    return dump({{"type", "pong"}, {"t", number(t)}, {"server_time", server_time}});
+}
+
+}  // namespace proto

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# run_fuzz.sh CLANGXX SOURCE_DIR WORK_DIR TARGET SECONDS
+# Builds the libFuzzer target fuzz_TARGET with clang (ASan + UBSan), seeds its corpus from the
+# golden vectors in proto/vectors, and fuzzes for SECONDS. Fails on any crash.
+set -euo pipefail
+clangxx=$1 src=$2 work=$3 target=$4 seconds=$5
+mkdir -p "$work/corpus-$target"
+binary="$work/fuzz_$target"
+sources=("$src/tests/fuzz/fuzz_$target.cpp" "$src"/proto/src/*.cpp "$src"/sim/src/*.cpp)
+newest=$(ls -t "${sources[@]}" "$src"/proto/include/proto/*.hpp "$src"/sim/include/sim/*.hpp | head -1)
+if [ ! -x "$binary" ] || [ "$newest" -nt "$binary" ]; then
+  echo "building $binary"
+  "$clangxx" -std=c++20 -O1 -g -ffp-contract=off -fsanitize=fuzzer,address,undefined \
+    -I"$src/proto/include" -I"$src/sim/include" -I/usr/include/eigen3 \
+    -DSWARM_SCENARIO_DIR="\"$src/sim/scenarios\"" "${sources[@]}" -o "$binary"
+fi
+if [ "$target" = messages ]; then
+  python3 - "$src/proto/vectors/messages.json" "$work/corpus-$target" <<'PY'
+import json, sys, hashlib
+for m in json.load(open(sys.argv[1])):
+    text = m["text"].encode()
+    open(f"{sys.argv[2]}/{hashlib.sha1(text).hexdigest()}", "wb").write(text)
+PY
+else
+  cp "$src"/proto/vectors/frame_*.bin "$work/corpus-$target/"
+fi
+"$binary" -max_total_time="$seconds" -max_len=8192 -print_final_stats=1 "$work/corpus-$target" 2>&1 | tail -15
