@@ -96,6 +96,14 @@ void draw_map(Svg& svg, double top, const sim::Scenario& scenario,
         }
     }
     svg.axes(f, "x (m)", "y (m)", 4);
+    if (route_only) {
+        svg.legend(f.left + f.width + 8 - 150, f.top + 16, {{"#d62728", "desired path"}});
+    } else {
+        svg.legend(f.left + 8, f.top + 16,
+                   {{"#999", "route (dashed)"},
+                    {"#2ca02c", "goal (shaded)"},
+                    {palette(0), "one colour a robot, arrow: last heading"}});
+    }
 }
 
 void write_paths_csv(const fs::path& path, const std::vector<sim::ManoeuvreRun>& runs, double dt,
