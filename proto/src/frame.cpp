@@ -6,8 +6,6 @@
 #include <cstring>
 #include <numbers>
 
-#include "sim/metrics.hpp"
-
 namespace proto {
 namespace {
 

@@ -19,6 +19,17 @@ double signed_angle(const Vec2& from, const Vec2& to) {
     return std::atan2(c, d);
 }
 
+Box bounding_box(std::span<const Vec2> points) {
+    if (points.empty())
+        return {};
+    Box box{points[0].x(), points[0].y(), points[0].x(), points[0].y()};
+    for (const Vec2& p : points) {
+        box = {std::min(box.x0, p.x()), std::min(box.y0, p.y()), std::max(box.x1, p.x()),
+               std::max(box.y1, p.y())};
+    }
+    return box;
+}
+
 Vec2 closest_point_on_segment(const Segment& s, const Vec2& p) {
     const Vec2 ab = s.b - s.a;
     const double length2 = ab.squaredNorm();

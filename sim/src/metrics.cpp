@@ -78,14 +78,11 @@ double largest_group_fraction(std::span<const RobotState> robots, const ZoneRadi
         return 0.0;
     std::vector<Vec2> positions;
     double cell = 0.0;
-    Box bounds{robots[0].position.x(), robots[0].position.y(), robots[0].position.x(),
-               robots[0].position.y()};
     for (const RobotState& r : robots) {
         positions.push_back(r.position);
         cell = std::max(cell, zones.zoa * r.zone_scale);
-        bounds = {std::min(bounds.x0, r.position.x()), std::min(bounds.y0, r.position.y()),
-                  std::max(bounds.x1, r.position.x()), std::max(bounds.y1, r.position.y())};
     }
+    Box bounds = bounding_box(positions);
     bounds.x1 = std::max(bounds.x1, bounds.x0 + cell);
     bounds.y1 = std::max(bounds.y1, bounds.y0 + cell);
     NeighborGrid grid;

@@ -243,20 +243,14 @@ void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& co
 void Simulation::step(const ManualCommand& command) {
     const std::size_t n = state_.robots.size();
     double scale = 0.0;
-    Box extent{positions_.empty() ? 0.0 : state_.robots[0].position.x(),
-               positions_.empty() ? 0.0 : state_.robots[0].position.y(), 0.0, 0.0};
-    extent.x1 = extent.x0;
-    extent.y1 = extent.y0;
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec2& p = state_.robots[i].position;
-        positions_[i] = p;
+        positions_[i] = state_.robots[i].position;
         scale = std::max(scale, state_.robots[i].zone_scale);
-        extent = {std::min(extent.x0, p.x()), std::min(extent.y0, p.y()),
-                  std::max(extent.x1, p.x()), std::max(extent.y1, p.y())};
     }
     if (options_.search == NeighborSearch::grid) {
         // Over the swarm's extent, not the world's: a small swarm in a huge world stays cheap.
         const double cell = scale * scenario_.swarm.zones.zoa;
+        Box extent = bounding_box(positions_);
         extent.x1 = std::max(extent.x1, extent.x0 + cell);
         extent.y1 = std::max(extent.y1, extent.y0 + cell);
         grid_.rebuild(positions_, extent, cell);

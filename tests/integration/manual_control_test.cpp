@@ -21,26 +21,22 @@ nlohmann::json run_metrics(const std::string& args) {
 
 }  // namespace
 
-TEST(RoutePilot, BringsAllTenRobotsThroughTheZigzagCorridor) {
+void expect_route_pilot_brings_all_ten(const std::string& scenario) {
     for (int seed : {1, 2, 3}) {
-        const auto m = run_metrics(
-            "--scenario zigzag --pilot route --until-goal --max-ticks 12000 "
-            "--seed " +
-            std::to_string(seed));
-        EXPECT_TRUE(m["goal_reached"]) << "seed " << seed;
-        EXPECT_EQ(m["robots_in_goal"], 10) << "seed " << seed;
+        const auto m = run_metrics("--scenario " + scenario +
+                                   " --pilot route --until-goal --max-ticks 12000 --seed " +
+                                   std::to_string(seed));
+        EXPECT_TRUE(m["goal_reached"]) << scenario << " seed " << seed;
+        EXPECT_EQ(m["robots_in_goal"], 10) << scenario << " seed " << seed;
     }
 }
 
+TEST(RoutePilot, BringsAllTenRobotsThroughTheZigzagCorridor) {
+    expect_route_pilot_brings_all_ten("zigzag");
+}
+
 TEST(RoutePilot, BringsAllTenRobotsBetweenTheTwoObstacles) {
-    for (int seed : {1, 2, 3}) {
-        const auto m = run_metrics(
-            "--scenario two_obstacles --pilot route --until-goal "
-            "--max-ticks 12000 --seed " +
-            std::to_string(seed));
-        EXPECT_TRUE(m["goal_reached"]) << "seed " << seed;
-        EXPECT_EQ(m["robots_in_goal"], 10) << "seed " << seed;
-    }
+    expect_route_pilot_brings_all_ten("two_obstacles");
 }
 
 TEST(RoutePilot, EachManoeuvreNeedsTheOperator) {

@@ -26,8 +26,6 @@ public:
     int user_version();
     void set_user_version(int version);
 
-    sqlite3* handle() { return handle_; }
-
 private:
     sqlite3* handle_ = nullptr;
 };

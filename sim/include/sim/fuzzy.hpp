@@ -63,7 +63,6 @@ public:
     double mu(double distance, double separation) const {
         return def_.mu_max * integrity(distance, separation);
     }
-    const FuzzyDef& def() const { return def_; }
 
 private:
     FuzzyDef def_;

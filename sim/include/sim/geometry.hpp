@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 namespace sim {
@@ -48,6 +49,9 @@ double signed_angle(const Vec2& from, const Vec2& to);
 inline Vec2 unit_from_heading(double heading) {
     return {std::cos(heading), std::sin(heading)};
 }
+
+// The smallest box holding every point (a zero box at the origin when there are none).
+Box bounding_box(std::span<const Vec2> points);
 
 // The point of segment `s` closest to `p`.
 Vec2 closest_point_on_segment(const Segment& s, const Vec2& p);

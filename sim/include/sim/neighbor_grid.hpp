@@ -43,7 +43,6 @@ public:
     std::vector<std::uint32_t> neighbors_within(std::span<const Vec2> positions, std::uint32_t i,
                                                 double radius) const;
 
-    double cell_size() const { return cell_; }
     // The robot in each slot.
     std::span<const std::uint32_t> items() const { return items_; }
 

@@ -86,7 +86,6 @@ public:
     const ContactCounts& contacts() const { return state_.contacts; }
     const Scenario& scenario() const { return scenario_; }
     const World& world() const { return world_; }
-    const FuzzyController& fuzzy() const { return fuzzy_; }
 
     // Cuts or restores one robot's link; false (and nothing changes) when there is no such robot.
     bool set_link(int robot, bool up);

@@ -23,7 +23,6 @@ public:
 
     // A ParallelFor for SimulationOptions; valid while the pool lives.
     ParallelFor parallel_for();
-    int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
 private:
     void run(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);

@@ -33,7 +33,6 @@ public:
     // radius is a good choice; 0 picks one from the world's size.
     explicit World(WorldDef def, double cell_size_m = 0.0);
 
-    const WorldDef& def() const { return def_; }
     const std::vector<Segment>& segments() const { return segments_; }
 
     // The point on any wall nearest to `p` if it lies strictly within `radius` of p.

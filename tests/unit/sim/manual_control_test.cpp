@@ -68,7 +68,7 @@ TEST(ManualControl, MergingAddsAnglesAndMultipliesFactors) {
     EXPECT_DOUBLE_EQ(m.d_zones, 0.8 * 1.5 - 1.0);
     EXPECT_DOUBLE_EQ(m.d_angle_deg, 6);
     // Applying the merge equals applying both factors.
-    sim::Simulation merged(lone_robot()), stepwise(lone_robot());
+    sim::Simulation merged(lone_robot());
     merged.step(sim::merge_commands({0.1, 0, 0}, {-0.3, 0, 0}));
     EXPECT_NEAR(merged.robots()[0].speed, 1.0 * 1.1 * 0.7, 1e-15);
 }
