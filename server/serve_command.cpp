@@ -1,11 +1,14 @@
 #include "serve_command.hpp"
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "db/database.hpp"
 #include "db/schema.hpp"
 #include "http_server.hpp"
+#include "operator_token.hpp"
+#include "sim/scenario.hpp"
 
 namespace server {
 namespace {
@@ -21,11 +24,37 @@ std::filesystem::path default_web_dir() {
     return SWARM_DEFAULT_WEB_DIR;
 }
 
-int serve(const ServeArgs& args) {
+// --operator-token, else $SWARMPILOT_OPERATOR_TOKEN, else a new random one. "" on a bad token.
+std::string choose_token(const std::string& given) {
+    std::string token = given;
+    std::string source = "--operator-token";
+    if (token.empty()) {
+        if (const char* env = std::getenv("SWARMPILOT_OPERATOR_TOKEN"); env && *env) {
+            token = env;
+            source = "SWARMPILOT_OPERATOR_TOKEN";
+        }
+    }
+    if (token.empty())
+        return generate_operator_token();
+    if (const auto problem = operator_token_problem(token)) {
+        std::cerr << "swarmpilot serve: " << source << ": " << *problem << "\n";
+        return "";
+    }
+    return token;
+}
+
+bool is_loopback(const std::string& host) {
+    return host == "127.0.0.1" || host == "::1" || host == "localhost" || host.starts_with("127.");
+}
+
+int serve(ServeArgs args) {
     if (!std::filesystem::is_regular_file(args.options.web_dir / "index.html")) {
         std::cerr << "swarmpilot serve: no index.html in --web " << args.options.web_dir << "\n";
         return 2;
     }
+    args.options.operator_token = choose_token(args.options.operator_token);
+    if (args.options.operator_token.empty())
+        return 2;
     try {
         db::Database store(args.db_path);
         db::migrate(store);
@@ -34,7 +63,15 @@ int serve(const ServeArgs& args) {
             "http://" + args.options.host + ":" + std::to_string(http.port()) + "/";
         std::cout << "swarmpilot serving " << args.options.web_dir.string() << ", sessions in "
                   << args.db_path << "\n"
-                  << "console: " << url << "\n"
+                  << "mission 1: " << args.options.scenario << "\n";
+        if (!is_loopback(args.options.host)) {
+            std::cout << "note: listening beyond loopback; browsers that reach this server by a "
+                         "name other than "
+                      << args.options.host << " need --allow-origin http://NAME:" << http.port()
+                      << "\n";
+        }
+        std::cout << "console: " << url << "\n"
+                  << "operator: " << url << "?token=" << args.options.operator_token << "\n"
                   << std::flush;
         http.run();
         std::cout << "swarmpilot: stopped\n";
@@ -49,16 +86,57 @@ int serve(const ServeArgs& args) {
 
 void add_serve_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<ServeArgs>();
-    args->options.web_dir = default_web_dir();
+    ServerOptions& o = args->options;
+    o.web_dir = default_web_dir();
     auto* cmd = app.add_subcommand("serve", "Run the real-time server and the browser console");
-    cmd->add_option("--host", args->options.host, "Address to bind (loopback by default)")
+    cmd->add_option("--host", o.host, "Address to bind (loopback by default)")
         ->capture_default_str();
-    cmd->add_option("--port", args->options.port, "TCP port; 0 picks a free one")
-        ->capture_default_str();
+    cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
     cmd->add_option("--db", args->db_path, "SQLite session store")->capture_default_str();
-    cmd->add_option("--web", args->options.web_dir, "Folder with the console's files")
+    cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
         ->capture_default_str();
-    cmd->callback([&run, args] { run = [args] { return serve(*args); }; });
+    cmd->add_option("--operator-token", o.operator_token,
+                    "Operator token, 16-128 of [A-Za-z0-9-._~] (default: "
+                    "$SWARMPILOT_OPERATOR_TOKEN, else a new random one)");
+    cmd->add_option("--allow-origin", o.allowed_origins,
+                    "A further web origin allowed to connect, e.g. http://console.example:8080 "
+                    "(loopback and the server's own origin always are)");
+    cmd->add_option("--web", o.web_dir, "Folder with the console's files")->capture_default_str();
+    cmd->add_option("--io-threads", o.io_threads, "Threads for sockets and mission ticks")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--sim-threads", o.sim_threads, "Threads for each mission's simulation step")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--max-clients", o.max_clients, "WebSocket connections; more get close 1013")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--send-buffer", o.send_buffer_bytes,
+                    "Kernel send buffer per connection, bytes")
+        ->check(CLI::Range(4096, 64 * 1024 * 1024))
+        ->capture_default_str();
+    cmd->add_option("--max-missions", o.max_missions, "Missions running at once")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--max-robots", o.max_robots, "Robots in a mission created over the API")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--stall-timeout", o.stall_timeout_s,
+                    "Seconds a write may stay unfinished before the client is dropped")
+        ->check(CLI::Range(0.1, 3600.0))
+        ->capture_default_str();
+    cmd->add_option("--idle-timeout", o.idle_timeout_s,
+                    "Seconds without any data from a client (pings included) before it is closed")
+        ->check(CLI::Range(2, 86400))
+        ->capture_default_str();
+    cmd->add_option("--message-rate", o.message_rate,
+                    "Client messages a second allowed per connection (bursts of twice that)")
+        ->check(CLI::Range(1.0, 10000.0))
+        ->capture_default_str();
+    cmd->callback([&run, args] {
+        args->options.message_burst = 2 * args->options.message_rate;
+        run = [args] { return serve(*args); };
+    });
 }
 
 }  // namespace server

@@ -1,6 +1,7 @@
 #include "static_files.hpp"
 
 #include <array>
+#include <cstdio>
 #include <system_error>
 #include <utility>
 
@@ -98,6 +99,21 @@ std::string_view content_type_for(const std::filesystem::path& file) {
             return type;
     }
     return "application/octet-stream";
+}
+
+std::string entity_tag(const std::filesystem::path& file) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (ec)
+        return "";
+    const auto modified = std::filesystem::last_write_time(file, ec);
+    if (ec)
+        return "";
+    const auto ticks = modified.time_since_epoch().count();
+    char text[64];
+    std::snprintf(text, sizeof text, "\"%llx-%llx\"", static_cast<unsigned long long>(size),
+                  static_cast<unsigned long long>(ticks));
+    return text;
 }
 
 }  // namespace server

@@ -16,6 +16,10 @@ std::optional<std::string> percent_decode(std::string_view text);
 std::optional<std::filesystem::path> resolve_static_file(const std::filesystem::path& web_root,
                                                          std::string_view target);
 
+// A validator for conditional requests, from the file's size and modification time, quoted as an
+// ETag header wants it; "" when the file cannot be read.
+std::string entity_tag(const std::filesystem::path& file);
+
 // The Content-Type for a file name, by extension; application/octet-stream when unknown.
 std::string_view content_type_for(const std::filesystem::path& file);
 

@@ -29,12 +29,29 @@ target_link_libraries(proto_vectors_tool PRIVATE proto_vectors)
 add_library(test_support STATIC support/server_process.cpp)
 target_include_directories(test_support PUBLIC support)
 
+# A WebSocket client for the server tests and the load tool; Beast comes compiled with swarm_server.
+add_library(ws_test_support STATIC support/ws_client.cpp support/live_server.cpp)
+target_include_directories(ws_test_support PUBLIC support)
+target_link_libraries(ws_test_support PUBLIC swarm_server test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(ws_test_support PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 file(GLOB integration_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(integration_tests ${integration_sources})
-target_link_libraries(integration_tests PRIVATE test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(integration_tests PRIVATE test_support ws_test_support GTest::gtest_main
+                                                nlohmann_json::nlohmann_json)
+target_compile_definitions(integration_tests PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(integration_tests swarmpilot)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration
+                                ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
+
+# Delivery under load, measured with nothing else running.
+file(GLOB serial_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serial/*.cpp)
+add_executable(serial_tests ${serial_sources})
+target_link_libraries(serial_tests PRIVATE ws_test_support GTest::gtest_main)
+add_dependencies(serial_tests swarmpilot)
+gtest_discover_tests(serial_tests TEST_PREFIX "serial." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration RUN_SERIAL TRUE
                                 ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
 
 # The fuzzy controller against the reference engine fuzzylite (Debian's libfuzzylite-dev).
@@ -78,3 +95,4 @@ foreach(target messages frames)
 endforeach()
 
 add_subdirectory(bench)
+add_subdirectory(load)

@@ -123,6 +123,7 @@ void encode_frame(const StateFrame& f, std::string& out) {
                               f.summary.mean_zone_scale, f.summary.polarization};
     for (int k = 0; k < 8; ++k)
         put<float>(out, 48 + 4 * k, summary[k]);
+    put<double>(out, 80, f.sent_at);
     std::size_t at = kFrameHeaderBytes;
     for (const RobotRecord& r : f.robots) {
         put<std::uint16_t>(out, at, r.x);
@@ -144,13 +145,13 @@ std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept 
     try {
         if (in.size() < kFrameHeaderBytes) {
             return FrameError{"frame: " + std::to_string(in.size()) +
-                              " bytes, shorter than the 80-byte header"};
+                              " bytes, shorter than the 88-byte header"};
         }
         if (get<std::uint32_t>(in, 0) != kFrameMagic)
             return FrameError{"frame: wrong magic"};
         if (get<std::uint8_t>(in, 4) != kFrameVersion) {
             return FrameError{"frame: version " + std::to_string(get<std::uint8_t>(in, 4)) +
-                              " is not 1"};
+                              " is not " + std::to_string(kFrameVersion)};
         }
         const auto kind = get<std::uint8_t>(in, 5);
         if (kind != 1 && kind != 2)
@@ -173,6 +174,7 @@ std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept 
         for (int k = 0; k < 8; ++k)
             s[k] = get<float>(in, 48 + 4 * k);
         f.summary = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
+        f.sent_at = get<double>(in, 80);
         f.robots.resize(count);
         std::size_t at = kFrameHeaderBytes;
         for (RobotRecord& r : f.robots) {

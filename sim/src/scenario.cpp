@@ -410,16 +410,19 @@ std::filesystem::path scenario_dir() {
     return SWARM_SCENARIO_DIR;
 }
 
-Scenario load_scenario(const std::string& path_or_name) {
-    std::filesystem::path path(path_or_name);
-    if (!std::filesystem::exists(path)) {
-        path = scenario_dir() / path_or_name;
-        if (path.extension() != ".json")
-            path += ".json";
-    }
+namespace {
+
+std::filesystem::path shipped_path(const std::string& name) {
+    std::filesystem::path path = scenario_dir() / name;
+    if (path.extension() != ".json")
+        path += ".json";
+    return path;
+}
+
+Scenario load_file(const std::filesystem::path& path, const std::string& asked) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw ScenarioError(path_or_name + ": no such scenario file (nor a shipped scenario in " +
+    if (!in || !std::filesystem::is_regular_file(path)) {
+        throw ScenarioError(asked + ": no such scenario file (nor a shipped scenario in " +
                             scenario_dir().string() + ")");
     }
     std::ostringstream text;
@@ -427,6 +430,21 @@ Scenario load_scenario(const std::string& path_or_name) {
     if (text.str().size() > 4 * 1024 * 1024)
         throw ScenarioError(path.string() + ": larger than 4 MiB");
     return parse_scenario(text.str(), path.string());
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path_or_name) {
+    const std::filesystem::path path(path_or_name);
+    return load_file(std::filesystem::is_regular_file(path) ? path : shipped_path(path_or_name),
+                     path_or_name);
+}
+
+Scenario load_shipped_scenario(const std::string& name) {
+    if (name.empty() || name.find_first_of("/\\") != std::string::npos || name.starts_with(".")) {
+        throw ScenarioError("'" + name + "' is not a shipped scenario name");
+    }
+    return load_file(shipped_path(name), name);
 }
 
 }  // namespace sim

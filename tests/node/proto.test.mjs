@@ -17,6 +17,7 @@ for (const n of [0, 1, 10]) {
     assert.equal(f.flags, expected.flags);
     assert.equal(f.tick, expected.tick);
     assert.equal(f.time, expected.time);
+    assert.equal(f.sentAt, expected.sent_at);
     assert.equal(f.count, expected.robots.length);
     assert.deepEqual(f.bounds, expected.bounds);
     assert.equal(f.summary.polarization, expected.summary.polarization);
@@ -43,14 +44,14 @@ test('an unaligned buffer decodes like an aligned one', () => {
 
 test('truncated, padded and foreign frames are refused with the C++ messages', () => {
   const good = readFileSync(join(vectors, 'frame_10.bin'));
-  assert.throws(() => proto.decodeFrame(good.subarray(0, 40)), /shorter than the 80-byte header/);
+  assert.throws(() => proto.decodeFrame(good.subarray(0, 40)), /shorter than the 88-byte header/);
   assert.throws(() => proto.decodeFrame(good.subarray(0, good.length - 1)), /do not hold 10 robots/);
   const bad = Buffer.from(good);
   bad[0] = 0x58;
   assert.throws(() => proto.decodeFrame(bad), /wrong magic/);
   const newer = Buffer.from(good);
-  newer[4] = 2;
-  assert.throws(() => proto.decodeFrame(newer), /version 2 is not 1/);
+  newer[4] = 3;
+  assert.throws(() => proto.decodeFrame(newer), /version 3 is not 2/);
 });
 
 test('client messages are built exactly as the C++ codec writes them', () => {
@@ -74,10 +75,10 @@ test('client messages are built exactly as the C++ codec writes them', () => {
 
 test('a 10,000-robot frame decodes (its decode time is printed, not asserted)', () => {
   const count = 10000;
-  const buffer = new ArrayBuffer(80 + 8 * count);
+  const buffer = new ArrayBuffer(proto.FRAME_HEADER_BYTES + 8 * count);
   const view = new DataView(buffer);
   view.setUint32(0, proto.FRAME_MAGIC, true);
-  view.setUint8(4, 1);
+  view.setUint8(4, proto.FRAME_VERSION);
   view.setUint8(5, 1);
   view.setUint32(24, count, true);
   view.setFloat32(36, 100, true);

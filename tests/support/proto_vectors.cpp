@@ -58,6 +58,7 @@ proto::StateFrame sample_frame(std::size_t robots) {
     f.bounds[3] = 60;
     f.mu_max = 1;
     f.summary = {20.5f, 10.25f, 1.5f, 0.75f, 0.125f, 0.5f, 1.5f, 0.875f};
+    f.sent_at = 1797206400.25 + static_cast<double>(robots);
     for (std::size_t i = 0; i < robots; ++i) {
         const auto k = static_cast<std::uint32_t>(i);
         f.robots.push_back({static_cast<std::uint16_t>(k * 6553),
@@ -87,6 +88,7 @@ json frame_json(const proto::StateFrame& f) {
             {"flags", f.flags},
             {"tick", f.tick},
             {"time", f.time},
+            {"sent_at", f.sent_at},
             {"bounds", {f.bounds[0], f.bounds[1], f.bounds[2], f.bounds[3]}},
             {"mu_max", f.mu_max},
             {"summary",

@@ -115,6 +115,8 @@ HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
         close(fd);
         throw std::runtime_error("cannot connect to port " + std::to_string(port));
     }
+    timeval patience{15, 0};  // a server that never answers fails the test instead of hanging it
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
     std::size_t sent = 0;
     while (sent < raw_request.size()) {
         const ssize_t n = send(fd, raw_request.data() + sent, raw_request.size() - sent, 0);

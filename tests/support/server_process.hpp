@@ -22,6 +22,7 @@ public:
     ServerProcess& operator=(const ServerProcess&) = delete;
 
     std::uint16_t port() const { return port_; }
+    pid_t pid() const { return pid_; }
     const std::string& output() const { return output_; }
     // Sends `signal` and waits; returns the exit status as from waitpid (WIFEXITED etc.).
     int stop(int signal);

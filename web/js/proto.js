@@ -4,7 +4,8 @@
 
 export const PROTOCOL_VERSION = 1;
 export const FRAME_MAGIC = 0x46505753; // "SWPF"
-export const FRAME_HEADER_BYTES = 80;
+export const FRAME_HEADER_BYTES = 88;
+export const FRAME_VERSION = 2;
 export const ROBOT_RECORD_BYTES = 8;
 export const FLAG_LINK_DOWN = 1;
 export const FLAG_OBSTACLE_IN_ZOR = 2;
@@ -21,11 +22,11 @@ export function decodeFrame(data) {
     ? new DataView(data)
     : new DataView(data.buffer, data.byteOffset, data.byteLength);
   if (view.byteLength < FRAME_HEADER_BYTES) {
-    throw new FrameError(`frame: ${view.byteLength} bytes, shorter than the 80-byte header`);
+    throw new FrameError(`frame: ${view.byteLength} bytes, shorter than the ${FRAME_HEADER_BYTES}-byte header`);
   }
   if (view.getUint32(0, true) !== FRAME_MAGIC) throw new FrameError('frame: wrong magic');
   const version = view.getUint8(4);
-  if (version !== 1) throw new FrameError(`frame: version ${version} is not 1`);
+  if (version !== FRAME_VERSION) throw new FrameError(`frame: version ${version} is not ${FRAME_VERSION}`);
   const kind = view.getUint8(5);
   if (kind !== 1 && kind !== 2) throw new FrameError(`frame: kind ${kind} is not 1 or 2`);
   const count = view.getUint32(24, true);
@@ -70,6 +71,7 @@ export function decodeFrame(data) {
     paused: (view.getUint16(6, true) & 1) === 1,
     tick: Number(view.getBigUint64(8, true)),
     time: view.getFloat64(16, true),
+    sentAt: view.getFloat64(80, true),
     count,
     bounds,
     muMax,

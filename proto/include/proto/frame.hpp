@@ -1,6 +1,7 @@
 #pragma once
-// Binary state frames (PROTOCOL.md "State frames"): an 80-byte header with the swarm summary,
-// then 8 bytes a robot, little-endian, positions and headings quantised to 16 bits.
+// Binary state frames (PROTOCOL.md "State frames"): an 88-byte header with the swarm summary
+// and the send time, then 8 bytes a robot, little-endian, positions and headings quantised to 16
+// bits.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -13,8 +14,8 @@
 namespace proto {
 
 inline constexpr std::uint32_t kFrameMagic = 0x46505753;  // "SWPF"
-inline constexpr std::uint8_t kFrameVersion = 1;
-inline constexpr std::size_t kFrameHeaderBytes = 80;
+inline constexpr std::uint8_t kFrameVersion = 2;
+inline constexpr std::size_t kFrameHeaderBytes = 88;
 inline constexpr std::size_t kRobotRecordBytes = 8;
 
 enum class FrameKind : std::uint8_t { live = 1, replay = 2 };
@@ -48,6 +49,8 @@ struct StateFrame {
     float bounds[4] = {0, 0, 1, 1};  // x0, y0, x1, y1 (m)
     float mu_max = 1;
     SwarmSummary summary;
+    double sent_at =
+        0;  // s since the Unix epoch, the server's clock when it made the frame; 0 unset
     std::vector<RobotRecord> robots;
 
     // The dequantised values of robot i.
@@ -57,7 +60,7 @@ struct StateFrame {
     double mu(std::size_t i) const;
 };
 
-// Quantises the simulation's current state.
+// Quantises the simulation's current state (sent_at is left 0: the sender stamps it).
 StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused);
 
 // The frame's bytes (appended to `out`, which is cleared first).

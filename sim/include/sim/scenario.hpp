@@ -73,6 +73,10 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source = "s
 // the folder in $SWARMPILOT_SCENARIOS): "zigzag" and "zigzag.json" both find zigzag.json.
 Scenario load_scenario(const std::string& path_or_name);
 
+// Loads a shipped scenario by name only (no folders, no paths): for names that come from the
+// network.
+Scenario load_shipped_scenario(const std::string& name);
+
 // The folder of shipped scenarios.
 std::filesystem::path scenario_dir();
 

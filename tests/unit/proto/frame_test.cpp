@@ -15,6 +15,7 @@ proto::StateFrame frame_of(std::size_t n) {
     proto::StateFrame f;
     f.tick = 77;
     f.time = 2.5;
+    f.sent_at = 1797206400.125;
     f.bounds[2] = 100;
     f.bounds[3] = 50;
     f.summary.polarization = 0.5f;
@@ -39,12 +40,13 @@ TEST(Frame, RoundTripsAtEverySize) {
     for (std::size_t n : {0u, 1u, 10u, 100000u}) {
         const auto f = frame_of(n);
         const std::string bytes = proto::encode_frame(f);
-        ASSERT_EQ(bytes.size(), 80 + 8 * n);
+        ASSERT_EQ(bytes.size(), 88 + 8 * n);
         const auto decoded = proto::decode_frame(bytes);
         ASSERT_TRUE(std::holds_alternative<proto::StateFrame>(decoded)) << n;
         const auto& g = std::get<proto::StateFrame>(decoded);
         EXPECT_EQ(g.tick, 77u);
         EXPECT_EQ(g.time, 2.5);
+        EXPECT_EQ(g.sent_at, 1797206400.125);
         EXPECT_EQ(g.summary.polarization, 0.5f);
         ASSERT_EQ(g.robots.size(), n);
         for (std::size_t i = 0; i < n; i += 997) {
@@ -80,15 +82,15 @@ TEST(Frame, BadFramesSayWhatIsWrong) {
         return std::holds_alternative<proto::FrameError>(r) ? std::get<proto::FrameError>(r).message
                                                             : std::string("(accepted)");
     };
-    EXPECT_EQ(error_of(good.substr(0, 40)), "frame: 40 bytes, shorter than the 80-byte header");
-    EXPECT_EQ(error_of(good.substr(0, good.size() - 1)), "frame: 103 bytes do not hold 3 robots");
-    EXPECT_EQ(error_of(good + "x"), "frame: 105 bytes do not hold 3 robots");
+    EXPECT_EQ(error_of(good.substr(0, 40)), "frame: 40 bytes, shorter than the 88-byte header");
+    EXPECT_EQ(error_of(good.substr(0, good.size() - 1)), "frame: 111 bytes do not hold 3 robots");
+    EXPECT_EQ(error_of(good + "x"), "frame: 113 bytes do not hold 3 robots");
     std::string bad = good;
     bad[0] = 'X';
     EXPECT_EQ(error_of(bad), "frame: wrong magic");
     bad = good;
-    bad[4] = 2;
-    EXPECT_EQ(error_of(bad), "frame: version 2 is not 1");
+    bad[4] = 1;
+    EXPECT_EQ(error_of(bad), "frame: version 1 is not 2");
     bad = good;
     bad[5] = 9;
     EXPECT_EQ(error_of(bad), "frame: kind 9 is not 1 or 2");

@@ -1,0 +1,29 @@
+#pragma once
+// The HTTP API beside the static console: /healthz, /metrics and /api/missions. Transport-free:
+// http_server.cpp turns a request into an ApiRequest and the ApiReply back into a response.
+#include <optional>
+#include <string>
+
+#include "hub.hpp"
+
+namespace server {
+
+struct ApiRequest {
+    std::string method;  // "GET", "POST", ...
+    std::string target;  // path and query, as sent
+    std::string body;
+    std::string authorization;  // the Authorization header, "" when absent
+    std::string origin;         // the Origin header, "" when absent
+};
+
+struct ApiReply {
+    int status = 200;
+    std::string content_type = "application/json";
+    std::string body;
+    std::string allow;  // the Allow header of a 405
+};
+
+// nullopt when the target is not an API route (the static files answer it).
+std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub);
+
+}  // namespace server

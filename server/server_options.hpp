@@ -1,0 +1,44 @@
+#pragma once
+// Everything `swarmpilot serve` can be told, with the defaults a first run gets.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace server {
+
+struct ServerOptions {
+    std::string host = "127.0.0.1";   // loopback unless told otherwise
+    std::uint16_t port = 8080;        // 0 picks a free port
+    std::filesystem::path web_dir;    // the console's files
+    std::string scenario = "zigzag";  // the default mission's scenario: a name or a path
+    std::string operator_token;       // 16..128 URL-safe characters (see operator_token.hpp)
+    std::vector<std::string> allowed_origins;  // beyond loopback and the server's own origin
+
+    int io_threads = 2;   // threads serving sockets and ticking missions, 1 .. 64
+    int sim_threads = 1;  // threads for each mission's simulation step, 1 .. 64
+
+    // HTTP
+    std::size_t max_header_bytes = 8 * 1024;
+    std::size_t max_body_bytes = 64 * 1024;
+    int request_timeout_s = 15;  // a request must arrive whole within this
+
+    // WebSocket
+    std::size_t max_clients = 512;  // more get close 1013
+    // The kernel's send buffer per connection. Fixed rather than autotuned (up to 4 MiB), so that
+    // a stalled client shows as stalled within a few frames and holds little memory.
+    int send_buffer_bytes = 256 * 1024;
+    std::size_t max_message_bytes = 64 * 1024;  // a larger message closes with 1009
+    int handshake_timeout_s = 10;
+    int idle_timeout_s = 60;      // no data (not even a pong to our ping) for this long: closed
+    double stall_timeout_s = 10;  // a write in flight longer than this: closed
+    std::size_t max_control_backlog = 1024;  // unsent control messages; more: closed as stalled
+    double message_rate = 50;                // client messages a second on average, per connection
+    double message_burst = 100;
+
+    // Missions
+    std::size_t max_missions = 8;
+    int max_robots = 20000;  // per mission created over the API
+};
+
+}  // namespace server

@@ -1,0 +1,71 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { launchBrowser, startServer } from './harness.mjs';
+
+// In the page: open /ws, say hello, and report the welcome and the first state frame (decoded
+// with the console's own codec), or how the connection failed.
+async function joinFromPage(page, wsUrl) {
+  return page.evaluate(async (url) => {
+    const result = await new Promise((resolve) => {
+      const ws = new WebSocket(url);
+      ws.binaryType = 'arraybuffer';
+      const out = {};
+      ws.onopen = () => ws.send(JSON.stringify({ type: 'hello', role: 'observer', name: 'browser' }));
+      ws.onmessage = (e) => {
+        if (typeof e.data === 'string') {
+          const m = JSON.parse(e.data);
+          if (m.type === 'welcome') out.welcome = m;
+        } else {
+          out.frame = e.data;
+          ws.close(1000);
+          resolve(out);
+        }
+      };
+      ws.onclose = (e) => resolve({ ...out, closed: e.code });
+    });
+    if (!result.frame) return result;
+    const proto = await import('/js/proto.js');
+    const frame = proto.decodeFrame(result.frame);
+    return { welcome: result.welcome, robots: frame.count, tick: frame.tick };
+  }, wsUrl);
+}
+
+test('a console page on the server\'s own origin joins the mission over /ws', async () => {
+  const server = await startServer();
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.context.newPage();
+    await page.goto(server.url);
+    const wsUrl = server.url.replace('http://', 'ws://') + 'ws';
+    const joined = await joinFromPage(page, wsUrl);
+    assert.equal(joined.welcome?.role, 'observer', JSON.stringify(joined));
+    assert.equal(joined.welcome.mission.scenario, 'zigzag');
+    assert.equal(joined.robots, 10);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});
+
+test('a page from a foreign origin is refused the WebSocket (DNS rebinding)', async () => {
+  const server = await startServer();
+  // A foreign name that resolves to loopback, as DNS rebinding arranges: the page really comes
+  // from the server, yet its origin is http://evil.example:PORT, and the browser says so.
+  const browser = await launchBrowser(['--host-resolver-rules=MAP evil.example 127.0.0.1']);
+  try {
+    const page = await browser.context.newPage();
+    const foreign = server.url.replace('127.0.0.1', 'evil.example');
+    await page.goto(foreign);
+    const outcome = await page.evaluate((url) => new Promise((resolve) => {
+      const ws = new WebSocket(url);
+      ws.onopen = () => resolve('open');
+      ws.onclose = (e) => resolve(`closed ${e.code}`);
+    }), foreign.replace('http://', 'ws://') + 'ws');
+    assert.equal(outcome, 'closed 1006');  // the upgrade got 403, so no WebSocket ever opened
+    const metrics = await (await fetch(server.url + 'metrics')).text();
+    assert.match(metrics, /swarmpilot_connections_refused_total\{reason="origin"\} 1/);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});

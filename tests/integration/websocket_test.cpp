@@ -1,0 +1,365 @@
+// The real-time server through its real interfaces: `swarmpilot serve` as a child process on an
+// ephemeral loopback port, WebSocket clients (Beast) and plain HTTP.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <thread>
+
+#include "live_server.hpp"
+#include "server_process.hpp"
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing_support::http_get;
+using testing_support::http_raw;
+using testing_support::ServerProcess;
+using testing_support::WsClient;
+using testing_support::WsOptions;
+using namespace testing_support;
+
+namespace {
+
+double angle_between(double a, double b) {
+    return std::remainder(b - a, 2 * std::numbers::pi);
+}
+
+}  // namespace
+
+TEST(WebSocket, WelcomeThenFramesAtTheMissionsRate) {
+    ServerProcess server(server_args());
+    EXPECT_NE(server.output().find("operator: http://127.0.0.1:" + std::to_string(server.port()) +
+                                   "/?token=" + kTestToken),
+              std::string::npos);
+    WsClient client(server.port());
+    const json welcome = hello_observer(client);
+    EXPECT_EQ(welcome["protocol"], 1);
+    EXPECT_EQ(welcome["role"], "observer");
+    EXPECT_EQ(welcome["mission"]["id"], 1);
+    EXPECT_EQ(welcome["mission"]["scenario"], "zigzag");
+    EXPECT_EQ(welcome["mission"]["tick_hz"], 30.0);
+    EXPECT_TRUE(welcome["pilot"].is_null());
+
+    const auto first = decode(client.read_frame());
+    EXPECT_EQ(first.robots.size(), 10u);  // zigzag's swarm.count
+    const auto started = std::chrono::steady_clock::now();
+    std::uint64_t last = first.tick, frames = 0;
+    while (std::chrono::steady_clock::now() - started < 2s) {
+        const auto f = decode(client.read_frame());
+        EXPECT_GT(f.tick, last);
+        EXPECT_EQ(f.robots.size(), 10u);
+        EXPECT_GT(f.sent_at, 1.7e9);  // the server's Unix time
+        last = f.tick;
+        ++frames;
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    // The tick rate is the mission's function (1/dt), not a performance goal: a loose band.
+    EXPECT_NEAR(static_cast<double>(frames) / seconds, 30.0, 7.5);
+    EXPECT_GE(frames, (last - first.tick) * 99 / 100);  // a reading client misses nothing
+}
+
+TEST(WebSocket, ObserversAreForbiddenToSteerAndTheConnectionGoesOn) {
+    ServerProcess server(server_args());
+    WsClient client(server.port());
+    client.send_text(R"({"type":"ping","t":1})");
+    EXPECT_EQ(client.read_type("error")["code"], "forbidden");  // before hello
+    hello_observer(client);
+    client.send_text(R"({"type":"command","seq":5,"d_angle_deg":10})");
+    const json error = client.read_type("error");
+    EXPECT_EQ(error["code"], "forbidden");
+    EXPECT_EQ(error["ref_seq"], 5);
+    client.send_text(R"({"type":"take_control"})");
+    EXPECT_EQ(client.read_type("error")["code"], "forbidden");
+    client.send_text(R"({"type":"mission","action":"pause"})");
+    EXPECT_EQ(client.read_type("error")["code"], "forbidden");
+    client.send_text(R"({"type":"ping","t":42.5})");
+    const json pong = client.read_type("pong");
+    EXPECT_EQ(pong["t"], 42.5);
+    EXPECT_GT(pong["server_time"].get<double>(), 1.7e9);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_messages_rejected_total{reason=\"forbidden\"}"), 4);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_clients{role=\"observer\"}"), 1);
+}
+
+TEST(WebSocket, AWrongTokenIsForbiddenAndHelloCanBeRetried) {
+    ServerProcess server(server_args());
+    WsClient client(server.port());
+    client.send_text(R"({"type":"hello","role":"operator","token":"guess-guess-guess-guess"})");
+    const json error = client.read_type("error");
+    EXPECT_EQ(error["code"], "forbidden");
+    EXPECT_EQ(error["message"].get<std::string>().find(kTestToken), std::string::npos);
+    EXPECT_EQ(hello_operator(client, "ana")["role"], "operator");
+    client.send_text(R"({"type":"hello","role":"observer"})");
+    EXPECT_EQ(client.read_type("error")["code"], "bad_value");  // hello twice
+    client.send_text(R"({"type":"hello","mission":99})");
+    EXPECT_EQ(client.read_type("error")["code"], "bad_value");
+    WsClient other(server.port());
+    other.send_text(R"({"type":"hello","mission":99})");
+    EXPECT_EQ(other.read_type("error")["code"], "not_found");
+    other.send_text(R"({"type":"hello","replay":1})");
+    EXPECT_EQ(other.read_type("error")["code"], "not_found");
+}
+
+// Sends `count` commands of `d_angle_deg`, one a tick, and returns how far the swarm's mean
+// heading turned meanwhile (rad, counter-clockwise positive), from the state frames.
+double steer(WsClient& pilot, int& seq, double d_angle_deg, int count) {
+    const auto start = decode(pilot.read_frame());
+    double turned = 0, previous = start.summary.mean_heading;
+    for (int k = 0; k < count; ++k, ++seq) {
+        pilot.send_text(R"({"type":"command","seq":)" + std::to_string(seq) + R"(,"d_angle_deg":)" +
+                        std::to_string(d_angle_deg) + "}");
+        const json ack = pilot.read_type("ack");
+        EXPECT_EQ(ack["seq"], seq);
+        EXPECT_GT(ack["tick"].get<std::uint64_t>(), start.tick);
+        const auto f = decode(pilot.read_frame());
+        turned += angle_between(previous, f.summary.mean_heading);
+        previous = f.summary.mean_heading;
+    }
+    return turned;
+}
+
+TEST(WebSocket, ThePilotsAngleCommandsTurnTheSwarm) {
+    ServerProcess server(server_args({"--scenario", "open_field"}));
+    WsClient pilot(server.port());
+    become_pilot(pilot, "pilot");
+    int seq = 0;
+    // Left, then right: the turn follows the sign of the command. (The freshly spread swarm's
+    // attraction resists, so 30 commands of 8 degrees turn it by about 20 degrees, not 80.)
+    const double left = steer(pilot, seq, 8, 30);
+    const double right = steer(pilot, seq, -8, 30);
+    EXPECT_GT(left, 15.0 * std::numbers::pi / 180);
+    EXPECT_LT(right, -15.0 * std::numbers::pi / 180);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_commands_accepted_total"), 60);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_clients{role=\"pilot\"}"), 1);
+}
+
+TEST(WebSocket, ControlIsHandedOverAndFreedWhenThePilotLeaves) {
+    ServerProcess server(server_args());
+    WsClient ana(server.port());
+    const auto ana_id = become_pilot(ana, "ana");
+    std::optional<WsClient> ben(std::in_place, server.port());
+    const json ben_welcome = hello_operator(*ben, "ben");
+    EXPECT_EQ(ben_welcome["pilot"], ana_id);
+    const auto ben_id = ben_welcome["client_id"].get<std::int64_t>();
+    ben->send_text(R"({"type":"take_control"})");
+    const json handed = ana.read_type("event");
+    EXPECT_EQ(handed["kind"], "take_control");
+    EXPECT_EQ(handed["pilot"], ben_id);
+    EXPECT_EQ(handed["previous"], ana_id);
+    const json presence = await_presence(ana, ben_id);
+    EXPECT_EQ(presence["clients"].size(), 2u);
+    ana.send_text(R"({"type":"command","seq":1,"d_speed":0.1})");
+    EXPECT_EQ(ana.read_type("error")["code"], "forbidden");
+    ben->send_text(R"({"type":"command","seq":2,"d_speed":0.1})");
+    EXPECT_EQ(ben->read_type("ack")["seq"], 2);
+
+    ben.reset();  // the pilot's connection drops
+    const json freed = ana.read_type("event");
+    EXPECT_EQ(freed["kind"], "release_control");
+    EXPECT_EQ(freed["reason"], "disconnected");
+    EXPECT_EQ(await_presence(ana, std::nullopt)["clients"].size(), 1u);
+    ana.send_text(R"({"type":"take_control"})");
+    await_presence(ana, ana_id);
+    ana.send_text(R"({"type":"release_control"})");
+    EXPECT_EQ(ana.read_type("event")["reason"], "released");
+}
+
+TEST(WebSocket, ThePilotPausesResumesResetsAndCutsLinks) {
+    ServerProcess server(server_args({"--scenario", "open_field"}));
+    WsClient pilot(server.port());
+    const auto me = become_pilot(pilot, "pilot");
+    pilot.send_text(R"({"type":"set_links","robots":[3,29],"up":false})");
+    EXPECT_EQ(pilot.read_type("event")["kind"], "links");
+    pilot.send_text(R"({"type":"set_links","robots":[3,30],"up":false})");
+    EXPECT_NE(pilot.read_type("error")["message"].get<std::string>().find("no robot 30"),
+              std::string::npos);
+    auto f = decode(pilot.read_frame());
+    f = decode(pilot.read_frame());  // one applied after the links changed
+    EXPECT_TRUE(f.robots[3].flags & proto::robot_flags::link_down);
+    EXPECT_TRUE(f.robots[29].flags & proto::robot_flags::link_down);
+    EXPECT_FALSE(f.robots[4].flags & proto::robot_flags::link_down);
+
+    pilot.send_text(R"({"type":"mission","action":"pause"})");
+    EXPECT_EQ(pilot.read_type("event")["kind"], "pause");
+    std::optional<proto::StateFrame> paused;
+    while (!paused || !(paused->flags & 1))
+        paused = decode(pilot.read_frame());
+    EXPECT_FALSE(pilot.read(500ms).has_value());  // no frames while paused
+    pilot.send_text(R"({"type":"mission","action":"resume"})");
+    EXPECT_EQ(pilot.read_type("event")["kind"], "resume");
+    EXPECT_GT(decode(pilot.read_frame()).tick, paused->tick);
+    pilot.send_text(R"({"type":"mission","action":"reset"})");
+    EXPECT_EQ(pilot.read_type("event")["kind"], "reset");
+    EXPECT_LT(decode(pilot.read_frame()).tick, 5u);
+    const json missions = json::parse(http_get(server.port(), "/api/missions").body);
+    EXPECT_EQ(missions[0]["pilot"], me);
+}
+
+TEST(WebSocket, MalformedMessagesGetErrorsAndTheConnectionGoesOn) {
+    ServerProcess server(server_args());
+    WsClient client(server.port());
+    hello_observer(client);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"not json", "bad_json"},
+        {R"([1,2])", "bad_json"},
+        {R"({"type":"warp"})", "unknown_type"},
+        {R"({"type":"command","seq":1,"d_angle_deg":50})", "bad_value"},
+        {R"({"type":"ping","t":1,"extra":2})", "bad_value"},
+        {std::string(5000, ' ') + "{}", "too_large"},
+    };
+    for (const auto& [text, code] : cases) {
+        client.send_text(text);
+        EXPECT_EQ(client.read_type("error")["code"], code) << text.substr(0, 40);
+    }
+    client.send_text(R"({"type":"ping","t":7})");
+    EXPECT_EQ(client.read_type("pong")["t"], 7);
+    EXPECT_NO_THROW(client.read_frame());
+}
+
+TEST(WebSocket, OversizeAndBinaryMessagesCloseTheConnection) {
+    ServerProcess server(server_args());
+    WsClient big(server.port());
+    hello_observer(big);
+    big.send_text(std::string(70 * 1024, 'x'));
+    while (big.read(5s)) {
+    }
+    EXPECT_EQ(big.close_code(), 1009);
+    WsClient binary(server.port());
+    hello_observer(binary);
+    binary.send_binary("\x01\x02\x03");
+    while (binary.read(5s)) {
+    }
+    EXPECT_EQ(binary.close_code(), 1003);
+    WsClient fine(server.port());
+    EXPECT_EQ(hello_observer(fine)["role"], "observer");  // the server goes on
+}
+
+TEST(WebSocket, ForeignOriginsAreRefused) {
+    ServerProcess server(server_args());
+    const std::string own = "http://127.0.0.1:" + std::to_string(server.port());
+    using testing_support::websocket_upgrade_status;
+    EXPECT_EQ(websocket_upgrade_status(server.port(), "http://evil.example"), 403);
+    EXPECT_EQ(websocket_upgrade_status(server.port(), "http://127.0.0.1.evil.example:8080"), 403);
+    EXPECT_EQ(websocket_upgrade_status(server.port(), "null"), 403);
+    EXPECT_EQ(websocket_upgrade_status(server.port(), own), 101);
+    EXPECT_EQ(websocket_upgrade_status(server.port(), "http://localhost:3000"), 101);
+    EXPECT_THROW(WsClient(server.port(), WsOptions{"http://evil.example", 0}), std::runtime_error);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_refused_total{reason=\"origin\"}"), 4);
+    const std::string body = R"({"scenario":"open_field"})";
+    const auto post =
+        http_raw(server.port(),
+                 "POST /api/missions HTTP/1.1\r\nHost: x\r\nOrigin: http://evil.example"
+                 "\r\nAuthorization: Bearer " +
+                     kTestToken + "\r\nContent-Length: " + std::to_string(body.size()) +
+                     "\r\nConnection: close\r\n\r\n" + body);
+    EXPECT_EQ(post.status, 403);
+}
+
+TEST(WebSocket, TooManyClientsGetCloseTryAgainLater) {
+    ServerProcess server(server_args({"--max-clients", "2"}));
+    WsClient a(server.port()), b(server.port());
+    hello_observer(a);
+    hello_observer(b);
+    WsClient c(server.port());
+    while (c.read(5s)) {
+    }
+    EXPECT_EQ(c.close_code(), 1013);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_refused_total{reason=\"full\"}"), 1);
+}
+
+TEST(WebSocket, MoreMessagesThanTheRateAllowsAreRateLimited) {
+    ServerProcess server(server_args({"--message-rate", "5"}));
+    WsClient client(server.port());
+    hello_observer(client);
+    for (int i = 0; i < 40; ++i)
+        client.send_text(R"({"type":"ping","t":)" + std::to_string(i) + "}");
+    int pongs = 0, limited = 0;
+    for (int i = 0; i < 40; ++i) {
+        auto m = client.read(2s);
+        while (m && m->binary)
+            m = client.read(2s);
+        ASSERT_TRUE(m) << "every message gets an answer";
+        const json j = json::parse(m->data);
+        pongs += j["type"] == "pong";
+        limited += j["type"] == "error" && j["code"] == "rate_limited";
+    }
+    EXPECT_GT(limited, 20);  // a burst of 10 (twice the rate) passes, the rest is refused
+    EXPECT_GE(pongs, 9);
+    EXPECT_EQ(pongs + limited, 40);
+}
+
+TEST(WebSocket, MissionsAreCreatedOverTheApiWithTheToken) {
+    ServerProcess server(server_args());
+    const std::string body = R"({"scenario":"open_field","name":"drill","seed":7})";
+    auto post = [&](const std::string& auth, const std::string& b) {
+        return http_raw(server.port(), "POST /api/missions HTTP/1.1\r\nHost: x\r\n" + auth +
+                                           "Content-Length: " + std::to_string(b.size()) +
+                                           "\r\nConnection: close\r\n\r\n" + b);
+    };
+    EXPECT_EQ(post("", body).status, 401);
+    EXPECT_EQ(post("Authorization: Bearer wrong-wrong-wrong-wrong\r\n", body).status, 401);
+    const std::string auth = "Authorization: Bearer " + kTestToken + "\r\n";
+    const auto bad = post(auth, R"({"scenario":"../../etc/passwd"})");
+    EXPECT_EQ(bad.status, 400);
+    EXPECT_EQ(post(auth, R"({"scenario":{"name":"x","swarm":{"count":"many"}}})").status, 400);
+    const auto created = post(auth, body);
+    ASSERT_EQ(created.status, 201) << created.body;
+    EXPECT_EQ(json::parse(created.body)["id"], 2);
+    const json list = json::parse(http_get(server.port(), "/api/missions").body);
+    ASSERT_EQ(list.size(), 2u);
+    EXPECT_EQ(list[1]["name"], "drill");
+    EXPECT_EQ(list[1]["robots"], 30);
+    EXPECT_EQ(list[1]["seed"], 7);
+    const json detail = json::parse(http_get(server.port(), "/api/missions/2").body);
+    EXPECT_TRUE(detail["scenario_json"]["world"].is_object());
+    EXPECT_EQ(http_get(server.port(), "/api/missions/9").status, 404);
+
+    WsClient client(server.port());
+    client.send_text(R"({"type":"hello","mission":2})");
+    const json welcome = client.read_type("welcome");
+    EXPECT_EQ(welcome["mission"]["name"], "drill");
+    EXPECT_EQ(decode(client.read_frame()).robots.size(), 30u);
+    const auto later = decode(client.read_frame());  // a tick of mission 2's own loop
+    EXPECT_GE(metric(server.port(), "swarmpilot_ticks_total{mission=\"2\"}"), later.tick);
+}
+
+TEST(WebSocket, TraversalAttemptsGet404) {
+    const auto web =
+        std::filesystem::temp_directory_path() / ("swarmpilot-web-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(web);
+    std::filesystem::create_directories(web);
+    std::ofstream(web / "index.html") << "<title>swarmpilot console</title>";
+    std::filesystem::create_symlink("/etc/hostname", web / "outside.txt");
+    ServerProcess server(server_args({"--web", web.string()}));
+    for (const std::string target :
+         {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/%2E%2E%2FCMakeLists.txt",
+          "/..%2fCMakeLists.txt", "/.%2e/.%2e/etc/passwd", "//etc/passwd", "/outside.txt",
+          "/%00index.html", "/index.html%00", "/..\\CMakeLists.txt"}) {
+        EXPECT_EQ(http_get(server.port(), target).status, 404) << target;
+    }
+    EXPECT_EQ(http_get(server.port(), "/index.html").status, 200);
+    std::filesystem::remove_all(web);
+}
+
+TEST(WebSocket, SigtermClosesClientsWithGoingAwayAndExitsZero) {
+    ServerProcess server(server_args());
+    WsClient client(server.port());
+    hello_observer(client);
+    client.read_frame();
+    std::thread stopper([&] {
+        const int status = server.stop(SIGTERM);
+        EXPECT_TRUE(WIFEXITED(status));
+        EXPECT_EQ(WEXITSTATUS(status), 0);
+    });
+    while (client.read(10s)) {
+    }
+    stopper.join();
+    EXPECT_EQ(client.close_code(), 1001);
+    EXPECT_NE(server.output().find("swarmpilot: stopped"), std::string::npos);
+}

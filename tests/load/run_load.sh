@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The load benchmark of issue 7: a release server with an open field of ROBOTS robots (spawned at
+# the benchmark density, 0.3 robots/m^2), OBSERVERS load clients for SECONDS, the JSON report on
+# stdout. Usage: tests/load/run_load.sh ROBOTS OBSERVERS SECONDS [serve options...]
+set -euo pipefail
+robots=${1:?robots}; observers=${2:?observers}; seconds=${3:?seconds}; shift 3
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin=${SWARMPILOT_BUILD:-$root/build/release}
+work=$(mktemp -d)
+trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
+
+node -e '
+  const fs = require("fs");
+  const [src, out, n] = process.argv.slice(1);
+  const s = JSON.parse(fs.readFileSync(src, "utf8"));
+  const side = Math.sqrt(Number(n) / 0.3) + 2;
+  s.name = `open_field_${n}`;
+  s.world.bounds = [0, 0, side, side];
+  s.swarm.count = Number(n);
+  s.swarm.spawn.box = [1, 1, side - 1, side - 1];
+  delete s.route; delete s.goal;
+  fs.writeFileSync(out, JSON.stringify(s));
+' "$root/sim/scenarios/open_field.json" "$work/scenario.json" "$robots"
+
+"$bin/server/swarmpilot" serve --port 0 --db "$work/load.db" --scenario "$work/scenario.json" \
+  --max-clients $((observers + 16)) "$@" > "$work/serve.out" 2>&1 &
+server=$!
+for _ in $(seq 100); do
+  port=$(grep -o 'console: http://127.0.0.1:[0-9]*' "$work/serve.out" | grep -o '[0-9]*$' || true)
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { cat "$work/serve.out" >&2; exit 1; }
+"$bin/tests/load/swarm_load" --port "$port" --observers "$observers" --seconds "$seconds"

@@ -1,0 +1,55 @@
+// Tests that measure delivery under load: they run alone (ctest RUN_SERIAL), because on a 2-core
+// machine another test's CPU would starve the server and cost frames that no slow client caused.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "live_server.hpp"
+#include "server_process.hpp"
+
+using namespace std::chrono_literals;
+using namespace testing_support;
+
+TEST(WebSocket, AStalledClientIsDroppedWithoutSlowingTheOthers) {
+    // 1,000 robots: 8 KB frames, so that a client that does not read fills its buffers in
+    // seconds. 49 healthy observers read on their own threads.
+    ServerProcess server(server_args({"--scenario", temp_scenario("stall", 1000), "--stall-timeout",
+                                      "1", "--send-buffer", "65536"}));
+    WsClient stalled(server.port(), WsOptions{"", 4096});
+    hello_observer(stalled, "stalled");
+    const auto rss_start = resident_kib(server.pid());
+    constexpr int kHealthy = 49;
+    std::vector<std::thread> readers;
+    std::vector<std::uint64_t> received(kHealthy), span(kHealthy);
+    std::atomic<int> failures{0};
+    for (int i = 0; i < kHealthy; ++i) {
+        readers.emplace_back([&, i] {
+            try {
+                WsClient client(server.port());
+                hello_observer(client, "healthy " + std::to_string(i));
+                const auto first = decode(client.read_frame()).tick;
+                std::uint64_t last = first, count = 1;
+                const auto until = std::chrono::steady_clock::now() + 8s;
+                while (std::chrono::steady_clock::now() < until) {
+                    last = decode(client.read_frame()).tick;
+                    ++count;
+                }
+                received[i] = count;
+                span[i] = last - first + 1;
+            } catch (const std::exception&) {
+                ++failures;
+            }
+        });
+    }
+    for (auto& t : readers)
+        t.join();
+    EXPECT_EQ(failures, 0);
+    for (int i = 0; i < kHealthy; ++i)
+        EXPECT_GE(received[i] * 100, span[i] * 99) << "client " << i << " lost frames";
+    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_closed_total{reason=\"stalled\"}"), 1);
+    EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total"), 1);
+    // What is queued is at most a frame and a few control messages a client, not a backlog.
+    EXPECT_LT(metric(server.port(), "swarmpilot_outbound_queued_bytes"), 60 * 9000);
+    EXPECT_LT(resident_kib(server.pid()), rss_start + 64 * 1024);
+}
