@@ -2,4 +2,5 @@
 file(GLOB DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(swarm_db STATIC ${DB_SOURCES})
 target_include_directories(swarm_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_db PUBLIC swarm_proto PRIVATE SQLite::SQLite3)
+target_link_libraries(swarm_db PUBLIC swarm_proto PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json
+                                                 Threads::Threads)

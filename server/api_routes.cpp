@@ -1,16 +1,30 @@
 #include "api_routes.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <nlohmann/json.hpp>
 
+#include "db/session_store.hpp"
 #include "operator_token.hpp"
+#include "session_review.hpp"
 
 namespace server {
 namespace {
 
 using json = nlohmann::json;
 
+ApiReply plain_reply(int status, std::string content_type, std::string body) {
+    ApiReply reply;
+    reply.status = status;
+    reply.content_type = std::move(content_type);
+    reply.body = std::move(body);
+    return reply;
+}
+
 ApiReply json_reply(int status, const json& body) {
-    return {status, "application/json", body.dump() + "\n", ""};
+    return plain_reply(status, "application/json", body.dump() + "\n");
 }
 
 ApiReply error_reply(int status, const std::string& message) {
@@ -39,6 +53,45 @@ json status_json(const MissionStatus& s) {
 
 std::string path_of(const std::string& target) {
     return target.substr(0, target.find('?'));
+}
+
+// The integer value of `key` in the target's query, or `fallback` when absent or malformed.
+std::int64_t query_integer(const std::string& target, const std::string& key,
+                           std::int64_t fallback) {
+    const auto query = target.find('?');
+    if (query == std::string::npos)
+        return fallback;
+    std::string_view rest(target);
+    rest.remove_prefix(query + 1);
+    while (!rest.empty()) {
+        const auto amp = rest.find('&');
+        const std::string_view pair = rest.substr(0, amp);
+        if (pair.starts_with(key + "=")) {
+            try {
+                std::size_t used = 0;
+                const std::string value(pair.substr(key.size() + 1));
+                const auto number = std::stoll(value, &used);
+                return used == value.size() ? number : fallback;
+            } catch (const std::exception&) {
+                return fallback;
+            }
+        }
+        if (amp == std::string_view::npos)
+            break;
+        rest.remove_prefix(amp + 1);
+    }
+    return fallback;
+}
+
+std::optional<std::int64_t> parse_id(const std::string& text) {
+    try {
+        std::size_t used = 0;
+        const auto id = std::stoll(text, &used);
+        if (used == text.size() && id > 0)
+            return id;
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
 }
 
 bool is_operator(const ApiRequest& request, const Hub& hub) {
@@ -91,16 +144,8 @@ ApiReply create_mission(const ApiRequest& request, Hub& hub) {
 }
 
 ApiReply mission_detail(const std::string& id_text, Hub& hub) {
-    std::int64_t id = 0;
-    try {
-        std::size_t used = 0;
-        id = std::stoll(id_text, &used);
-        if (used != id_text.size())
-            throw std::invalid_argument(id_text);
-    } catch (const std::exception&) {
-        return error_reply(404, "no mission " + id_text);
-    }
-    const auto mission = hub.missions.find(id);
+    const auto id = parse_id(id_text);
+    const auto mission = id ? hub.missions.find(*id) : nullptr;
     if (!mission)
         return error_reply(404, "no mission " + id_text);
     json reply = status_json(mission->status());
@@ -108,7 +153,100 @@ ApiReply mission_detail(const std::string& id_text, Hub& hub) {
     return json_reply(200, reply);
 }
 
+ApiReply list_sessions(const std::string& target, db::SessionStore& store) {
+    const auto offset = std::max<std::int64_t>(0, query_integer(target, "offset", 0));
+    const auto limit = std::clamp<std::int64_t>(query_integer(target, "limit", 50), 1, 500);
+    json sessions = json::array();
+    for (const auto& s : store.list(offset, limit))
+        sessions.push_back(json::parse(session_json(s)));
+    return json_reply(
+        200,
+        {{"total", store.count()}, {"offset", offset}, {"limit", limit}, {"sessions", sessions}});
+}
+
+ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
+    auto log = store.load(id);
+    if (!log)
+        return error_reply(404, "no recorded session " + std::to_string(id));
+    json reply = json::parse(session_json(log->session));
+    json events = json::array();
+    for (const auto& e : log->events) {
+        json payload = json::parse(e.payload, nullptr, false);
+        events.push_back({{"tick", e.tick}, {"kind", e.kind}, {"payload", payload}});
+    }
+    json commands = json::array();
+    for (const auto& c : log->commands) {
+        commands.push_back({{"tick", c.tick},
+                            {"seq", c.seq},
+                            {"client", c.client},
+                            {"d_speed", c.command.d_speed},
+                            {"d_zones", c.command.d_zones},
+                            {"d_angle_deg", c.command.d_angle_deg}});
+    }
+    reply["events"] = events;
+    reply["commands"] = commands;
+    reply["keyframes"] = log->keyframe_ticks.size();
+    reply["hashes"] = log->hashes.size();
+    reply["scenario_json"] = json::parse(log->session.scenario_json, nullptr, false);
+    return json_reply(200, reply);
+}
+
+ApiReply session_export(std::int64_t id, const std::string& target, db::SessionStore& store) {
+    const auto every = std::clamp<std::int64_t>(query_integer(target, "every", 30), 1, 1000000);
+    static std::atomic<int> counter{0};
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("swarmpilot-export-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(counter++) + ".csv");
+    if (!export_session_csv(store, id, static_cast<int>(every), file))
+        return error_reply(404, "no recorded session " + std::to_string(id));
+    ApiReply reply = plain_reply(200, "text/csv; charset=utf-8", "");
+    reply.file = file;
+    reply.download_name = "session-" + std::to_string(id) + ".csv";
+    return reply;
+}
+
+// /api/sessions/ID[/series|/export.csv] against the store.
+ApiReply session_route(const std::string& path, const std::string& target,
+                       db::SessionStore& store) {
+    static constexpr std::string_view kPrefix = "/api/sessions/";
+    const std::string rest = path.substr(kPrefix.size());
+    const auto slash = rest.find('/');
+    const auto id = parse_id(rest.substr(0, slash));
+    const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
+    if (!id)
+        return error_reply(404, "no recorded session " + rest.substr(0, slash));
+    if (tail.empty())
+        return session_detail(*id, store);
+    if (tail == "/series") {
+        auto series = session_series(store, *id);
+        if (!series)
+            return error_reply(404, "no recorded session " + std::to_string(*id));
+        return plain_reply(200, "application/json", *series + "\n");
+    }
+    if (tail == "/export.csv")
+        return session_export(*id, target, store);
+    return error_reply(404, "no API route " + path);
+}
+
 }  // namespace
+
+std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
+    const std::string path = path_of(request.target);
+    if (path != "/api/sessions" && !path.starts_with("/api/sessions/"))
+        return std::nullopt;
+    if (request.method != "GET" && request.method != "HEAD")
+        return [] { return method_not_allowed("GET, HEAD"); };
+    return [path, target = request.target, db_path = hub.options.db_path] {
+        try {
+            db::SessionStore store(db_path);
+            if (path == "/api/sessions")
+                return list_sessions(target, store);
+            return session_route(path, target, store);
+        } catch (const std::exception& e) {
+            return error_reply(500, std::string("session store: ") + e.what());
+        }
+    };
+}
 
 std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     const std::string path = path_of(request.target);
@@ -116,7 +254,7 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     if (path == "/healthz") {
         if (!get)
             return method_not_allowed("GET, HEAD");
-        return ApiReply{200, "text/plain; charset=utf-8", "ok\n", ""};
+        return plain_reply(200, "text/plain; charset=utf-8", "ok\n");
     }
     if (path == "/metrics") {
         if (!get)
@@ -124,8 +262,12 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
         std::vector<MissionMetrics> missions;
         for (const auto& m : hub.missions.all())
             missions.push_back(m->metrics());
-        return ApiReply{200, "text/plain; version=0.0.4; charset=utf-8",
-                        render_metrics(hub.metrics, missions), ""};
+        const auto r = hub.recorder.stats();
+        const RecorderMetrics recorder{
+            r.batches,     r.rows, r.queued_rows, r.keyframes_written, r.keyframes_deferred,
+            r.max_commit_s};
+        return plain_reply(200, "text/plain; version=0.0.4; charset=utf-8",
+                           render_metrics(hub.metrics, missions, recorder));
     }
     if (path == "/api/missions") {
         if (request.method == "POST")

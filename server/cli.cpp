@@ -7,6 +7,7 @@
 #include "lab_command.hpp"
 #include "run_command.hpp"
 #include "serve_command.hpp"
+#include "sessions_command.hpp"
 
 namespace server {
 
@@ -19,6 +20,7 @@ int run_cli(int argc, char** argv) {
     add_run_command(app, run);
     add_fuzzy_command(app, run);
     add_lab_command(app, run);
+    add_sessions_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -89,7 +89,32 @@ http::message_generator file_response(const Asked& request, const Request& raw,
     return response;
 }
 
+// A reply whose body is a file the API wrote for this request: opened, then deleted (the open
+// file stays readable until it is sent).
+http::message_generator file_reply(const Asked& asked, const ApiReply& reply) {
+    http::file_body::value_type body;
+    beast::error_code ec;
+    body.open(reply.file.c_str(), beast::file_mode::scan, ec);
+    std::error_code ignored;
+    std::filesystem::remove(reply.file, ignored);
+    if (ec)
+        return text_response(asked, http::status::internal_server_error, "export failed\n");
+    const auto size = body.size();
+    http::response<http::file_body> response{std::piecewise_construct,
+                                             std::make_tuple(std::move(body)),
+                                             std::make_tuple(http::status::ok, asked.version)};
+    response.set(http::field::server, "swarmpilot");
+    response.set(http::field::content_type, reply.content_type);
+    response.set(http::field::content_disposition,
+                 "attachment; filename=\"" + reply.download_name + "\"");
+    response.content_length(size);
+    response.keep_alive(asked.keep_alive);
+    return response;
+}
+
 http::message_generator api_response(const Asked& asked, const ApiReply& reply) {
+    if (!reply.file.empty())
+        return file_reply(asked, reply);
     auto response = text_response(asked, static_cast<http::status>(reply.status), reply.body,
                                   reply.content_type);
     if (!reply.allow.empty())
@@ -134,7 +159,25 @@ private:
         const Asked asked{request.version(), request.keep_alive(), request.method()};
         if (beast::websocket::is_upgrade(request))
             return upgrade(std::move(request), asked);
+        if (auto job = session_api_job(api_request(request), *hub_))
+            return run_job(std::move(*job), asked);
         write(respond(request, asked), asked.keep_alive);
+    }
+
+    static ApiRequest api_request(const Request& request) {
+        return {std::string(request.method_string()), std::string(request.target()), request.body(),
+                std::string(request[http::field::authorization]),
+                std::string(request[http::field::origin])};
+    }
+
+    // Off the socket threads: the answer may need a re-simulation.
+    void run_job(ApiJob job, Asked asked) {
+        hub_->work.post([self = shared_from_this(), job = std::move(job), asked] {
+            auto reply = std::make_shared<ApiReply>(job());
+            asio::post(self->stream_.get_executor(), [self, reply, asked] {
+                self->write(api_response(asked, *reply), asked.keep_alive);
+            });
+        });
     }
 
     void upgrade(Request request, const Asked& asked) {
@@ -153,10 +196,7 @@ private:
     }
 
     http::message_generator respond(const Request& request, const Asked& asked) {
-        ApiRequest api{std::string(request.method_string()), std::string(request.target()),
-                       request.body(), std::string(request[http::field::authorization]),
-                       std::string(request[http::field::origin])};
-        if (auto reply = handle_api(api, *hub_))
+        if (auto reply = handle_api(api_request(request), *hub_))
             return api_response(asked, *reply);
         if (path_of(request.target()) == "/ws")
             return text_response(asked, http::status::upgrade_required, "WebSocket only\n");
@@ -184,6 +224,7 @@ private:
     }
 
     void write(http::message_generator message, bool keep_alive) {
+        stream_.expires_after(std::chrono::seconds(options().request_timeout_s * 4));
         beast::async_write(
             stream_, std::move(message),
             [self = shared_from_this(), keep_alive](beast::error_code ec, std::size_t) {
@@ -303,6 +344,13 @@ void HttpServer::run() {
     impl_->io.run();
     for (auto& t : helpers)
         t.join();
+    // The io threads have stopped: nothing else touches the missions now.
+    for (const auto& mission : impl_->hub->missions.all())
+        mission->end_recording();
+}
+
+int HttpServer::sessions_marked_crashed() const {
+    return impl_->hub->recorder.stats().sessions_marked_crashed;
 }
 
 void HttpServer::stop() {

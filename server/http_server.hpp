@@ -18,6 +18,8 @@ public:
     HttpServer& operator=(const HttpServer&) = delete;
 
     std::uint16_t port() const;
+    // Sessions that a crash had left open, marked "crashed" when this server opened the store.
+    int sessions_marked_crashed() const;
     // Serves on options.io_threads threads until stop() or SIGINT/SIGTERM; then stops accepting,
     // closes every WebSocket with 1001 (waiting at most 3 s for them), stops the missions and
     // returns.

@@ -61,7 +61,8 @@ void histogram(std::ostringstream& out, const std::string& labels, const Histogr
 
 }  // namespace
 
-std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetrics>& missions) {
+std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetrics>& missions,
+                           const RecorderMetrics& r) {
     std::ostringstream out;
     out.precision(9);
     family(out, "swarmpilot_tick_duration_seconds", "histogram",
@@ -89,6 +90,7 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
     out << "swarmpilot_clients{role=\"observer\"} " << m.observers.load() << '\n'
         << "swarmpilot_clients{role=\"operator\"} " << m.operators.load() << '\n'
         << "swarmpilot_clients{role=\"pilot\"} " << pilots << '\n'
+        << "swarmpilot_clients{role=\"replay\"} " << m.replay_viewers.load() << '\n'
         << "swarmpilot_clients{role=\"none\"} " << m.unjoined.load() << '\n';
     family(out, "swarmpilot_commands_accepted_total", "counter", "Pilot commands accepted.");
     sample(out, "swarmpilot_commands_accepted_total", m.commands_accepted.load());
@@ -115,6 +117,20 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
     family(out, "swarmpilot_outbound_queued_bytes", "gauge",
            "Bytes waiting in the clients' send queues (frames and control messages).");
     sample(out, "swarmpilot_outbound_queued_bytes", m.queued_bytes.load());
+    family(out, "swarmpilot_recorder_batches_total", "counter",
+           "Transactions the recorder committed.");
+    sample(out, "swarmpilot_recorder_batches_total", r.batches);
+    family(out, "swarmpilot_recorder_rows_total", "counter", "Rows the recorder wrote.");
+    sample(out, "swarmpilot_recorder_rows_total", r.rows);
+    family(out, "swarmpilot_recorder_queued_rows", "gauge", "Rows waiting for the recorder.");
+    sample(out, "swarmpilot_recorder_queued_rows", r.queued_rows);
+    family(out, "swarmpilot_recorder_keyframes_written_total", "counter", "Keyframes recorded.");
+    sample(out, "swarmpilot_recorder_keyframes_written_total", r.keyframes_written);
+    family(out, "swarmpilot_recorder_keyframes_deferred_total", "counter",
+           "Keyframes put off because the disk was behind (offered again the next tick).");
+    sample(out, "swarmpilot_recorder_keyframes_deferred_total", r.keyframes_deferred);
+    family(out, "swarmpilot_recorder_commit_seconds_max", "gauge", "The longest commit so far.");
+    sample(out, "swarmpilot_recorder_commit_seconds_max", r.max_commit_s);
     family(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.");
     sample(out, "process_resident_memory_bytes", resident_memory_bytes());
     return out.str();

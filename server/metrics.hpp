@@ -40,7 +40,7 @@ struct ServerMetrics {
     std::atomic<std::uint64_t> frames_dropped{0};
     std::atomic<std::uint64_t> commands_accepted{0};
     std::array<std::atomic<std::uint64_t>, kErrorCodeCount> rejected{};  // by proto::ErrorCode
-    std::atomic<std::int64_t> observers{0}, operators{0}, unjoined{0};
+    std::atomic<std::int64_t> observers{0}, operators{0}, replay_viewers{0}, unjoined{0};
     std::atomic<std::uint64_t> connections_accepted{0};
     std::atomic<std::uint64_t> refused_origin{0}, refused_full{0};
     std::atomic<std::uint64_t> closed_stalled{0}, closed_oversize{0}, closed_binary{0};
@@ -60,8 +60,15 @@ struct MissionMetrics {
     Histogram::Snapshot tick_seconds;
 };
 
-std::string render_metrics(const ServerMetrics& metrics,
-                           const std::vector<MissionMetrics>& missions);
+// What the session recorder reports.
+struct RecorderMetrics {
+    std::uint64_t batches = 0, rows = 0, queued_rows = 0;
+    std::uint64_t keyframes_written = 0, keyframes_deferred = 0;
+    double max_commit_s = 0;
+};
+
+std::string render_metrics(const ServerMetrics& metrics, const std::vector<MissionMetrics>& missions,
+                           const RecorderMetrics& recorder);
 
 // The process's resident memory in bytes (from /proc/self/statm), 0 when unknown.
 std::uint64_t resident_memory_bytes();

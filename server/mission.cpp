@@ -6,9 +6,12 @@
 #include <boost/asio/strand.hpp>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "db/keyframe.hpp"
+#include "db/recorder.hpp"
 #include "proto/frame.hpp"
 #include "sim/simulation.hpp"
 #include "sim/worker_pool.hpp"
@@ -55,8 +58,48 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         if (config.sim_threads > 1)
             pool = std::make_unique<sim::WorkerPool>(config.sim_threads);
         make_simulation();
+        begin_session();
         publish_frame();
         update_status();
+    }
+
+    // --- recording ---------------------------------------------------------------------------
+
+    void begin_session() {
+        if (!config.recorder)
+            return;
+        session = config.recorder->begin_session({config.name, config.scenario.source_json,
+                                                  config.scenario.seed, SWARM_BUILD_ID,
+                                                  info.tick_hz, config.scenario.swarm.count});
+        session_open = true;
+        keyframe_due = true;
+        record_tick();
+    }
+
+    void end_session(const std::string& reason) {
+        if (!config.recorder || !session_open)
+            return;
+        config.recorder->end_session(session, reason);
+        session_open = false;
+    }
+
+    // The hash of every tick; a keyframe when one is due and the recorder is not behind (else it
+    // stays due and is offered again next tick).
+    void record_tick() {
+        if (!config.recorder)
+            return;
+        const auto tick = simulation->tick();
+        config.recorder->hash(session, tick, simulation->state_hash());
+        if (tick % static_cast<std::uint64_t>(config.keyframe_every_ticks) == 0)
+            keyframe_due = true;
+        if (keyframe_due)
+            keyframe_due =
+                !config.recorder->keyframe(session, tick, db::encode_keyframe(simulation->state()));
+    }
+
+    void record_event(const std::string& kind, const json& fields) {
+        if (config.recorder)
+            config.recorder->event(session, simulation->tick(), kind, fields.dump());
     }
 
     // --- ticking -----------------------------------------------------------------------------
@@ -97,6 +140,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             next_tick = began;
         simulation->step(pending);
         pending = {};
+        record_tick();
         ticks.fetch_add(1, std::memory_order_relaxed);
         publish_frame();
         broadcast_frame();
@@ -152,6 +196,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void event(const std::string& kind, const json& fields) {
+        record_event(kind, fields);
         broadcast_control(proto::make_event(kind, simulation->tick(), fields.dump()));
     }
 
@@ -178,6 +223,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         std::lock_guard lock(status_mutex);
         status.info = info;
         status.seed = config.scenario.seed;
+        status.session = session;
         status.tick = simulation->tick();
         status.time = simulation->time();
         status.paused = paused;
@@ -190,6 +236,9 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void join(MissionMember member) {
         members.push_back(member);
+        record_event(
+            "join",
+            {{"client", member.id}, {"name", member.name}, {"role", role_name(member.role)}});
         reply(member, proto::make_welcome(member.id, role_name(member.role), info, pilot));
         if (auto client = member.client.lock())
             client->send_frame(last_frame);
@@ -199,6 +248,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void leave(std::int64_t id) {
         std::erase_if(members, [id](const MissionMember& m) { return m.id == id; });
+        record_event("leave", {{"client", id}});
         if (pilot == id) {
             pilot.reset();
             event("release_control", {{"previous", id}, {"reason", "disconnected"}});
@@ -231,6 +281,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             return;
         }
         pending = merged;
+        if (config.recorder) {
+            config.recorder->command(session, simulation->tick() + 1, c.seq,
+                                     std::to_string(m.id) + " " + m.name, c.command);
+        }
         metrics.commands_accepted.fetch_add(1, std::memory_order_relaxed);
         reply(m, proto::make_ack(c.seq, simulation->tick() + 1));
     }
@@ -304,8 +358,12 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
                 update_status();
                 return;
             case proto::MissionVerb::reset:
+                // A reset ends the recorded session; the fresh run is a session of its own.
+                record_event("reset", {{"by", m.id}});
+                end_session("reset");
                 make_simulation();
-                event("reset", {{"by", m.id}});
+                begin_session();
+                broadcast_control(proto::make_event("reset", 0, json{{"by", m.id}}.dump()));
                 show_now();
                 return;
         }
@@ -339,6 +397,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     std::optional<std::int64_t> pilot;
     SharedText last_frame;
     bool presence_dirty = false;
+    std::int64_t session = 0;
+    bool session_open = false;
+    bool keyframe_due = false;
+    bool keyframe_deferred = false;
     bool paused = false;
     bool stopped = false;
     Clock::time_point next_tick;
@@ -364,6 +426,10 @@ void Mission::stop() {
         impl->stopped = true;
         impl->timer.cancel();
     });
+}
+
+void Mission::end_recording() {
+    impl_->end_session("shutdown");
 }
 
 const proto::MissionInfo& Mission::info() const {

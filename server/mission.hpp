@@ -14,6 +14,10 @@
 #include "proto/messages.hpp"
 #include "sim/scenario.hpp"
 
+namespace db {
+class Recorder;
+}
+
 namespace boost::asio {
 class io_context;
 }
@@ -41,6 +45,11 @@ struct MissionConfig {
     std::string name;
     sim::Scenario scenario;
     int sim_threads = 1;  // threads for the simulation's phases, 1 .. 64
+    // Records the mission's sessions (nullptr: not recorded). Each start and each reset begins a
+    // session; commands, events and a state hash every tick go in, and a keyframe every
+    // `keyframe_every_ticks` ticks.
+    db::Recorder* recorder = nullptr;
+    int keyframe_every_ticks = 150;
 };
 
 // A snapshot for the HTTP API.
@@ -50,6 +59,7 @@ struct MissionStatus {
     std::uint64_t tick = 0;
     double time = 0;  // s of simulated time
     bool paused = false;
+    std::int64_t session = 0;  // the recorded session now being written, 0 when not recorded
     std::size_t robots = 0;
     std::size_t clients = 0;
     std::optional<std::int64_t> pilot;
@@ -65,6 +75,8 @@ public:
 
     void start();  // begins ticking at 1/dt Hz
     void stop();   // stops ticking for good; members are closed by their sessions
+    // Ends the recorded session with reason "shutdown". Call once the io threads have stopped.
+    void end_recording();
 
     const proto::MissionInfo& info() const;
     const sim::Scenario& scenario() const;

@@ -5,22 +5,18 @@
 namespace server {
 
 MissionRegistry::MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics,
-                                 std::size_t max_missions, int max_robots, int sim_threads)
-    : io_(io),
-      metrics_(metrics),
-      max_missions_(max_missions),
-      max_robots_(max_robots),
-      sim_threads_(sim_threads) {}
+                                 db::Recorder& recorder, const ServerOptions& options)
+    : io_(io), metrics_(metrics), recorder_(recorder), options_(options) {}
 
 std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::string name,
                                                  bool enforce_robot_limit) {
-    if (enforce_robot_limit && scenario.swarm.count > max_robots_) {
+    if (enforce_robot_limit && scenario.swarm.count > options_.max_robots) {
         throw MissionRefused(400, "scenario swarm.count: " + std::to_string(scenario.swarm.count) +
                                       " robots, over this server's limit of " +
-                                      std::to_string(max_robots_) + " (--max-robots)");
+                                      std::to_string(options_.max_robots) + " (--max-robots)");
     }
     std::lock_guard lock(mutex_);
-    if (missions_.size() >= max_missions_) {
+    if (missions_.size() >= options_.max_missions) {
         throw MissionRefused(409, "this server already runs " + std::to_string(missions_.size()) +
                                       " missions, its limit (--max-missions)");
     }
@@ -28,7 +24,9 @@ std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::st
     config.id = next_id_;
     config.name = name.empty() ? scenario.name : std::move(name);
     config.scenario = std::move(scenario);
-    config.sim_threads = sim_threads_;
+    config.sim_threads = options_.sim_threads;
+    config.recorder = &recorder_;
+    config.keyframe_every_ticks = options_.keyframe_every_ticks;
     std::shared_ptr<Mission> mission;
     try {
         mission = std::make_shared<Mission>(io_, std::move(config), metrics_);

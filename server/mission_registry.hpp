@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mission.hpp"
+#include "server_options.hpp"
 
 namespace server {
 
@@ -21,8 +22,9 @@ public:
 
 class MissionRegistry {
 public:
-    MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics, std::size_t max_missions,
-                    int max_robots, int sim_threads);
+    // Every mission records into `recorder`.
+    MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics, db::Recorder& recorder,
+                    const ServerOptions& options);
 
     // Creates and starts a mission. `enforce_robot_limit` is false for the server's own default
     // mission (its operator chose the file). Throws MissionRefused.
@@ -36,9 +38,8 @@ public:
 private:
     boost::asio::io_context& io_;
     ServerMetrics& metrics_;
-    std::size_t max_missions_;
-    int max_robots_;
-    int sim_threads_;
+    db::Recorder& recorder_;
+    const ServerOptions& options_;
     mutable std::mutex mutex_;
     std::vector<std::shared_ptr<Mission>> missions_;
     std::int64_t next_id_ = 1;

@@ -15,7 +15,6 @@ namespace {
 
 struct ServeArgs {
     ServerOptions options;
-    std::string db_path = "swarmpilot.db";
 };
 
 std::filesystem::path default_web_dir() {
@@ -56,14 +55,19 @@ int serve(ServeArgs args) {
     if (args.options.operator_token.empty())
         return 2;
     try {
-        db::Database store(args.db_path);
-        db::migrate(store);
+        {
+            db::Database store(args.options.db_path);
+            db::migrate(store);
+        }
         HttpServer http(args.options);
         const std::string url =
             "http://" + args.options.host + ":" + std::to_string(http.port()) + "/";
         std::cout << "swarmpilot serving " << args.options.web_dir.string() << ", sessions in "
-                  << args.db_path << "\n"
-                  << "mission 1: " << args.options.scenario << "\n";
+                  << args.options.db_path << "\n";
+        if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
+            std::cout << crashed << " session(s) left open by an earlier crash marked crashed\n";
+        }
+        std::cout << "mission 1: " << args.options.scenario << "\n";
         if (!is_loopback(args.options.host)) {
             std::cout << "note: listening beyond loopback; browsers that reach this server by a "
                          "name other than "
@@ -92,7 +96,7 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--host", o.host, "Address to bind (loopback by default)")
         ->capture_default_str();
     cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
-    cmd->add_option("--db", args->db_path, "SQLite session store")->capture_default_str();
+    cmd->add_option("--db", args->options.db_path, "SQLite session store")->capture_default_str();
     cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
         ->capture_default_str();
     cmd->add_option("--operator-token", o.operator_token,
@@ -106,6 +110,10 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     cmd->add_option("--sim-threads", o.sim_threads, "Threads for each mission's simulation step")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--work-threads", o.work_threads,
+                    "Threads for replays, session series and exports")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     cmd->add_option("--max-clients", o.max_clients, "WebSocket connections; more get close 1013")

@@ -8,15 +8,17 @@
 namespace server {
 
 struct ServerOptions {
-    std::string host = "127.0.0.1";   // loopback unless told otherwise
-    std::uint16_t port = 8080;        // 0 picks a free port
-    std::filesystem::path web_dir;    // the console's files
-    std::string scenario = "zigzag";  // the default mission's scenario: a name or a path
-    std::string operator_token;       // 16..128 URL-safe characters (see operator_token.hpp)
+    std::string host = "127.0.0.1";         // loopback unless told otherwise
+    std::uint16_t port = 8080;              // 0 picks a free port
+    std::filesystem::path web_dir;          // the console's files
+    std::string scenario = "zigzag";        // the default mission's scenario: a name or a path
+    std::string db_path = "swarmpilot.db";  // the session store (migrated before the server starts)
+    std::string operator_token;             // 16..128 URL-safe characters (see operator_token.hpp)
     std::vector<std::string> allowed_origins;  // beyond loopback and the server's own origin
 
-    int io_threads = 2;   // threads serving sockets and ticking missions, 1 .. 64
-    int sim_threads = 1;  // threads for each mission's simulation step, 1 .. 64
+    int io_threads = 2;    // threads serving sockets and ticking missions, 1 .. 64
+    int sim_threads = 1;   // threads for each mission's simulation step, 1 .. 64
+    int work_threads = 1;  // threads for replays, series and exports, 1 .. 64
 
     // HTTP
     std::size_t max_header_bytes = 8 * 1024;
@@ -37,6 +39,7 @@ struct ServerOptions {
     double message_burst = 100;
 
     // Missions
+    int keyframe_every_ticks = 150;  // a full state in the recording this often (5 s at 30 Hz)
     std::size_t max_missions = 8;
     int max_robots = 20000;  // per mission created over the API
 };

@@ -6,8 +6,10 @@
 #include <boost/beast/websocket.hpp>
 #include <chrono>
 
+#include "db/session_store.hpp"
 #include "operator_token.hpp"
 #include "rate_limiter.hpp"
+#include "replay_viewer.hpp"
 
 namespace server {
 
@@ -92,6 +94,7 @@ private:
             hub_->connections.remove(id_);
         if (mission_)
             mission_->leave(id_);
+        replay_.reset();
         if (role_gauge_)
             role_gauge_->fetch_sub(1);
         role_gauge_ = nullptr;
@@ -179,26 +182,31 @@ private:
         auto& message = std::get<proto::ClientMessage>(parsed);
         if (auto* hello = std::get_if<proto::Hello>(&message))
             return on_hello(*hello);
-        if (!mission_)
+        if (!mission_ && !replay_)
             return refuse(proto::ErrorCode::forbidden, "send hello first");
         if (auto* ping = std::get_if<proto::Ping>(&message)) {
             return queue_control(
                 std::make_shared<const std::string>(proto::make_pong(ping->t, unix_now())));
         }
-        if (std::holds_alternative<proto::ReplayControl>(message)) {
+        if (auto* control = std::get_if<proto::ReplayControl>(&message)) {
+            if (!replay_) {
+                return refuse(proto::ErrorCode::forbidden,
+                              "replay: this connection watches a live mission, not a recording");
+            }
+            return replay_->control(*control);
+        }
+        if (replay_) {
             return refuse(proto::ErrorCode::forbidden,
-                          "replay: this connection watches a live mission, not a recording");
+                          "this connection watches a recording; only replay and ping apply");
         }
         mission_->receive(id_, std::move(message));
     }
 
     void on_hello(const proto::Hello& hello) {
-        if (mission_)
+        if (mission_ || replay_)
             return refuse(proto::ErrorCode::bad_value, "hello: already sent on this connection");
-        if (hello.replay) {
-            return refuse(proto::ErrorCode::not_found,
-                          "hello.replay: no recorded session " + std::to_string(*hello.replay));
-        }
+        if (hello.replay)
+            return open_replay(*hello.replay);
         if (hello.role == proto::Role::operator_ &&
             !tokens_equal(hello.token.value_or(""), hub_->options.operator_token)) {
             return refuse(proto::ErrorCode::forbidden, "hello.token: not the operator token");
@@ -217,6 +225,24 @@ private:
         role_gauge_->fetch_add(1);
         mission_ = std::move(mission);
         mission_->join({id_, name, hello.role, weak_from_this()});
+    }
+
+    void open_replay(std::int64_t session) {
+        bool exists = false;
+        try {
+            exists = db::SessionStore(hub_->options.db_path).find(session).has_value();
+        } catch (const std::exception&) {
+            exists = false;  // an unreadable store has no session to show
+        }
+        if (!exists) {
+            return refuse(proto::ErrorCode::not_found,
+                          "hello.replay: no recorded session " + std::to_string(session));
+        }
+        role_gauge_->fetch_sub(1);
+        role_gauge_ = &hub_->metrics.replay_viewers;
+        role_gauge_->fetch_add(1);
+        replay_ = std::make_unique<ReplayViewer>(hub_->work, hub_->options.db_path, session, id_,
+                                                 weak_from_this());
     }
 
     // --- writing -----------------------------------------------------------------------------
@@ -300,6 +326,7 @@ private:
     const std::int64_t id_;
     RateLimiter rate_;
     std::shared_ptr<Mission> mission_;
+    std::unique_ptr<ReplayViewer> replay_;
     std::atomic<std::int64_t>* role_gauge_ = nullptr;
 
     OutboundQueue queue_;

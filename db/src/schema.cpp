@@ -8,7 +8,7 @@ namespace {
 
 // Migration k takes a database from version k to k + 1. Never edit one that has shipped: add a
 // new one, and say in it why (a change that breaks replay of old recordings must say so here).
-constexpr std::array<const char*, 1> kMigrations = {
+constexpr std::array<const char*, 2> kMigrations = {
     // 0 -> 1: the first schema.
     R"sql(
     CREATE TABLE sessions (
@@ -53,6 +53,16 @@ constexpr std::array<const char*, 1> kMigrations = {
         PRIMARY KEY (session_id, tick)
     ) WITHOUT ROWID;
     )sql",
+    // 1 -> 2: the swarm size for session lists, and a cache of the per-tick series that plots
+    // show (computed once by re-simulation). Replay of version-1 recordings is unchanged.
+    R"sql(
+    ALTER TABLE sessions ADD COLUMN robots INTEGER NOT NULL DEFAULT 0;
+    CREATE TABLE series (
+        session_id INTEGER PRIMARY KEY REFERENCES sessions(id),
+        every      INTEGER NOT NULL,
+        json       TEXT    NOT NULL
+    );
+    )sql",
 };
 
 }  // namespace
@@ -62,13 +72,17 @@ int current_schema_version() {
 }
 
 void migrate(Database& database) {
+    migrate_to(database, current_schema_version());
+}
+
+void migrate_to(Database& database, int target) {
     const int found = database.user_version();
     if (found > current_schema_version()) {
         throw DatabaseError("database schema version " + std::to_string(found) +
                             " is newer than this build understands (" +
                             std::to_string(current_schema_version()) + "); use a newer swarmpilot");
     }
-    for (int version = found; version < current_schema_version(); ++version) {
+    for (int version = found; version < target; ++version) {
         database.execute("BEGIN IMMEDIATE");
         try {
             database.execute(kMigrations[static_cast<std::size_t>(version)]);

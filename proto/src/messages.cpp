@@ -188,7 +188,7 @@ SetLinks parse_set_links(Fields& f) {
 
 ReplayControl parse_replay(Fields& f) {
     ReplayControl r;
-    const std::string action = f.choice("action", {"play", "pause", "seek", "speed"});
+    const std::string action = f.choice("action", {"play", "pause", "seek", "speed", "step"});
     if (action == "play")
         r.action = ReplayVerb::play;
     if (action == "pause")
@@ -202,6 +202,15 @@ ReplayControl parse_replay(Fields& f) {
         r.speed = f.number("speed");
         if (*r.speed < 0.25 || *r.speed > 16) {
             fail(ErrorCode::bad_value, "replay.speed: must be within [0.25, 16]");
+        }
+    }
+    if (action == "step") {
+        r.action = ReplayVerb::step;
+        r.ticks = f.has("ticks") ? f.integer("ticks", -kMaxReplayStep) : 1;
+        if (*r.ticks > kMaxReplayStep || *r.ticks == 0) {
+            fail(ErrorCode::bad_value, "replay.ticks: must be a non-zero integer within [-" +
+                                           std::to_string(kMaxReplayStep) + ", " +
+                                           std::to_string(kMaxReplayStep) + "]");
         }
     }
     f.finish();
@@ -318,12 +327,14 @@ std::string encode_client_message(const ClientMessage& message) {
                                 : m.action == MissionVerb::resume ? "resume"
                                                                   : "reset"}};
             } else if constexpr (std::is_same_v<T, ReplayControl>) {
-                static constexpr const char* kVerbs[] = {"play", "pause", "seek", "speed"};
+                static constexpr const char* kVerbs[] = {"play", "pause", "seek", "speed", "step"};
                 j = {{"type", "replay"}, {"action", kVerbs[static_cast<int>(m.action)]}};
                 if (m.tick)
                     j["tick"] = *m.tick;
                 if (m.speed)
                     j["speed"] = number(*m.speed);
+                if (m.ticks)
+                    j["ticks"] = *m.ticks;
             } else {
                 j = {{"type", "ping"}, {"t", number(m.t)}};
             }
@@ -367,6 +378,18 @@ std::string make_event(const std::string& kind, std::uint64_t tick, const std::s
     j["kind"] = kind;
     j["tick"] = tick;
     return dump(j);
+}
+
+std::string make_replay_status(const ReplayStatus& s) {
+    return dump(
+        {{"type", "replay_status"},
+         {"session", s.session},
+         {"tick", s.tick},
+         {"last_tick", s.last_tick},
+         {"playing", s.playing},
+         {"speed", number(s.speed)},
+         {"hashes_checked", s.hashes_checked},
+         {"divergence_tick", s.divergence_tick ? json(*s.divergence_tick) : json(nullptr)}});
 }
 
 std::string make_pong(double t, double server_time) {

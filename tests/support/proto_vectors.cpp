@@ -24,6 +24,8 @@ const char* const kMessages[][2] = {
     {"mission reset", R"({"type":"mission","action":"reset"})"},
     {"replay seek", R"({"type":"replay","action":"seek","tick":900})"},
     {"replay speed", R"({"type":"replay","action":"speed","speed":0.25})"},
+    {"replay step back", R"({"type":"replay","action":"step","ticks":-1})"},
+    {"replay step zero", R"({"type":"replay","action":"step","ticks":0})"},
     {"ping", R"({"type":"ping","t":1234.5})"},
     {"invalid json", R"({"type":"command",)"},
     {"not an object", R"([1,2,3])"},

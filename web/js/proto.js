@@ -105,5 +105,5 @@ export const buildTakeControl = () => canonical({ type: 'take_control' });
 export const buildReleaseControl = () => canonical({ type: 'release_control' });
 export const buildSetLinks = (robots, up) => canonical({ type: 'set_links', robots, up });
 export const buildMission = (action) => canonical({ type: 'mission', action });
-export const buildReplay = (action, { tick, speed } = {}) => canonical({ type: 'replay', action, tick, speed });
+export const buildReplay = (action, { tick, speed, ticks } = {}) => canonical({ type: 'replay', action, tick, speed, ticks });
 export const buildPing = (t) => canonical({ type: 'ping', t });

@@ -25,6 +25,8 @@ public:
     void execute(const std::string& sql);
     int user_version();
     void set_user_version(int version);
+    // The raw connection, for db::Statement.
+    sqlite3* handle() const { return handle_; }
 
 private:
     sqlite3* handle_ = nullptr;

@@ -15,4 +15,7 @@ int current_schema_version();
 // was, when the database is newer than this build or a migration fails.
 void migrate(Database& database);
 
+// Brings `database` to `target` (<= current_schema_version()) only: for tests of migrations.
+void migrate_to(Database& database, int target);
+
 }  // namespace db

@@ -19,6 +19,7 @@ inline constexpr int kMaxJsonDepth = 8;
 inline constexpr std::size_t kMaxNameBytes = 64;
 inline constexpr std::size_t kMaxTokenBytes = 128;
 inline constexpr std::size_t kMaxLinkRobots = 10000;
+inline constexpr std::int64_t kMaxReplayStep = 100000;  // ticks one replay step may move
 
 enum class Role { observer, operator_ };
 
@@ -43,11 +44,12 @@ enum class MissionVerb { pause, resume, reset };
 struct MissionAction {
     MissionVerb action = MissionVerb::pause;
 };
-enum class ReplayVerb { play, pause, seek, speed };
+enum class ReplayVerb { play, pause, seek, speed, step };
 struct ReplayControl {
     ReplayVerb action = ReplayVerb::play;
-    std::optional<std::int64_t> tick;  // seek
-    std::optional<double> speed;       // speed, 0.25 .. 16
+    std::optional<std::int64_t> tick;   // seek
+    std::optional<double> speed;        // speed, 0.25 .. 16
+    std::optional<std::int64_t> ticks;  // step: +-1 .. kMaxReplayStep, default 1
 };
 struct Ping {
     double t = 0;
@@ -92,5 +94,16 @@ std::string make_presence(const std::vector<ClientInfo>& clients,
 std::string make_event(const std::string& kind, std::uint64_t tick,
                        const std::string& extra_json = "{}");
 std::string make_pong(double t, double server_time);
+
+// Where a replay viewer's cursor is (sent after every replay action and at the end).
+struct ReplayStatus {
+    std::int64_t session = 0;
+    std::uint64_t tick = 0, last_tick = 0;
+    bool playing = false;
+    double speed = 1;
+    std::uint64_t hashes_checked = 0;
+    std::optional<std::uint64_t> divergence_tick;  // the first tick whose hash did not match
+};
+std::string make_replay_status(const ReplayStatus& status);
 
 }  // namespace proto

@@ -1,4 +1,5 @@
 #include "db/schema.hpp"
+#include "db/statement.hpp"
 
 #include <gtest/gtest.h>
 
@@ -57,4 +58,26 @@ TEST(Schema, UnopenablePathNamesThePath) {
     } catch (const db::DatabaseError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x/y.db"), std::string::npos);
     }
+}
+
+TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
+    const auto path = temp_db("v1");
+    {
+        db::Database database(path.string());
+        db::migrate_to(database, 1);
+        database.execute(
+            "INSERT INTO sessions (mission_name, scenario_json, seed, build_id, tick_hz, "
+            "started_at) VALUES ('old', '{}', 5, 'b', 30, 'then')");
+    }
+    db::Database reopened(path.string());
+    EXPECT_EQ(reopened.user_version(), 1);
+    db::migrate(reopened);
+    EXPECT_EQ(reopened.user_version(), 2);
+    db::Statement row(reopened, "SELECT mission_name, seed, robots FROM sessions");
+    ASSERT_TRUE(row.step());
+    EXPECT_EQ(row.text(0), "old");
+    EXPECT_EQ(row.int64(1), 5);
+    EXPECT_EQ(row.int64(2), 0);
+    EXPECT_NO_THROW(reopened.execute("SELECT session_id, every, json FROM series"));
+    std::filesystem::remove(path);
 }

@@ -35,8 +35,9 @@ TEST(Messages, EveryClientMessageRoundTrips) {
         proto::ReleaseControl{},
         proto::SetLinks{{1, 2, 3}, true},
         proto::MissionAction{proto::MissionVerb::resume},
-        proto::ReplayControl{proto::ReplayVerb::seek, 42, std::nullopt},
-        proto::ReplayControl{proto::ReplayVerb::speed, std::nullopt, 16.0},
+        proto::ReplayControl{proto::ReplayVerb::seek, 42, std::nullopt, std::nullopt},
+        proto::ReplayControl{proto::ReplayVerb::speed, std::nullopt, 16.0, std::nullopt},
+        proto::ReplayControl{proto::ReplayVerb::step, std::nullopt, std::nullopt, -3},
         proto::Ping{99.25},
     };
     for (const auto& m : messages) {

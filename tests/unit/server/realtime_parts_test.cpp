@@ -109,7 +109,7 @@ TEST(Metrics, HistogramIsCumulativeAndRendered) {
     mission.id = 3;
     mission.ticks = 4;
     mission.tick_seconds = s;
-    const std::string text = render_metrics(m, {mission});
+    const std::string text = render_metrics(m, {mission}, {});
     EXPECT_NE(text.find("swarmpilot_tick_duration_seconds_bucket{mission=\"3\",le=\"0.005\"} 3"),
               std::string::npos);
     EXPECT_NE(text.find("swarmpilot_tick_duration_seconds_bucket{mission=\"3\",le=\"+Inf\"} 4"),

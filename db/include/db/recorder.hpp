@@ -1,0 +1,103 @@
+#pragma once
+// Records live missions into the session store from a writer thread of its own (DESIGN.md
+// section 5): the caller's calls only queue, so the real-time loop never waits for the disk. The
+// writer commits what has queued at most every `batch_interval` in one transaction, in WAL mode
+// with synchronous=NORMAL: a crashed process loses at most the last batch. Commands, events and
+// hashes are never dropped; when the disk falls behind, keyframes are refused (deferred: the
+// caller offers the next one later) until the backlog drains.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/manual_command.hpp"
+
+namespace db {
+
+class Database;
+
+struct SessionStart {
+    std::string mission_name;
+    std::string scenario_json;  // the scenario's source text
+    std::uint64_t seed = 0;     // the seed the mission runs with (may differ from the text's)
+    std::string build_id;
+    double tick_hz = 30;
+    int robots = 0;
+};
+
+struct RecorderOptions {
+    std::chrono::milliseconds batch_interval{250};   // at most this much data per transaction
+    std::size_t keyframe_backlog_bytes = 32u << 20;  // unwritten keyframe bytes before deferring
+};
+
+struct RecorderStats {
+    std::uint64_t batches = 0;
+    std::uint64_t rows = 0;
+    std::uint64_t keyframes_written = 0;
+    std::uint64_t keyframes_deferred = 0;
+    std::uint64_t queued_rows = 0;  // waiting for the writer now
+    double last_commit_s = 0, max_commit_s = 0;
+    int sessions_marked_crashed = 0;  // at open: sessions a crash had left open
+};
+
+class Recorder {
+public:
+    // Opens the database (migrated already), switches it to WAL, marks every session that a crash
+    // left open as ended with reason "crashed", and starts the writer. Throws DatabaseError.
+    explicit Recorder(const std::string& path, RecorderOptions options = {});
+    // Commits everything queued, then stops the writer.
+    ~Recorder();
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    // All thread-safe and quick.
+    std::int64_t begin_session(const SessionStart& start);  // the new session's id, at once
+    void command(std::int64_t session, std::uint64_t tick, std::int64_t seq,
+                 const std::string& client, const sim::ManualCommand& command);
+    void event(std::int64_t session, std::uint64_t tick, const std::string& kind,
+               const std::string& payload_json);
+    void hash(std::int64_t session, std::uint64_t tick, std::uint64_t state_hash);
+    // False (nothing queued, counted as deferred) while the writer is behind.
+    bool keyframe(std::int64_t session, std::uint64_t tick, std::string state);
+    void end_session(std::int64_t session, const std::string& reason);
+
+    // Blocks until everything queued before the call is committed.
+    void flush();
+    RecorderStats stats() const;
+
+private:
+    struct Row {
+        enum Kind { begin, command, event, hash, keyframe, end };
+        Row(Kind k, std::int64_t s, std::uint64_t t = 0, std::int64_t i = 0)
+            : kind(k), session(s), tick(t), integer(i) {}
+        Kind kind;
+        std::int64_t session = 0;
+        std::uint64_t tick = 0;
+        std::int64_t integer = 0;  // command seq, hash
+        double values[3] = {0, 0, 0};
+        std::string text, text2;  // client / kind / reason / name, payload / scenario / state
+        SessionStart start;
+    };
+
+    void enqueue(Row row);
+    void writer_loop();
+    void write_batch(Database& database, const std::vector<Row>& rows);
+
+    const std::string path_;
+    const RecorderOptions options_;
+    mutable std::mutex mutex_;
+    std::condition_variable wake_, flushed_;
+    std::vector<Row> queue_;
+    std::size_t queued_keyframe_bytes_ = 0;
+    std::uint64_t enqueued_ = 0, written_ = 0, flush_wanted_ = 0;  // rows, for flush()
+    bool stopping_ = false;
+    std::int64_t next_session_ = 1;
+    RecorderStats stats_;
+    std::thread writer_;
+};
+
+}  // namespace db

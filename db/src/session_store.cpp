@@ -1,0 +1,116 @@
+#include "db/session_store.hpp"
+
+#include "db/statement.hpp"
+
+namespace db {
+namespace {
+
+constexpr const char* kSessionColumns =
+    "id, mission_name, scenario_json, seed, build_id, tick_hz, started_at, ended_at, end_reason, "
+    "last_tick, robots";
+
+SessionRecord read_session(const Statement& row) {
+    SessionRecord s;
+    s.id = row.int64(0);
+    s.mission_name = row.text(1);
+    s.scenario_json = row.text(2);
+    s.seed = static_cast<std::uint64_t>(row.int64(3));
+    s.build_id = row.text(4);
+    s.tick_hz = row.real(5);
+    s.started_at = row.text(6);
+    if (!row.is_null(7))
+        s.ended_at = row.text(7);
+    if (!row.is_null(8))
+        s.end_reason = row.text(8);
+    s.last_tick = static_cast<std::uint64_t>(row.int64(9));
+    s.robots = static_cast<int>(row.int64(10));
+    return s;
+}
+
+}  // namespace
+
+SessionStore::SessionStore(const std::string& path) : database_(path) {}
+
+std::int64_t SessionStore::count() {
+    Statement q(database_, "SELECT COUNT(*) FROM sessions");
+    q.step();
+    return q.int64(0);
+}
+
+std::vector<SessionRecord> SessionStore::list(std::int64_t offset, std::int64_t limit) {
+    Statement q(database_, std::string("SELECT ") + kSessionColumns +
+                               " FROM sessions ORDER BY id DESC LIMIT ? OFFSET ?");
+    q.bind(1, limit).bind(2, offset);
+    std::vector<SessionRecord> out;
+    while (q.step())
+        out.push_back(read_session(q));
+    return out;
+}
+
+std::optional<SessionRecord> SessionStore::find(std::int64_t id) {
+    Statement q(database_,
+                std::string("SELECT ") + kSessionColumns + " FROM sessions WHERE id = ?");
+    q.bind(1, id);
+    if (!q.step())
+        return std::nullopt;
+    return read_session(q);
+}
+
+std::optional<SessionLog> SessionStore::load(std::int64_t id) {
+    auto session = find(id);
+    if (!session)
+        return std::nullopt;
+    SessionLog log;
+    log.session = std::move(*session);
+    Statement commands(database_,
+                       "SELECT tick, seq, client, d_speed, d_zones, d_angle_deg FROM commands "
+                       "WHERE session_id = ? ORDER BY tick, rowid");
+    commands.bind(1, id);
+    while (commands.step()) {
+        log.commands.push_back({static_cast<std::uint64_t>(commands.int64(0)),
+                                commands.int64(1),
+                                commands.text(2),
+                                {commands.real(3), commands.real(4), commands.real(5)}});
+    }
+    Statement events(database_,
+                     "SELECT tick, kind, payload FROM events WHERE session_id = ? "
+                     "ORDER BY tick, rowid");
+    events.bind(1, id);
+    while (events.step()) {
+        log.events.push_back(
+            {static_cast<std::uint64_t>(events.int64(0)), events.text(1), events.text(2)});
+    }
+    Statement hashes(database_, "SELECT tick, hash FROM hashes WHERE session_id = ? ORDER BY tick");
+    hashes.bind(1, id);
+    while (hashes.step()) {
+        log.hashes.emplace_back(static_cast<std::uint64_t>(hashes.int64(0)),
+                                static_cast<std::uint64_t>(hashes.int64(1)));
+    }
+    Statement keyframes(database_, "SELECT tick FROM keyframes WHERE session_id = ? ORDER BY tick");
+    keyframes.bind(1, id);
+    while (keyframes.step())
+        log.keyframe_ticks.push_back(static_cast<std::uint64_t>(keyframes.int64(0)));
+    return log;
+}
+
+std::string SessionStore::keyframe(std::int64_t id, std::uint64_t tick) {
+    Statement q(database_, "SELECT state FROM keyframes WHERE session_id = ? AND tick = ?");
+    q.bind(1, id).bind(2, static_cast<std::int64_t>(tick));
+    return q.step() ? q.blob(0) : std::string();
+}
+
+std::optional<std::string> SessionStore::cached_series(std::int64_t id) {
+    Statement q(database_, "SELECT json FROM series WHERE session_id = ?");
+    q.bind(1, id);
+    if (!q.step())
+        return std::nullopt;
+    return q.text(0);
+}
+
+void SessionStore::store_series(std::int64_t id, int every, const std::string& json) {
+    Statement q(database_,
+                "INSERT OR REPLACE INTO series (session_id, every, json) VALUES (?, ?, ?)");
+    q.bind(1, id).bind(2, static_cast<std::int64_t>(every)).bind(3, json).run();
+}
+
+}  // namespace db

@@ -1,0 +1,29 @@
+#pragma once
+// Threads for work that would hold a socket thread too long: loading and re-simulating recorded
+// sessions (replay, series, export). Jobs run in the order posted when there is one thread.
+#include <functional>
+#include <memory>
+
+namespace boost::asio {
+class thread_pool;
+}
+
+namespace server {
+
+class WorkPool {
+public:
+    explicit WorkPool(int threads);
+    ~WorkPool();  // runs what is queued, then joins
+    WorkPool(const WorkPool&) = delete;
+    WorkPool& operator=(const WorkPool&) = delete;
+
+    void post(std::function<void()> job);
+    // For strands and timers that should run on the pool (in .cpp files).
+    boost::asio::thread_pool& pool();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace server

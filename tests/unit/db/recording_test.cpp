@@ -1,0 +1,179 @@
+// Recording a run and replaying it with the cursor: every hash matches, seeking anywhere gives
+// the state that playing through gives, and a tampered recording is caught at its tick.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "db/keyframe.hpp"
+#include "db/recorder.hpp"
+#include "db/replay_cursor.hpp"
+#include "db/schema.hpp"
+#include "db/session_store.hpp"
+#include "db/statement.hpp"
+#include "sim/simulation.hpp"
+
+namespace {
+
+std::filesystem::path fresh_db(const std::string& name) {
+    auto path = std::filesystem::temp_directory_path() /
+                ("swarmpilot-" + name + "-" + std::to_string(::getpid()) + ".db");
+    for (const char* suffix : {"", "-wal", "-shm"})
+        std::filesystem::remove(path.string() + suffix);
+    db::Database database(path.string());
+    db::migrate(database);
+    return path;
+}
+
+// A run recorded the way a mission records it: commands keyed by the tick they act on, link
+// changes as events at the tick they happen, a hash every tick, a keyframe every 50.
+struct RecordedRun {
+    std::int64_t session = 0;
+    std::vector<std::uint64_t> hashes;  // by tick
+};
+
+RecordedRun record_run(db::Recorder& recorder, int ticks) {
+    sim::Scenario scenario = sim::load_scenario("open_field");
+    scenario.seed = 11;
+    sim::Simulation simulation(scenario);
+    RecordedRun run;
+    run.session = recorder.begin_session(
+        {"drill", scenario.source_json, scenario.seed, "test", 30.0, scenario.swarm.count});
+    auto record_state = [&] {
+        run.hashes.push_back(simulation.state_hash());
+        recorder.hash(run.session, simulation.tick(), run.hashes.back());
+        if (simulation.tick() % 50 == 0) {
+            EXPECT_TRUE(recorder.keyframe(run.session, simulation.tick(),
+                                          db::encode_keyframe(simulation.state())));
+        }
+    };
+    record_state();
+    for (int t = 0; t < ticks; ++t) {
+        if (t == 120 || t == 260) {
+            const bool up = t == 260;
+            for (int robot : {2, 5, 7})
+                simulation.set_link(robot, up);
+            recorder.event(run.session, simulation.tick(), "links",
+                           nlohmann::json{{"robots", {2, 5, 7}}, {"up", up}}.dump());
+        }
+        sim::ManualCommand merged;
+        if (t % 7 == 0) {
+            // Two commands in one tick merge, in the order they came.
+            const sim::ManualCommand a{0.01, -0.005, 6.0}, b{0.0, 0.002, -2.5};
+            merged = sim::merge_commands(a, b);
+            recorder.command(run.session, simulation.tick() + 1, t, "1 pilot", a);
+            recorder.command(run.session, simulation.tick() + 1, t + 1, "1 pilot", b);
+        }
+        simulation.step(merged);
+        record_state();
+    }
+    recorder.end_session(run.session, "shutdown");
+    recorder.flush();
+    return run;
+}
+
+db::ReplayCursor cursor_for(db::SessionStore& store, std::int64_t id) {
+    return db::ReplayCursor(*store.load(id),
+                            [&store, id](std::uint64_t tick) { return store.keyframe(id, tick); });
+}
+
+}  // namespace
+
+TEST(Keyframe, RoundTripsTheWholeState) {
+    sim::Simulation simulation(sim::load_scenario("zigzag"));
+    for (int t = 0; t < 40; ++t)
+        simulation.step({0, 0, 3});
+    simulation.set_link(4, false);
+    const std::string bytes = db::encode_keyframe(simulation.state());
+    EXPECT_EQ(bytes.size(), 33u + 41u * 10u);
+    const auto state = db::decode_keyframe(bytes, 10);
+    ASSERT_TRUE(state);
+    sim::Simulation other(sim::load_scenario("zigzag"));
+    ASSERT_TRUE(other.restore(*state));
+    EXPECT_EQ(other.state_hash(), simulation.state_hash());
+    EXPECT_FALSE(db::decode_keyframe(bytes, 11));
+    EXPECT_FALSE(db::decode_keyframe(bytes.substr(1), 10));
+}
+
+TEST(Recording, ReplaysWithEveryHashMatchingAndSeeksAnywhere) {
+    const auto path = fresh_db("replay");
+    RecordedRun run;
+    {
+        db::Recorder recorder(path.string());
+        run = record_run(recorder, 400);
+    }
+    db::SessionStore store(path.string());
+    const auto session = store.find(run.session);
+    ASSERT_TRUE(session);
+    EXPECT_EQ(session->end_reason, "shutdown");
+    EXPECT_EQ(session->last_tick, 400u);
+    EXPECT_EQ(session->robots, 30);
+
+    auto cursor = cursor_for(store, run.session);
+    while (cursor.step()) {
+    }
+    EXPECT_EQ(cursor.tick(), 400u);
+    EXPECT_EQ(cursor.hashes_checked(), 401u);
+    EXPECT_FALSE(cursor.divergence()) << "diverged at tick " << cursor.divergence()->tick;
+
+    std::mt19937 random(3);
+    for (int k = 0; k < 25; ++k) {
+        const auto tick = std::uniform_int_distribution<std::uint64_t>(0, 400)(random);
+        cursor.seek(tick);
+        ASSERT_EQ(cursor.tick(), tick);
+        EXPECT_EQ(cursor.simulation().state_hash(), run.hashes[tick]) << "after a seek to " << tick;
+    }
+    EXPECT_FALSE(cursor.divergence());
+    cursor.seek(100000);
+    EXPECT_EQ(cursor.tick(), 400u);  // clamped to the recording
+}
+
+TEST(Recording, ATamperedCommandIsCaughtAtTheTickItActsOn) {
+    const auto path = fresh_db("tamper");
+    RecordedRun run;
+    {
+        db::Recorder recorder(path.string());
+        run = record_run(recorder, 200);
+    }
+    db::SessionStore store(path.string());
+    store.database().execute("UPDATE commands SET d_angle_deg = 7 WHERE tick = 71 AND seq = 70");
+    auto cursor = cursor_for(store, run.session);
+    while (cursor.step()) {
+    }
+    ASSERT_TRUE(cursor.divergence());
+    EXPECT_EQ(cursor.divergence()->tick, 71u);
+}
+
+TEST(Recording, ASessionACrashLeftOpenIsMarkedCrashedAtTheNextOpen) {
+    const auto path = fresh_db("crashed");
+    {
+        db::Database database(path.string());
+        database.execute(
+            "INSERT INTO sessions (id, mission_name, scenario_json, seed, build_id, tick_hz, "
+            "started_at, last_tick) VALUES (1, 'm', '{}', 1, 'b', 30, 'then', 99)");
+    }
+    db::Recorder recorder(path.string());
+    EXPECT_EQ(recorder.stats().sessions_marked_crashed, 1);
+    db::SessionStore store(path.string());
+    EXPECT_EQ(store.find(1)->end_reason, "crashed");
+    EXPECT_EQ(store.find(1)->last_tick, 99u);
+    // The next session gets the next id.
+    EXPECT_EQ(recorder.begin_session({"m", "{}", 1, "b", 30, 1}), 2);
+}
+
+TEST(Recording, KeyframesAreDeferredWhileTheBacklogIsFull) {
+    const auto path = fresh_db("backlog");
+    db::RecorderOptions options;
+    options.batch_interval = std::chrono::milliseconds(60000);  // the writer never gets to it
+    options.keyframe_backlog_bytes = 1000;
+    db::Recorder recorder(path.string(), options);
+    const auto id = recorder.begin_session({"m", "{}", 1, "b", 30, 1});
+    EXPECT_TRUE(recorder.keyframe(id, 0, std::string(600, 'k')));
+    EXPECT_FALSE(recorder.keyframe(id, 1, std::string(600, 'k')));
+    recorder.hash(id, 1, 42);  // hashes and commands are never refused
+    EXPECT_EQ(recorder.stats().keyframes_deferred, 1u);
+    recorder.flush();
+    EXPECT_TRUE(recorder.keyframe(id, 2, std::string(600, 'k')));
+}
