@@ -48,6 +48,14 @@ void sample(std::ostringstream& out, const std::string& name, const T& value) {
     out << name << ' ' << value << '\n';
 }
 
+// A family of one sample without labels.
+template <class T>
+void single(std::ostringstream& out, const char* name, const char* type, const char* help,
+            const T& value) {
+    family(out, name, type, help);
+    sample(out, name, value);
+}
+
 void histogram(std::ostringstream& out, const std::string& labels, const Histogram::Snapshot& s) {
     const char* name = "swarmpilot_tick_duration_seconds";
     for (std::size_t i = 0; i < s.upper_bounds.size(); ++i) {
@@ -78,11 +86,11 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         out << "swarmpilot_ticks_late_total{mission=\"" << mission.id << "\"} "
             << mission.ticks_late << '\n';
     }
-    family(out, "swarmpilot_frames_sent_total", "counter", "State frames written to clients.");
-    sample(out, "swarmpilot_frames_sent_total", m.frames_sent.load());
-    family(out, "swarmpilot_frames_dropped_total", "counter",
-           "State frames replaced by a newer one before a slow client could take them.");
-    sample(out, "swarmpilot_frames_dropped_total", m.frames_dropped.load());
+    single(out, "swarmpilot_frames_sent_total", "counter", "State frames written to clients.",
+           m.frames_sent.load());
+    single(out, "swarmpilot_frames_dropped_total", "counter",
+           "State frames replaced by a newer one before a slow client could take them.",
+           m.frames_dropped.load());
     family(out, "swarmpilot_clients", "gauge", "WebSocket clients by role.");
     std::int64_t pilots = 0;
     for (const auto& mission : missions)
@@ -92,8 +100,8 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         << "swarmpilot_clients{role=\"pilot\"} " << pilots << '\n'
         << "swarmpilot_clients{role=\"replay\"} " << m.replay_viewers.load() << '\n'
         << "swarmpilot_clients{role=\"none\"} " << m.unjoined.load() << '\n';
-    family(out, "swarmpilot_commands_accepted_total", "counter", "Pilot commands accepted.");
-    sample(out, "swarmpilot_commands_accepted_total", m.commands_accepted.load());
+    single(out, "swarmpilot_commands_accepted_total", "counter", "Pilot commands accepted.",
+           m.commands_accepted.load());
     family(out, "swarmpilot_messages_rejected_total", "counter",
            "Client messages answered with an error, by error code.");
     for (std::size_t code = 0; code < kErrorCodeCount; ++code) {
@@ -101,8 +109,8 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
             << proto::error_code_name(static_cast<proto::ErrorCode>(code)) << "\"} "
             << m.rejected[code].load() << '\n';
     }
-    family(out, "swarmpilot_connections_total", "counter", "WebSocket connections accepted.");
-    sample(out, "swarmpilot_connections_total", m.connections_accepted.load());
+    single(out, "swarmpilot_connections_total", "counter", "WebSocket connections accepted.",
+           m.connections_accepted.load());
     family(out, "swarmpilot_connections_refused_total", "counter",
            "WebSocket upgrades refused, by reason.");
     out << "swarmpilot_connections_refused_total{reason=\"origin\"} " << m.refused_origin.load()
@@ -114,25 +122,23 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         << "\nswarmpilot_connections_closed_total{reason=\"too_big\"} " << m.closed_oversize.load()
         << "\nswarmpilot_connections_closed_total{reason=\"binary\"} " << m.closed_binary.load()
         << '\n';
-    family(out, "swarmpilot_outbound_queued_bytes", "gauge",
-           "Bytes waiting in the clients' send queues (frames and control messages).");
-    sample(out, "swarmpilot_outbound_queued_bytes", m.queued_bytes.load());
-    family(out, "swarmpilot_recorder_batches_total", "counter",
-           "Transactions the recorder committed.");
-    sample(out, "swarmpilot_recorder_batches_total", r.batches);
-    family(out, "swarmpilot_recorder_rows_total", "counter", "Rows the recorder wrote.");
-    sample(out, "swarmpilot_recorder_rows_total", r.rows);
-    family(out, "swarmpilot_recorder_queued_rows", "gauge", "Rows waiting for the recorder.");
-    sample(out, "swarmpilot_recorder_queued_rows", r.queued_rows);
-    family(out, "swarmpilot_recorder_keyframes_written_total", "counter", "Keyframes recorded.");
-    sample(out, "swarmpilot_recorder_keyframes_written_total", r.keyframes_written);
-    family(out, "swarmpilot_recorder_keyframes_deferred_total", "counter",
-           "Keyframes put off because the disk was behind (offered again the next tick).");
-    sample(out, "swarmpilot_recorder_keyframes_deferred_total", r.keyframes_deferred);
-    family(out, "swarmpilot_recorder_commit_seconds_max", "gauge", "The longest commit so far.");
-    sample(out, "swarmpilot_recorder_commit_seconds_max", r.max_commit_s);
-    family(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.");
-    sample(out, "process_resident_memory_bytes", resident_memory_bytes());
+    single(out, "swarmpilot_outbound_queued_bytes", "gauge",
+           "Bytes waiting in the clients' send queues (frames and control messages).",
+           m.queued_bytes.load());
+    single(out, "swarmpilot_recorder_batches_total", "counter",
+           "Transactions the recorder committed.", r.batches);
+    single(out, "swarmpilot_recorder_rows_total", "counter", "Rows the recorder wrote.", r.rows);
+    single(out, "swarmpilot_recorder_queued_rows", "gauge", "Rows waiting for the recorder.",
+           r.queued_rows);
+    single(out, "swarmpilot_recorder_keyframes_written_total", "counter", "Keyframes recorded.",
+           r.keyframes_written);
+    single(out, "swarmpilot_recorder_keyframes_deferred_total", "counter",
+           "Keyframes put off because the disk was behind (offered again the next tick).",
+           r.keyframes_deferred);
+    single(out, "swarmpilot_recorder_commit_seconds_max", "gauge", "The longest commit so far.",
+           r.max_commit_s);
+    single(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.",
+           resident_memory_bytes());
     return out.str();
 }
 

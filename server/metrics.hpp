@@ -67,7 +67,8 @@ struct RecorderMetrics {
     double max_commit_s = 0;
 };
 
-std::string render_metrics(const ServerMetrics& metrics, const std::vector<MissionMetrics>& missions,
+std::string render_metrics(const ServerMetrics& metrics,
+                           const std::vector<MissionMetrics>& missions,
                            const RecorderMetrics& recorder);
 
 // The process's resident memory in bytes (from /proc/self/statm), 0 when unknown.

@@ -15,6 +15,7 @@
 #include "proto/frame.hpp"
 #include "sim/simulation.hpp"
 #include "sim/worker_pool.hpp"
+#include "wall_clock.hpp"
 
 namespace server {
 
@@ -23,15 +24,6 @@ using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
 
 namespace {
-
-double unix_now() {
-    using namespace std::chrono;
-    return duration<double>(system_clock::now().time_since_epoch()).count();
-}
-
-SharedText share(std::string text) {
-    return std::make_shared<const std::string>(std::move(text));
-}
 
 const char* role_name(proto::Role role) {
     return role == proto::Role::operator_ ? "operator" : "observer";
@@ -174,7 +166,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void broadcast_control(const std::string& text) {
-        const SharedText message = share(text);
+        const SharedText message = make_shared_text(text);
         for_each_client([&](MissionClient& c) { c.send_control(message); });
     }
 
@@ -210,7 +202,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void reply(const MissionMember& to, const std::string& text) {
         if (auto client = to.client.lock())
-            client->send_control(share(text));
+            client->send_control(make_shared_text(text));
     }
 
     void refuse(const MissionMember& to, proto::ErrorCode code, const std::string& message,

@@ -12,6 +12,10 @@ namespace server {
 
 using SharedText = std::shared_ptr<const std::string>;
 
+inline SharedText make_shared_text(std::string text) {
+    return std::make_shared<const std::string>(std::move(text));
+}
+
 struct Outgoing {
     SharedText data;
     bool binary = false;  // a state frame

@@ -9,24 +9,12 @@
 
 #include "proto/frame.hpp"
 #include "session_review.hpp"
+#include "wall_clock.hpp"
 
 namespace server {
 
 namespace asio = boost::asio;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-double unix_now() {
-    using namespace std::chrono;
-    return duration<double>(system_clock::now().time_since_epoch()).count();
-}
-
-SharedText share(std::string text) {
-    return std::make_shared<const std::string>(std::move(text));
-}
-
-}  // namespace
 
 struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
     Impl(WorkPool& work, std::string path, std::int64_t session, std::int64_t client_id,
@@ -146,7 +134,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
             proto::frame_from_simulation(cursor->simulation(), proto::FrameKind::replay, !playing);
         frame.sent_at = unix_now();
         if (auto c = client.lock())
-            c->send_frame(share(proto::encode_frame(frame)));
+            c->send_frame(make_shared_text(proto::encode_frame(frame)));
     }
 
     void send_status() {
@@ -164,7 +152,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
 
     void send_text(std::string text) {
         if (auto c = client.lock())
-            c->send_control(share(std::move(text)));
+            c->send_control(make_shared_text(std::move(text)));
     }
 
     void error(proto::ErrorCode code, const std::string& message) {

@@ -10,6 +10,7 @@
 #include "operator_token.hpp"
 #include "rate_limiter.hpp"
 #include "replay_viewer.hpp"
+#include "wall_clock.hpp"
 
 namespace server {
 
@@ -21,11 +22,6 @@ using tcp = asio::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double unix_now() {
-    using namespace std::chrono;
-    return duration<double>(system_clock::now().time_since_epoch()).count();
-}
 
 class WebSocketSession : public MissionClient,
                          public Closable,
@@ -160,8 +156,7 @@ private:
     void refuse(proto::ErrorCode code, const std::string& message,
                 std::optional<std::int64_t> ref_seq = std::nullopt) {
         hub_->metrics.count_rejection(code);
-        queue_control(
-            std::make_shared<const std::string>(proto::make_error_message(code, message, ref_seq)));
+        queue_control(make_shared_text(proto::make_error_message(code, message, ref_seq)));
     }
 
     void handle(const std::string& text) {
@@ -185,8 +180,7 @@ private:
         if (!mission_ && !replay_)
             return refuse(proto::ErrorCode::forbidden, "send hello first");
         if (auto* ping = std::get_if<proto::Ping>(&message)) {
-            return queue_control(
-                std::make_shared<const std::string>(proto::make_pong(ping->t, unix_now())));
+            return queue_control(make_shared_text(proto::make_pong(ping->t, unix_now())));
         }
         if (auto* control = std::get_if<proto::ReplayControl>(&message)) {
             if (!replay_) {

@@ -14,6 +14,11 @@ ReplayCursor::ReplayCursor(SessionLog log, KeyframeLoader load_keyframe,
       options_(std::move(options)),
       scenario_(sim::parse_scenario(log_.session.scenario_json, "recorded scenario")) {
     scenario_.seed = log_.session.seed;
+    if (log_.session.robots != 0 && log_.session.robots != scenario_.swarm.count) {
+        throw sim::ScenarioError(
+            "recorded scenario: the session has " + std::to_string(log_.session.robots) +
+            " robots, its scenario text " + std::to_string(scenario_.swarm.count));
+    }
     simulation_ = std::make_unique<sim::Simulation>(scenario_, options_);
     check_hash();
 }

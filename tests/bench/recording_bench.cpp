@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "db/keyframe.hpp"
@@ -19,15 +21,18 @@ namespace {
 
 constexpr int kTicksPerHour = 30 * 3600;
 
+// An open field at the benchmark density (0.3 robots/m^2), made as JSON text: a recording keeps
+// the scenario's text, and the replay must find the same field in it.
 sim::Scenario field_of(int robots) {
-    sim::Scenario s = sim::load_scenario("open_field");
-    const double side = std::sqrt(robots / 0.3) + 2.0;  // the benchmark density, 0.3 robots/m^2
-    s.world.bounds = {0, 0, side, side};
-    s.swarm.count = robots;
-    s.swarm.spawn = {1, 1, side - 1, side - 1};
-    s.route.clear();
-    s.goal.reset();
-    return s;
+    std::ifstream in(sim::scenario_dir() / "open_field.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    const double side = std::sqrt(robots / 0.3) + 2.0;
+    j["world"]["bounds"] = {0, 0, side, side};
+    j["swarm"]["count"] = robots;
+    j["swarm"]["spawn"]["box"] = {1, 1, side - 1, side - 1};
+    j.erase("route");
+    j.erase("goal");
+    return sim::parse_scenario(j.dump(), "bench field");
 }
 
 std::string fresh_db(const std::string& tag) {
