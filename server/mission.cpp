@@ -163,6 +163,15 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void broadcast_frame() {
         for_each_client([&](MissionClient& c) { c.send_frame(last_frame); });
+        for (const auto& member : members) {
+            if (member.focus)
+                send_telemetry(member);
+        }
+    }
+
+    void send_telemetry(const MissionMember& to) {
+        reply(to, proto::make_robot_telemetry(
+                      proto::robot_telemetry(*simulation, static_cast<std::size_t>(*to.focus))));
     }
 
     void broadcast_control(const std::string& text) {
@@ -359,6 +368,20 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
                 show_now();
                 return;
         }
+    }
+
+    // Anyone may watch one robot closely; it changes nothing in the mission.
+    void on(MissionMember& m, const proto::Focus& f) {
+        const auto count = static_cast<std::int64_t>(simulation->robots().size());
+        if (f.robot && *f.robot >= count) {
+            refuse(m, proto::ErrorCode::bad_value,
+                   "focus.robot: no robot " + std::to_string(*f.robot) + " (the mission has " +
+                       std::to_string(count) + ")");
+            return;
+        }
+        m.focus = f.robot;
+        if (m.focus)
+            send_telemetry(m);
     }
 
     template <class Other>

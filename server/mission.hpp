@@ -38,6 +38,7 @@ struct MissionMember {
     std::string name;
     proto::Role role = proto::Role::observer;
     std::weak_ptr<MissionClient> client;
+    std::optional<std::int64_t> focus;  // the robot whose telemetry follows each frame
 };
 
 struct MissionConfig {
@@ -87,8 +88,8 @@ public:
     // latest frame and everyone a new presence.
     void join(MissionMember member);
     void leave(std::int64_t client_id);
-    // A message of a member that has joined: command, take_control, release_control, set_links
-    // or mission. The reply (ack or error) goes to that member.
+    // A message of a member that has joined: command, take_control, release_control, set_links,
+    // mission or focus. The reply (ack, robot or error) goes to that member.
     void receive(std::int64_t client_id, proto::ClientMessage message);
 
 private:

@@ -83,6 +83,28 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
         send_status();
     }
 
+    void set_focus(const proto::Focus& f) {
+        if (!cursor) {
+            return error(proto::ErrorCode::forbidden,
+                         "focus: the session is not loaded (yet, or at all)");
+        }
+        const auto count = static_cast<std::int64_t>(cursor->simulation().robots().size());
+        if (f.robot && *f.robot >= count) {
+            return error(proto::ErrorCode::bad_value,
+                         "focus.robot: no robot " + std::to_string(*f.robot) +
+                             " (the session has " + std::to_string(count) + ")");
+        }
+        focus = f.robot;
+        send_telemetry();
+    }
+
+    void send_telemetry() {
+        if (focus) {
+            send_text(proto::make_robot_telemetry(
+                proto::robot_telemetry(cursor->simulation(), static_cast<std::size_t>(*focus))));
+        }
+    }
+
     void stop_playing() {
         playing = false;
         ++generation;
@@ -135,6 +157,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
         frame.sent_at = unix_now();
         if (auto c = client.lock())
             c->send_frame(make_shared_text(proto::encode_frame(frame)));
+        send_telemetry();
     }
 
     void send_status() {
@@ -166,6 +189,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
     std::weak_ptr<MissionClient> client;
     std::unique_ptr<db::SessionStore> store;
     std::unique_ptr<db::ReplayCursor> cursor;
+    std::optional<std::int64_t> focus;
     bool playing = false;
     double speed = 1;
     double owed = 0;  // ticks due but not yet stepped (fractions at speeds below 1)
@@ -186,6 +210,10 @@ ReplayViewer::~ReplayViewer() {
 
 void ReplayViewer::control(const proto::ReplayControl& control) {
     asio::post(impl_->strand, [impl = impl_, control] { impl->control(control); });
+}
+
+void ReplayViewer::focus(const proto::Focus& focus) {
+    asio::post(impl_->strand, [impl = impl_, focus] { impl->set_focus(focus); });
 }
 
 }  // namespace server

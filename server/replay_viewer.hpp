@@ -26,6 +26,8 @@ public:
 
     // Thread-safe; the answer is a replay_status (or an error) to the client.
     void control(const proto::ReplayControl& control);
+    // Thread-safe; a robot's telemetry then follows every frame (or stops, with no robot).
+    void focus(const proto::Focus& focus);
 
 private:
     struct Impl;

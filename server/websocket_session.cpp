@@ -189,9 +189,11 @@ private:
             }
             return replay_->control(*control);
         }
+        if (auto* focus = std::get_if<proto::Focus>(&message); focus && replay_)
+            return replay_->focus(*focus);
         if (replay_) {
             return refuse(proto::ErrorCode::forbidden,
-                          "this connection watches a recording; only replay and ping apply");
+                          "this connection watches a recording; only replay, focus and ping apply");
         }
         mission_->receive(id_, std::move(message));
     }
@@ -218,7 +220,7 @@ private:
         role_gauge_ = operator_role ? &hub_->metrics.operators : &hub_->metrics.observers;
         role_gauge_->fetch_add(1);
         mission_ = std::move(mission);
-        mission_->join({id_, name, hello.role, weak_from_this()});
+        mission_->join({id_, name, hello.role, weak_from_this(), std::nullopt});
     }
 
     void open_replay(std::int64_t session) {

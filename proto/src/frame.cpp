@@ -55,6 +55,26 @@ double StateFrame::mu(std::size_t i) const {
     return robots[i].mu / 255.0 * mu_max;
 }
 
+RobotTelemetry robot_telemetry(const sim::Simulation& simulation, std::size_t robot) {
+    const sim::RobotState& r = simulation.robots()[robot];
+    const sim::RobotDecision& d = simulation.decisions()[robot];
+    const sim::ZoneRadii zones = sim::scaled(simulation.scenario().swarm.zones, r.zone_scale);
+    RobotTelemetry t;
+    t.tick = simulation.tick();
+    t.robot = static_cast<std::int64_t>(robot);
+    t.decided = simulation.tick() > 0;
+    t.mu = d.mu;
+    t.obstacle_distance = d.obstacle_distance;
+    t.separation = d.separation;
+    t.speed = r.speed;
+    t.zone_scale = r.zone_scale;
+    t.zor = zones.zor;
+    t.zoo = zones.zoo;
+    t.zoa = zones.zoa;
+    t.link_up = r.link_up;
+    return t;
+}
+
 StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused) {
     const auto robots = simulation.robots();
     const auto decisions = simulation.decisions();

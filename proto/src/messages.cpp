@@ -53,6 +53,8 @@ public:
 
     std::string path(const char* key) const { return type_ + "." + key; }
     bool has(const char* key) const { return j_.contains(key); }
+    // Required; true (and read) when it is JSON null.
+    bool is_null(const char* key) { return get(key).is_null(); }
 
     const json& get(const char* key) {
         if (!j_.contains(key))
@@ -217,6 +219,14 @@ ReplayControl parse_replay(Fields& f) {
     return r;
 }
 
+Focus parse_focus(Fields& f) {
+    Focus focus;
+    if (!f.is_null("robot"))
+        focus.robot = f.integer("robot", 0);
+    f.finish();
+    return focus;
+}
+
 ClientMessage parse_object(const json& j) {
     if (!j.contains("type"))
         fail(ErrorCode::unknown_type, "type: is required");
@@ -250,6 +260,8 @@ ClientMessage parse_object(const json& j) {
         f.finish();
         return p;
     }
+    if (type == "focus")
+        return parse_focus(f);
     fail(ErrorCode::unknown_type, "unknown type \"" + type.substr(0, 32) + "\"");
 }
 
@@ -335,6 +347,8 @@ std::string encode_client_message(const ClientMessage& message) {
                     j["speed"] = number(*m.speed);
                 if (m.ticks)
                     j["ticks"] = *m.ticks;
+            } else if constexpr (std::is_same_v<T, Focus>) {
+                j = {{"type", "focus"}, {"robot", m.robot ? json(*m.robot) : json(nullptr)}};
             } else {
                 j = {{"type", "ping"}, {"t", number(m.t)}};
             }
@@ -390,6 +404,20 @@ std::string make_replay_status(const ReplayStatus& s) {
          {"speed", number(s.speed)},
          {"hashes_checked", s.hashes_checked},
          {"divergence_tick", s.divergence_tick ? json(*s.divergence_tick) : json(nullptr)}});
+}
+
+std::string make_robot_telemetry(const RobotTelemetry& r) {
+    const auto decided = [&](double v) { return r.decided ? json(v) : json(nullptr); };
+    return dump({{"type", "robot"},
+                 {"tick", r.tick},
+                 {"robot", r.robot},
+                 {"mu", decided(r.mu)},
+                 {"d_o", decided(r.obstacle_distance)},
+                 {"d_n", decided(r.separation)},
+                 {"speed", r.speed},
+                 {"zone_scale", r.zone_scale},
+                 {"zones", {{"zor", r.zor}, {"zoo", r.zoo}, {"zoa", r.zoa}}},
+                 {"link_up", r.link_up}});
 }
 
 std::string make_pong(double t, double server_time) {

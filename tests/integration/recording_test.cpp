@@ -170,6 +170,21 @@ TEST(Recording, ALiveSessionVerifiesAndReplaysOverTheSocket) {
     EXPECT_EQ(end["tick"], last_tick);
     viewer.send_text(R"({"type":"command","seq":1})");
     EXPECT_EQ(viewer.read_type("error")["code"], "forbidden");
+
+    // A focused robot's telemetry follows the replayed frames, at the frame's tick.
+    viewer.send_text(R"({"type":"focus","robot":30})");  // the session has robots 0..29
+    EXPECT_EQ(viewer.read_type("error")["code"], "bad_value");
+    viewer.send_text(R"({"type":"focus","robot":29})");
+    viewer.send_text(R"({"type":"replay","action":"seek","tick":40})");
+    const json at_40 = [&] {
+        for (;;) {
+            const json r = viewer.read_type("robot");
+            if (r["tick"] == 40)
+                return r;
+        }
+    }();
+    EXPECT_EQ(at_40["robot"], 29);
+    EXPECT_GT(at_40["d_n"].get<double>(), 0.0);
 }
 
 TEST(Recording, TheHttpApiListsShowsPlotsAndExportsSessions) {

@@ -363,3 +363,47 @@ TEST(WebSocket, SigtermClosesClientsWithGoingAwayAndExitsZero) {
     EXPECT_EQ(client.close_code(), 1001);
     EXPECT_NE(server.output().find("swarmpilot: stopped"), std::string::npos);
 }
+
+TEST(WebSocket, AFocusedRobotsTelemetryFollowsEveryFrameUntilCleared) {
+    ServerProcess server(server_args());
+    WsClient client(server.port());
+    hello_observer(client);
+    client.send_text(R"({"type":"focus","robot":10})");  // zigzag has robots 0..9
+    const json refused = client.read_type("error");
+    EXPECT_EQ(refused["code"], "bad_value");
+    EXPECT_NE(refused["message"].get<std::string>().find("focus.robot: no robot 10"),
+              std::string::npos);
+
+    client.send_text(R"({"type":"focus","robot":3})");
+    std::uint64_t last_tick = 0;
+    for (int k = 0; k < 10; ++k) {
+        const json robot = client.read_type("robot");
+        EXPECT_EQ(robot["robot"], 3);
+        if (robot["tick"] == 0) {  // nothing decided yet
+            EXPECT_TRUE(robot["mu"].is_null());
+            continue;
+        }
+        EXPECT_GE(robot["tick"].get<std::uint64_t>(), last_tick);
+        last_tick = robot["tick"].get<std::uint64_t>();
+        const double zoa = robot["zones"]["zoa"].get<double>();
+        // zigzag: zones 1 / 2 / 6 m at scale 1; d_o and d_n are capped at r_ZOA.
+        EXPECT_NEAR(zoa, 6.0 * robot["zone_scale"].get<double>(), 1e-9);
+        EXPECT_GT(robot["d_n"].get<double>(), 0.0) << robot.dump();
+        EXPECT_LE(robot["d_n"].get<double>(), zoa + 1e-9);
+        EXPECT_LE(robot["d_o"].get<double>(), zoa + 1e-9);
+        EXPECT_GE(robot["mu"].get<double>(), 0.0);
+        EXPECT_LE(robot["mu"].get<double>(), 1.0);
+        EXPECT_TRUE(robot["link_up"].get<bool>());
+    }
+    EXPECT_GT(last_tick, 0u);
+
+    client.send_text(R"({"type":"focus","robot":null})");
+    client.send_text(R"({"type":"ping","t":7})");
+    client.read_type("pong");  // everything after the pong was sent after the focus ended
+    for (int k = 0; k < 5; ++k) {
+        const auto message = client.read();
+        ASSERT_TRUE(message.has_value());
+        ASSERT_TRUE(message->binary || json::parse(message->data)["type"] != "robot")
+            << message->data;
+    }
+}

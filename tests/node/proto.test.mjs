@@ -71,6 +71,8 @@ test('client messages are built exactly as the C++ codec writes them', () => {
   assert.equal(proto.buildReplay('speed', { speed: 0.25 }), canonical['replay speed']);
   assert.equal(proto.buildReplay('step', { ticks: -1 }), canonical['replay step back']);
   assert.equal(proto.buildPing(1234.5), canonical.ping);
+  assert.equal(proto.buildFocus(4), canonical.focus);
+  assert.equal(proto.buildFocus(null), canonical['focus off']);
   assert.ok(messages.filter((m) => m.error).length >= 8, 'the vectors hold errors too');
 });
 

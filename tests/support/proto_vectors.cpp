@@ -27,6 +27,8 @@ const char* const kMessages[][2] = {
     {"replay step back", R"({"type":"replay","action":"step","ticks":-1})"},
     {"replay step zero", R"({"type":"replay","action":"step","ticks":0})"},
     {"ping", R"({"type":"ping","t":1234.5})"},
+    {"focus", R"({"type":"focus","robot":4})"},
+    {"focus off", R"({"type":"focus","robot":null})"},
     {"invalid json", R"({"type":"command",)"},
     {"not an object", R"([1,2,3])"},
     {"no type", R"({"seq":1})"},

@@ -107,3 +107,4 @@ export const buildSetLinks = (robots, up) => canonical({ type: 'set_links', robo
 export const buildMission = (action) => canonical({ type: 'mission', action });
 export const buildReplay = (action, { tick, speed, ticks } = {}) => canonical({ type: 'replay', action, tick, speed, ticks });
 export const buildPing = (t) => canonical({ type: 'ping', t });
+export const buildFocus = (robot) => canonical({ type: 'focus', robot: robot ?? null });

@@ -63,6 +63,9 @@ struct StateFrame {
 // Quantises the simulation's current state (sent_at is left 0: the sender stamps it).
 StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused);
 
+// One robot's telemetry from the simulation's last tick; `robot` must be a valid index.
+RobotTelemetry robot_telemetry(const sim::Simulation& simulation, std::size_t robot);
+
 // The frame's bytes (appended to `out`, which is cleared first).
 void encode_frame(const StateFrame& frame, std::string& out);
 std::string encode_frame(const StateFrame& frame);

@@ -54,9 +54,13 @@ struct ReplayControl {
 struct Ping {
     double t = 0;
 };
+// Asks for one robot's telemetry (a `robot` message with every frame); no robot: stop.
+struct Focus {
+    std::optional<std::int64_t> robot;
+};
 
 using ClientMessage = std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks,
-                                   MissionAction, ReplayControl, Ping>;
+                                   MissionAction, ReplayControl, Ping, Focus>;
 
 struct ParseError {
     ErrorCode code = ErrorCode::bad_json;
@@ -105,5 +109,21 @@ struct ReplayStatus {
     std::optional<std::uint64_t> divergence_tick;  // the first tick whose hash did not match
 };
 std::string make_replay_status(const ReplayStatus& status);
+
+// One robot as the simulation sees it, for the robot a client focuses on: what eq. 10's fuzzy
+// weight came from (paper Fig. 7). Distances in m, the zone radii at the robot's zone scale.
+struct RobotTelemetry {
+    std::uint64_t tick = 0;
+    std::int64_t robot = 0;
+    bool decided = false;  // false at tick 0, before the first step: mu, d_O, d_N are null
+    double mu = 0;
+    double obstacle_distance = 0;  // d_O: to the nearest wall point, r_ZOA when none within it
+    double separation = 0;         // d_N: mean distance to the 4 nearest (a missing one: r_ZOA)
+    double speed = 0;              // m/s
+    double zone_scale = 1;
+    double zor = 0, zoo = 0, zoa = 0;  // m
+    bool link_up = true;
+};
+std::string make_robot_telemetry(const RobotTelemetry& robot);
 
 }  // namespace proto

@@ -39,6 +39,8 @@ TEST(Messages, EveryClientMessageRoundTrips) {
         proto::ReplayControl{proto::ReplayVerb::speed, std::nullopt, 16.0, std::nullopt},
         proto::ReplayControl{proto::ReplayVerb::step, std::nullopt, std::nullopt, -3},
         proto::Ping{99.25},
+        proto::Focus{12},
+        proto::Focus{std::nullopt},
     };
     for (const auto& m : messages) {
         const std::string text = proto::encode_client_message(m);
@@ -138,6 +140,10 @@ TEST(Messages, MalformedInputsGetTheirDocumentedErrors) {
          "replay.tick: unknown field"},
         {"{\"type\": \"ping\"}", ErrorCode::bad_value, "ping.t: is required"},
         {"{\"type\": \"ping\", \"t\": \"now\"}", ErrorCode::bad_value, "ping.t: must be a number"},
+        {"{\"type\": \"focus\"}", ErrorCode::bad_value, "focus.robot: is required"},
+        {"{\"type\": \"focus\", \"robot\": -1}", ErrorCode::bad_value, "focus.robot: must be >= 0"},
+        {"{\"type\": \"focus\", \"robot\": 1.5}", ErrorCode::bad_value,
+         "focus.robot: must be an integer"},
     };
     for (const auto& c : cases) {
         const auto e = error_of(c.text);
