@@ -10,7 +10,7 @@ ARGS ?=
 # Needed to build and run the server.
 RUN_PACKAGES := cmake ninja-build g++ make git libboost1.81-dev libeigen3-dev nlohmann-json3-dev \
                 libsqlite3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-# Needed by the tests on top: the reference fuzzy engine, the browser and its driver's runtime.
+# Needed by the tests on top: the reference fuzzy engine, the browser, the fuzzers' compiler.
 TEST_PACKAGES := libfuzzylite-dev chromium clang libclang-rt-14-dev
 
 define install_missing
@@ -24,6 +24,15 @@ define install_missing
 	fi
 endef
 
+# npm ci in folder $(1) when package $(2) is missing or the lock file is newer than the install.
+define npm_ci
+	@if [ ! -d $(1)/node_modules/$(2) ] || \
+	    [ $(1)/package-lock.json -nt $(1)/node_modules/.package-lock.json ]; then \
+	  echo "make: installing npm packages for $(3) (from $(1)/package-lock.json)"; \
+	  npm ci --prefix $(1) --no-audit --no-fund; \
+	fi
+endef
+
 .PHONY: help deps test-deps build-release build-dev run test bench format clean
 
 help:
@@ -34,17 +43,14 @@ help:
 
 deps:
 	$(call install_missing,$(RUN_PACKAGES))
-
-test-deps: deps
-	$(call install_missing,$(TEST_PACKAGES))
 	@command -v node >/dev/null && command -v npm >/dev/null || { \
 	  echo "make: installing Node.js"; \
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq nodejs npm; }
-	@if [ ! -d tests/browser/node_modules/playwright-core ] || \
-	    [ tests/browser/package-lock.json -nt tests/browser/node_modules/.package-lock.json ]; then \
-	  echo "make: installing npm packages for the browser tests (from the lock file)"; \
-	  npm ci --prefix tests/browser --no-audit --no-fund; \
-	fi
+	$(call npm_ci,web,uplot,the console)
+
+test-deps: deps
+	$(call install_missing,$(TEST_PACKAGES))
+	$(call npm_ci,tests/browser,playwright-core,the browser tests)
 
 build-release: deps
 	cmake --preset release
@@ -60,8 +66,11 @@ run: build-release
 test: build-dev
 	ctest --preset dev -j $(JOBS)
 
-bench: build-release
+bench: build-release test-deps
 	@for b in build/release/tests/bench/*_bench; do echo "== $$b"; $$b; done
+	@echo "== tests/browser/render_bench.mjs"
+	SWARMPILOT_BIN=build/release/server/swarmpilot SWARM_ARTIFACTS=build/release/artifacts \
+	  node tests/browser/render_bench.mjs
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -7,6 +7,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       cmake ninja-build g++ make git ca-certificates \
       libboost1.81-dev libeigen3-dev nlohmann-json3-dev libsqlite3-dev libcli11-dev \
+      nodejs npm \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt CMakePresets.json ./
@@ -15,6 +16,8 @@ COPY proto proto
 COPY db db
 COPY server server
 COPY web web
+# The console's npm packages (uPlot), exactly as locked.
+RUN npm ci --prefix web --omit=dev --no-audit --no-fund
 RUN cmake --preset release -DSWARM_BUILD_TESTS=OFF && cmake --build --preset release
 
 FROM debian:bookworm-slim AS run

@@ -69,9 +69,15 @@ std::optional<std::string> session_series(db::SessionStore& store, std::int64_t 
                                   {"largest_group_fraction", group},
                                   {"wall_contacts", walls},
                                   {"robot_contacts", robots},
-                                  {"verified", !cursor->divergence().has_value()}}
+                                  {"verified", !cursor->divergence().has_value()},
+                                  {"hashes_checked", cursor->hashes_checked()},
+                                  {"divergence_tick", cursor->divergence()
+                                                          ? json(cursor->divergence()->tick)
+                                                          : json(nullptr)}}
                                  .dump();
-    store.store_series(id, every, text);
+    // A session still being recorded grows; only a finished one's series can be kept.
+    if (cursor->log().session.end_reason)
+        store.store_series(id, every, text);
     return text;
 }
 

@@ -30,8 +30,9 @@ std::optional<VerifyReport> verify_session(db::SessionStore& store, std::int64_t
                                            const Progress& progress = {});
 
 // The per-tick series for plots (JSON: every, tick, mean_mu, min_mu, polarization,
-// largest_group_fraction, wall_contacts, robot_contacts), one sample every `every` ticks, at most
-// about 2,000 samples; computed once and cached in the store.
+// largest_group_fraction, wall_contacts, robot_contacts; verified, hashes_checked and
+// divergence_tick from the re-simulation), one sample every `every` ticks, at most about 2,000
+// samples; computed once and cached in the store once the session has ended.
 std::optional<std::string> session_series(db::SessionStore& store, std::int64_t id);
 
 // Writes trajectories.csv (tick,robot,x,y,heading,speed,mu,link) every `every` ticks.

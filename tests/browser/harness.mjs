@@ -1,7 +1,7 @@
 // Shared by the browser tests: a real `swarmpilot serve` on an ephemeral loopback port and
 // Debian's Chromium driven by playwright-core (never a downloaded browser).
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -9,11 +9,31 @@ import { chromium } from 'playwright-core';
 export const artifactsDir = process.env.SWARM_ARTIFACTS ?? join(tmpdir(), 'swarmpilot-artifacts');
 mkdirSync(artifactsDir, { recursive: true });
 
-export async function startServer(extraArgs = []) {
+export const TEST_TOKEN = 'browser-test-operator-token';
+
+// A scenario file: open_field with `robots` robots spread at 0.3 robots per square metre.
+export function fieldScenario(robots) {
+  const scenario = JSON.parse(readFileSync(new URL('../../sim/scenarios/open_field.json', import.meta.url), 'utf8'));
+  const side = Math.ceil(Math.sqrt(robots / 0.3));
+  scenario.name = `field_${robots}`;
+  scenario.world.bounds = [0, 0, side, side];
+  scenario.swarm.count = robots;
+  scenario.swarm.spawn.box = [1, 1, side - 1, side - 1];
+  scenario.route = [];
+  scenario.goal = { box: [side * 0.7, side * 0.7, side - 1, side - 1] };
+  const path = join(mkdtempSync(join(tmpdir(), 'swarmpilot-scenario-')), `field_${robots}.json`);
+  writeFileSync(path, JSON.stringify(scenario));
+  return path;
+}
+
+// `swarmpilot serve` with the test token. `dir` keeps the database in a folder of the caller's
+// (for a restart); by default a fresh folder is made and removed by stop().
+export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {}) {
   const bin = process.env.SWARMPILOT_BIN;
   if (!bin) throw new Error('SWARMPILOT_BIN is not set');
-  const dir = mkdtempSync(join(tmpdir(), 'swarmpilot-browser-'));
-  const child = spawn(bin, ['serve', '--port', '0', '--db', join(dir, 'test.db'), ...extraArgs], {
+  const dir = keptDir ?? mkdtempSync(join(tmpdir(), 'swarmpilot-browser-'));
+  const args = ['serve', '--port', String(port), '--db', join(dir, 'test.db'), '--operator-token', TEST_TOKEN, ...extraArgs];
+  const child = spawn(bin, args, {
     stdio: ['ignore', 'pipe', 'inherit'],
   });
   let output = '';
@@ -31,6 +51,8 @@ export async function startServer(extraArgs = []) {
   });
   return {
     url,
+    port: Number(new URL(url).port),
+    operatorUrl: (hash = '') => `${url}?token=${TEST_TOKEN}${hash}`,
     output: () => output,
     async stop() {
       if (child.exitCode === null) {
@@ -38,7 +60,7 @@ export async function startServer(extraArgs = []) {
         child.kill('SIGTERM');
         await exited;
       }
-      rmSync(dir, { recursive: true, force: true });
+      if (!keptDir) rmSync(dir, { recursive: true, force: true });
     },
   };
 }

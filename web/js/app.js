@@ -1,0 +1,57 @@
+// The console's entry point. Routes: #/ (home), #/live/ID (a live mission), #/review/ID (a
+// recorded session). Each route change reloads the page, so that a view never inherits another's
+// state. The operator token comes from ?token= in the URL; it is kept in this tab's
+// sessionStorage and taken out of the address bar, so that it does not end up in bookmarks,
+// screenshots or the history.
+
+import { HomeView } from './home_view.js';
+import { LiveView } from './live_view.js';
+import { ReviewView } from './review_view.js';
+
+const $ = (id) => document.getElementById(id);
+
+function takeToken() {
+  const url = new URL(location.href);
+  const fromUrl = url.searchParams.get('token');
+  if (fromUrl) {
+    sessionStorage.setItem('swarmpilot.token', fromUrl);
+    url.searchParams.delete('token');
+    history.replaceState(null, '', url.pathname + url.search + url.hash);
+  }
+  return sessionStorage.getItem('swarmpilot.token');
+}
+
+function defaultName(token) {
+  const saved = localStorage.getItem('swarmpilot.name');
+  if (saved) return saved;
+  return `${token ? 'operator' : 'observer'}-${Math.floor(Math.random() * 9000 + 1000)}`;
+}
+
+async function main() {
+  const token = takeToken();
+  const name = defaultName(token);
+  const [, kind, id] = location.hash.match(/^#\/(live|review)\/(\d+)/) ?? [];
+  window.addEventListener('hashchange', () => location.reload());
+  if (!kind) {
+    new HomeView({ token }).start();
+    return;
+  }
+  $('mission-view').hidden = false;
+  if (kind === 'live') {
+    const view = new LiveView({ missionId: Number(id), token, name });
+    view.start();
+    const response = await fetch(`/api/missions/${id}`);
+    if (response.ok) view.setWorld((await response.json()).scenario_json);
+    else view.showError(`mission ${id}: ${(await response.json()).error}`);
+  } else {
+    const view = new ReviewView({ sessionId: Number(id), name });
+    try {
+      await view.load();
+      view.start();
+    } catch (e) {
+      view.showError(e.message);
+    }
+  }
+}
+
+main();

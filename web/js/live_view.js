@@ -1,0 +1,152 @@
+// A live mission: everything MissionView shows, plus piloting. Only the pilot's controls are
+// enabled; an operator (who holds the token) sees Take control, an observer a note saying how to
+// become one. Commands come from PilotInput; link tools, pause, resume and reset from buttons.
+
+import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinks, buildTakeControl, FLAG_LINK_DOWN } from './proto.js';
+import { MissionView, setText } from './mission_view.js';
+import { PilotInput } from './pilot_input.js';
+
+const $ = (id) => document.getElementById(id);
+const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
+
+export class LiveView extends MissionView {
+  constructor({ missionId, token, name }) {
+    super({ name });
+    this.missionId = missionId;
+    this.token = token;
+    this.seq = 0;
+    this.paused = false;
+    $('review-panel').hidden = true;
+    $('live-panel').hidden = false;
+    this.input = new PilotInput({
+      send: (c) => this.socket.send(buildCommand(this.seq++, c)),
+      enabled: () => this.isPilot(),
+      onGamepad: (text) => setText('gamepad-state', text),
+      buttons: [...document.querySelectorAll('[data-hold]')],
+    });
+    $('take-control').onclick = () => this.socket.send(buildTakeControl());
+    $('release-control').onclick = () => this.socket.send(buildReleaseControl());
+    $('pause').onclick = () => this.socket.send(buildMission('pause'));
+    $('resume').onclick = () => this.socket.send(buildMission('resume'));
+    $('reset').onclick = () => {
+      if (confirm('Reset the mission? The current session ends and a new one starts.')) this.socket.send(buildMission('reset'));
+    };
+    $('cut-random').onclick = () => this.cutRandom(Number($('cut-count').value));
+    $('restore-all').onclick = () => this.restoreAll();
+    $('robot-link').onclick = () => this.toggleLink(this.selected);
+    $('link-tool').onchange = (e) => $('map').classList.toggle('link-tool', e.target.checked);
+    $('my-name').onchange = (e) => {
+      localStorage.setItem('swarmpilot.name', e.target.value);
+      this.name = e.target.value;
+    };
+    this.showRole();
+  }
+
+  hello() {
+    const name = this.name || undefined;
+    if (this.token) return buildHello({ role: 'operator', token: this.token, name, mission: this.missionId });
+    return buildHello({ role: 'observer', name, mission: this.missionId });
+  }
+
+  isPilot() {
+    return this.clientId !== null && this.presence.pilot === this.clientId && this.socket.ws?.readyState === WebSocket.OPEN;
+  }
+
+  welcomed(m) {
+    this.tickHz = m.mission.tick_hz;
+    this.presence = { clients: this.presence.clients, pilot: m.pilot };
+    setText('crumbs', `mission ${m.mission.id} · ${m.mission.name} · ${m.mission.scenario}`);
+    this.showRole();
+  }
+
+  connectionState(state, detail) {
+    super.connectionState(state, detail);
+    if (state !== 'joined') {
+      this.clientId = null;
+      this.input.releaseAll();
+      this.showRole();
+    }
+  }
+
+  showPresence() {
+    super.showPresence();
+    this.showRole();
+  }
+
+  // Which controls this client may use, and what it is told about why.
+  showRole() {
+    const pilot = this.isPilot();
+    const operator = this.role === 'operator';
+    for (const el of document.querySelectorAll('.control, #link-tool')) el.disabled = !pilot;
+    $('take-control').hidden = !operator || pilot;
+    $('release-control').hidden = !pilot;
+    const badge = $('role-badge');
+    badge.textContent = pilot ? 'pilot' : this.role ?? 'not joined';
+    badge.className = `badge${pilot ? ' ok' : ''}`;
+    const pilotName = this.presence.clients.find((c) => c.id === this.presence.pilot)?.name;
+    let note;
+    if (pilot) note = 'You are the pilot: ← → heading, ↑ ↓ speed, [ ] zones, a gamepad, or the buttons below.';
+    else if (operator) note = pilotName ? `${pilotName} is piloting. Take control to take over.` : 'Nobody is piloting. Take control to steer the swarm.';
+    else if (this.role === 'observer') note = 'You are watching. To pilot, open the operator URL that swarmpilot serve printed (it ends in ?token=…).';
+    else note = '';
+    setText('pilot-note', note);
+    if (!pilot) this.input.releaseAll();
+  }
+
+  frameShown(frame) {
+    this.input.setSuppression(frame.muMax > 0 ? 1 - frame.summary.meanMu / frame.muMax : 0);
+    const banner = $('banner');
+    banner.hidden = !frame.paused;
+    if (frame.paused) banner.textContent = 'Paused';
+  }
+
+  other(m) {
+    if (m.type === 'event' && m.kind === 'reset') {
+      this.lastLiveTick = -1;
+      this.swarmPlot.clear();
+      this.robotPlot.clear();
+      this.map.trails.clear();
+    }
+  }
+
+  clicked(robot) {
+    if (robot !== null && $('link-tool').checked && this.isPilot()) this.toggleLink(robot);
+    else this.select(robot);
+  }
+
+  toggleLink(robot) {
+    if (robot === null || !this.frame) return;
+    const down = (this.frame.robots.flags[robot] & FLAG_LINK_DOWN) !== 0;
+    this.socket.send(buildSetLinks([robot], down));
+  }
+
+  robotsWhere(linkDown) {
+    const out = [];
+    for (let i = 0; i < (this.frame?.count ?? 0); i += 1) {
+      if (((this.frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0) === linkDown) out.push(i);
+    }
+    return out;
+  }
+
+  cutRandom(k) {
+    const candidates = this.robotsWhere(false);
+    if (!Number.isInteger(k) || k < 1) {
+      this.showError('cut: give a whole number of robots, at least 1');
+      return;
+    }
+    // A partial Fisher-Yates shuffle: K distinct robots whose link is up.
+    const n = Math.min(k, candidates.length, MAX_LINKS_PER_MESSAGE);
+    for (let i = 0; i < n; i += 1) {
+      const j = i + Math.floor(Math.random() * (candidates.length - i));
+      [candidates[i], candidates[j]] = [candidates[j], candidates[i]];
+    }
+    if (n > 0) this.socket.send(buildSetLinks(candidates.slice(0, n).sort((a, b) => a - b), false));
+  }
+
+  restoreAll() {
+    const down = this.robotsWhere(true);
+    for (let i = 0; i < down.length; i += MAX_LINKS_PER_MESSAGE) {
+      this.socket.send(buildSetLinks(down.slice(i, i + MAX_LINKS_PER_MESSAGE), true));
+    }
+  }
+}

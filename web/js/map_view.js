@@ -1,0 +1,402 @@
+// The swarm map on a 2D canvas: walls, obstacles, goal and route, the robots as triangles pointing
+// along their heading and coloured by mu, failed links ringed, the zones of the selected robot and
+// trails. World coordinates are metres with y up; the camera maps them to CSS pixels.
+//
+// Drawing 10,000 robots: software rasterising (headless or GPU-less browsers) fills thousands of
+// tiny paths slowly (about 100 ms a frame for 10,000 triangles here), so robots smaller than
+// SPRITE_MAX_PX are written as pixels into one ImageData (a 3x3 body and a nose pixel ahead of it)
+// and composited in one drawImage; larger ones are triangles, one Path2D per colour bucket (8
+// fills in all). Robots outside the view are skipped. Trails are pixels too.
+
+import { FLAG_LINK_DOWN } from './proto.js';
+import { TrailBuffer } from './trails.js';
+
+const MU_BUCKETS = 8;
+// Red (mu 0: the operator's command fully suppressed) through amber to green (full weight).
+const BUCKET_COLOURS = Array.from({ length: MU_BUCKETS }, (_, k) => `hsl(${Math.round((k / (MU_BUCKETS - 1)) * 130)}, 85%, 55%)`);
+const MIN_ROBOT_PX = 3; // a robot stays visible when zoomed far out
+const SPRITE_MAX_PX = 4; // robots drawn this small or smaller are pixels, not paths
+const PICK_RADIUS_PX = 12;
+const LINK_DOWN_RGBA = packRgba(255, 92, 240);
+const TRAIL_RGBA = packRgba(140, 170, 200, 150);
+const BUCKET_RGBA = Array.from({ length: MU_BUCKETS }, (_, k) => packRgba(...hslToRgb((k / (MU_BUCKETS - 1)) * 130, 0.85, 0.55)));
+// A ring of 3 px radius around a robot whose link is down.
+const RING = Array.from({ length: 16 }, (_, k) => [Math.round(3 * Math.cos((k * Math.PI) / 8)), Math.round(3 * Math.sin((k * Math.PI) / 8))]);
+
+export class MapView {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.world = null;
+    this.frame = null;
+    this.scale = 10; // CSS px per metre
+    this.centre = [0, 0]; // the world point at the canvas centre
+    this.showTrails = false;
+    this.showZones = true;
+    this.selected = null; // robot index
+    this.telemetry = null; // the selected robot's last `robot` message
+    this.trails = new TrailBuffer();
+    this.dirty = true;
+    this.userMovedCamera = false;
+    this.bindPointer();
+  }
+
+  setWorld(world) {
+    this.world = world;
+    this.userMovedCamera = false;
+    this.fitMap();
+  }
+
+  setFrame(frame) {
+    this.frame = frame;
+    this.trails.add(frame);
+    this.dirty = true;
+  }
+
+  select(index) {
+    this.selected = index;
+    this.telemetry = null;
+    this.dirty = true;
+  }
+
+  // --- camera ------------------------------------------------------------------------------
+
+  fitBox(x0, y0, x1, y1, marginPx = 24) {
+    const { width, height } = this.cssSize();
+    const w = Math.max(x1 - x0, 1e-3);
+    const h = Math.max(y1 - y0, 1e-3);
+    this.scale = Math.max(0.05, Math.min((width - 2 * marginPx) / w, (height - 2 * marginPx) / h));
+    this.centre = [(x0 + x1) / 2, (y0 + y1) / 2];
+    this.dirty = true;
+  }
+
+  fitMap() {
+    const b = this.world?.bounds ?? this.frame?.bounds;
+    if (b) this.fitBox(b[0], b[1], b[2], b[3]);
+  }
+
+  fitSwarm() {
+    const f = this.frame;
+    if (!f || f.count === 0) return;
+    let x0 = Infinity; let y0 = Infinity; let x1 = -Infinity; let y1 = -Infinity;
+    for (let i = 0; i < f.count; i += 1) {
+      x0 = Math.min(x0, f.robots.x[i]); x1 = Math.max(x1, f.robots.x[i]);
+      y0 = Math.min(y0, f.robots.y[i]); y1 = Math.max(y1, f.robots.y[i]);
+    }
+    const pad = (this.world?.zones.zoa ?? 2) / 2;
+    this.fitBox(x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+    this.userMovedCamera = true;
+  }
+
+  cssSize() {
+    return { width: this.canvas.clientWidth || 800, height: this.canvas.clientHeight || 600 };
+  }
+
+  toScreen(x, y) {
+    const { width, height } = this.cssSize();
+    return [width / 2 + (x - this.centre[0]) * this.scale, height / 2 - (y - this.centre[1]) * this.scale];
+  }
+
+  toWorld(px, py) {
+    const { width, height } = this.cssSize();
+    return [this.centre[0] + (px - width / 2) / this.scale, this.centre[1] - (py - height / 2) / this.scale];
+  }
+
+  zoomAt(px, py, factor) {
+    const [wx, wy] = this.toWorld(px, py);
+    this.scale = Math.min(5000, Math.max(0.05, this.scale * factor));
+    const [ax, ay] = this.toWorld(px, py);
+    this.centre = [this.centre[0] + wx - ax, this.centre[1] + wy - ay];
+    this.userMovedCamera = true;
+    this.dirty = true;
+  }
+
+  // The robot nearest to a point on the canvas (CSS px), within a few pixels; null when none.
+  robotAt(px, py) {
+    const f = this.frame;
+    if (!f) return null;
+    let best = null;
+    let bestD2 = PICK_RADIUS_PX * PICK_RADIUS_PX;
+    for (let i = 0; i < f.count; i += 1) {
+      const [sx, sy] = this.toScreen(f.robots.x[i], f.robots.y[i]);
+      const d2 = (sx - px) ** 2 + (sy - py) ** 2;
+      if (d2 < bestD2) { bestD2 = d2; best = i; }
+    }
+    return best;
+  }
+
+  // Drag pans, the wheel zooms at the pointer, two fingers pinch; a click without movement is
+  // reported to onClick(px, py).
+  bindPointer() {
+    const pointers = new Map();
+    let moved = false;
+    let pinch = null;
+    const local = (e) => {
+      const r = this.canvas.getBoundingClientRect();
+      return [e.clientX - r.left, e.clientY - r.top];
+    };
+    this.canvas.addEventListener('pointerdown', (e) => {
+      this.canvas.setPointerCapture(e.pointerId);
+      pointers.set(e.pointerId, local(e));
+      moved = false;
+      pinch = null;
+    });
+    this.canvas.addEventListener('pointermove', (e) => {
+      const last = pointers.get(e.pointerId);
+      if (!last) return;
+      const now = local(e);
+      pointers.set(e.pointerId, now);
+      if (pointers.size === 2) {
+        const [a, b] = [...pointers.values()];
+        const span = Math.hypot(a[0] - b[0], a[1] - b[1]);
+        if (pinch) this.zoomAt((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, span / pinch);
+        pinch = span;
+        moved = true;
+        return;
+      }
+      const dx = now[0] - last[0];
+      const dy = now[1] - last[1];
+      if (Math.abs(dx) + Math.abs(dy) > 0) {
+        if (!moved && Math.hypot(dx, dy) < 2) return;
+        moved = true;
+        this.centre = [this.centre[0] - dx / this.scale, this.centre[1] + dy / this.scale];
+        this.userMovedCamera = true;
+        this.dirty = true;
+      }
+    });
+    const end = (e) => {
+      const at = pointers.get(e.pointerId);
+      pointers.delete(e.pointerId);
+      if (e.type === 'pointerup' && at && !moved && pointers.size === 0) this.onClick?.(at[0], at[1]);
+    };
+    this.canvas.addEventListener('pointerup', end);
+    this.canvas.addEventListener('pointercancel', end);
+    this.canvas.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      const [px, py] = local(e);
+      this.zoomAt(px, py, Math.exp(-e.deltaY * 0.0015));
+    }, { passive: false });
+  }
+
+  // --- drawing -----------------------------------------------------------------------------
+
+  // Redraws when something changed; returns true when it drew.
+  draw() {
+    const dpr = window.devicePixelRatio || 1;
+    const { width, height } = this.cssSize();
+    const w = Math.round(width * dpr);
+    const h = Math.round(height * dpr);
+    if (this.canvas.width !== w || this.canvas.height !== h) {
+      this.canvas.width = w;
+      this.canvas.height = h;
+      if (!this.userMovedCamera) this.fitMap();
+      this.dirty = true;
+    }
+    if (!this.dirty) return false;
+    this.dirty = false;
+    const ctx = this.ctx;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, width, height);
+    if (this.world) this.drawWorld(ctx);
+    if (this.frame) {
+      const size = this.robotSizePx();
+      const sprites = size <= SPRITE_MAX_PX;
+      if (sprites || this.showTrails) {
+        const pixels = this.pixelLayer(w, h);
+        if (this.showTrails) this.drawTrailPixels(pixels, dpr);
+        if (sprites) this.drawRobotPixels(pixels, dpr);
+        this.layerCtx.putImageData(pixels.image, 0, 0);
+        ctx.drawImage(this.layer, 0, 0, width, height);
+      }
+      if (!sprites) this.drawRobots(ctx, width, height, size);
+      if (this.selected !== null && this.selected < this.frame.count) this.drawSelection(ctx);
+    }
+    return true;
+  }
+
+  robotSizePx() {
+    return Math.max(MIN_ROBOT_PX, (this.world?.robotRadius ?? 0.15) * this.scale * 1.4);
+  }
+
+  // An ImageData of the canvas's device-pixel size, cleared, with a 32-bit view; reused.
+  pixelLayer(w, h) {
+    if (!this.layer || this.layer.width !== w || this.layer.height !== h) {
+      this.layer = document.createElement('canvas');
+      this.layer.width = w;
+      this.layer.height = h;
+      this.layerCtx = this.layer.getContext('2d');
+      const image = this.layerCtx.createImageData(w, h);
+      this.pixels = { image, data: new Uint32Array(image.data.buffer), w, h };
+    }
+    this.pixels.data.fill(0);
+    return this.pixels;
+  }
+
+  drawRobotPixels({ data, w, h }, dpr) {
+    const { x, y, heading, mu, flags } = this.frame.robots;
+    const muScale = this.frame.muMax > 0 ? (MU_BUCKETS - 1) / this.frame.muMax : 0;
+    const { width, height } = this.cssSize();
+    const s = this.scale * dpr;
+    const ox = (width / 2) * dpr - this.centre[0] * s;
+    const oy = (height / 2) * dpr + this.centre[1] * s;
+    const nose = 2.5 * Math.max(1, dpr);
+    for (let i = 0; i < this.frame.count; i += 1) {
+      const px = Math.round(ox + x[i] * s);
+      const py = Math.round(oy - y[i] * s);
+      if (px < 4 || py < 4 || px >= w - 4 || py >= h - 4) continue;
+      const colour = BUCKET_RGBA[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
+      for (let dy = -1; dy <= 1; dy += 1) {
+        const row = (py + dy) * w + px;
+        data[row - 1] = colour;
+        data[row] = colour;
+        data[row + 1] = colour;
+      }
+      data[Math.round(py - Math.sin(heading[i]) * nose) * w + Math.round(px + Math.cos(heading[i]) * nose)] = colour;
+      if (flags[i] & FLAG_LINK_DOWN) {
+        for (const [dx, dy] of RING) data[(py + dy) * w + px + dx] = LINK_DOWN_RGBA;
+      }
+    }
+  }
+
+  drawTrailPixels({ data, w, h }, dpr) {
+    const { width, height } = this.cssSize();
+    const s = this.scale * dpr;
+    const ox = (width / 2) * dpr - this.centre[0] * s;
+    const oy = (height / 2) * dpr + this.centre[1] * s;
+    this.trails.forEachTrail((points, length) => {
+      for (let k = 0; k < length; k += 1) {
+        const px = Math.round(ox + points[2 * k] * s);
+        const py = Math.round(oy - points[2 * k + 1] * s);
+        if (px >= 0 && py >= 0 && px < w && py < h) data[py * w + px] = TRAIL_RGBA;
+      }
+    });
+  }
+
+  drawWorld(ctx) {
+    const { bounds, walls, obstacles, goal, route } = this.world;
+    const line = (x1, y1, x2, y2) => {
+      const [a, b] = this.toScreen(x1, y1);
+      const [c, d] = this.toScreen(x2, y2);
+      ctx.moveTo(a, b);
+      ctx.lineTo(c, d);
+    };
+    if (goal) {
+      const [gx0, gy0] = this.toScreen(goal[0], goal[3]);
+      const [gx1, gy1] = this.toScreen(goal[2], goal[1]);
+      ctx.fillStyle = 'rgba(80, 170, 110, 0.12)';
+      ctx.fillRect(gx0, gy0, gx1 - gx0, gy1 - gy0);
+      ctx.strokeStyle = 'rgba(110, 200, 140, 0.6)';
+      ctx.setLineDash([6, 4]);
+      ctx.strokeRect(gx0, gy0, gx1 - gx0, gy1 - gy0);
+      ctx.setLineDash([]);
+    }
+    ctx.fillStyle = '#3a4654';
+    for (const polygon of obstacles) {
+      ctx.beginPath();
+      polygon.forEach(([x, y], k) => {
+        const [sx, sy] = this.toScreen(x, y);
+        if (k === 0) ctx.moveTo(sx, sy); else ctx.lineTo(sx, sy);
+      });
+      ctx.closePath();
+      ctx.fill();
+    }
+    ctx.strokeStyle = '#aab6c4';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    line(bounds[0], bounds[1], bounds[2], bounds[1]);
+    line(bounds[2], bounds[1], bounds[2], bounds[3]);
+    line(bounds[2], bounds[3], bounds[0], bounds[3]);
+    line(bounds[0], bounds[3], bounds[0], bounds[1]);
+    for (const [x1, y1, x2, y2] of walls) line(x1, y1, x2, y2);
+    ctx.stroke();
+    if (route.length > 1) {
+      ctx.strokeStyle = 'rgba(140, 200, 255, 0.45)';
+      ctx.lineWidth = 1;
+      ctx.setLineDash([3, 5]);
+      ctx.beginPath();
+      route.forEach(([x, y], k) => {
+        const [sx, sy] = this.toScreen(x, y);
+        if (k === 0) ctx.moveTo(sx, sy); else ctx.lineTo(sx, sy);
+      });
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+  }
+
+  drawRobots(ctx, width, height, size) {
+    const f = this.frame;
+    const { x, y, heading, mu, flags } = f.robots;
+    const paths = Array.from({ length: MU_BUCKETS }, () => new Path2D());
+    const cut = new Path2D();
+    const muScale = f.muMax > 0 ? (MU_BUCKETS - 1) / f.muMax : 0;
+    const half = width / 2;
+    const halfH = height / 2;
+    const [cx, cy] = this.centre;
+    const s = this.scale;
+    for (let i = 0; i < f.count; i += 1) {
+      const sx = half + (x[i] - cx) * s;
+      const sy = halfH - (y[i] - cy) * s;
+      if (sx < -size || sy < -size || sx > width + size || sy > height + size) continue;
+      const c = Math.cos(heading[i]);
+      const n = -Math.sin(heading[i]); // screen y points down
+      const path = paths[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
+      path.moveTo(sx + c * size, sy + n * size);
+      path.lineTo(sx - c * size * 0.7 - n * size * 0.6, sy - n * size * 0.7 + c * size * 0.6);
+      path.lineTo(sx - c * size * 0.7 + n * size * 0.6, sy - n * size * 0.7 - c * size * 0.6);
+      path.closePath();
+      if (flags[i] & FLAG_LINK_DOWN) {
+        cut.moveTo(sx + size * 1.5, sy);
+        cut.arc(sx, sy, size * 1.5, 0, 2 * Math.PI);
+      }
+    }
+    for (let k = 0; k < MU_BUCKETS; k += 1) {
+      ctx.fillStyle = BUCKET_COLOURS[k];
+      ctx.fill(paths[k]);
+    }
+    ctx.strokeStyle = '#ff5cf0';
+    ctx.lineWidth = 1.5;
+    ctx.stroke(cut);
+  }
+
+  drawSelection(ctx) {
+    const f = this.frame;
+    const i = this.selected;
+    const [sx, sy] = this.toScreen(f.robots.x[i], f.robots.y[i]);
+    if (this.showZones) {
+      const zones = this.telemetry?.zones ?? scaleZones(this.world?.zones, f.summary.meanZoneScale);
+      const styles = [['zor', 'rgba(255, 110, 110, 0.8)'], ['zoo', 'rgba(255, 210, 120, 0.7)'], ['zoa', 'rgba(120, 200, 255, 0.6)']];
+      ctx.lineWidth = 1;
+      for (const [key, colour] of styles) {
+        if (!zones?.[key]) continue;
+        ctx.strokeStyle = colour;
+        ctx.beginPath();
+        ctx.arc(sx, sy, zones[key] * this.scale, 0, 2 * Math.PI);
+        ctx.stroke();
+      }
+    }
+    ctx.strokeStyle = '#ffffff';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.arc(sx, sy, Math.max(8, (this.world?.robotRadius ?? 0.15) * this.scale * 2.5), 0, 2 * Math.PI);
+    ctx.stroke();
+  }
+}
+
+// An RGBA colour as the little-endian 32-bit word an ImageData's Uint32Array view holds.
+function packRgba(r, g, b, a = 255) {
+  return ((a << 24) | (b << 16) | (g << 8) | r) >>> 0;
+}
+
+function hslToRgb(hue, saturation, lightness) {
+  const c = (1 - Math.abs(2 * lightness - 1)) * saturation;
+  const h = hue / 60;
+  const x = c * (1 - Math.abs((h % 2) - 1));
+  const [r, g, b] = h < 1 ? [c, x, 0] : h < 2 ? [x, c, 0] : h < 3 ? [0, c, x] : [0, x, c];
+  const m = lightness - c / 2;
+  return [r, g, b].map((v) => Math.round((v + m) * 255));
+}
+
+function scaleZones(zones, scale) {
+  if (!zones) return null;
+  return { zor: zones.zor * scale, zoo: zones.zoo * scale, zoa: zones.zoa * scale };
+}

@@ -1,0 +1,250 @@
+// What the live view and the review share: the socket, the map, the HUD, the presence list, the
+// selected robot (and its `focus` telemetry) and the two plots. Frames are decoded in the
+// animation frame that draws them, so a frame that is never shown costs nothing but its bytes.
+
+import { decodeFrame, buildFocus, FLAG_IN_CONTACT, FLAG_LINK_DOWN } from './proto.js';
+import { MapView } from './map_view.js';
+import { SwarmSocket } from './socket.js';
+import { worldFromScenario } from './world.js';
+import { largestGroupFraction } from './group.js';
+import { robotPlot, swarmPlot } from './plots.js';
+
+const $ = (id) => document.getElementById(id);
+const SWARM_SAMPLE_EVERY_MS = 200;
+const ROBOT_SAMPLE_EVERY_TICKS = 3;
+const DRAW_SAMPLES_KEPT = 600;
+
+export function setText(id, text) {
+  const el = $(id);
+  if (el.textContent !== text) el.textContent = text;
+}
+
+export const fixed = (value, digits) => (Number.isFinite(value) ? value.toFixed(digits) : '–');
+
+export class MissionView {
+  constructor({ name }) {
+    this.name = name;
+    this.map = new MapView($('map'));
+    this.world = null;
+    this.frame = null;
+    this.pendingFrame = null;
+    this.clientId = null;
+    this.role = null;
+    this.selected = null;
+    this.telemetry = null;
+    this.tickHz = 30;
+    this.presence = { clients: [], pilot: null };
+    this.lastSwarmSample = 0;
+    this.framesDropped = 0;
+    this.lastLiveTick = -1;
+    // Read by the browser benchmark and tests: frames received and what decode + draw cost.
+    this.stats = { received: 0, drawn: 0, drawMs: [] };
+    window.swarmpilot = this;
+    this.swarmPlot = swarmPlot($('swarm-plot'), 600);
+    this.robotPlot = robotPlot($('robot-plot'), 600);
+    this.map.onClick = (px, py) => this.clicked(this.map.robotAt(px, py));
+    $('fit-map').onclick = () => { this.map.fitMap(); this.map.userMovedCamera = false; };
+    $('fit-swarm').onclick = () => this.map.fitSwarm();
+    $('show-trails').onchange = (e) => { this.map.showTrails = e.target.checked; this.map.dirty = true; };
+    $('show-zones').onchange = (e) => { this.map.showZones = e.target.checked; this.map.dirty = true; };
+    $('robot-clear').onclick = () => this.select(null);
+    $('my-name').value = name;
+    this.socket = new SwarmSocket({
+      hello: () => this.hello(),
+      onMessage: (m) => this.message(m),
+      onFrame: (data) => this.frameArrived(data),
+      onState: (state, detail) => this.connectionState(state, detail),
+    });
+  }
+
+  start() {
+    this.socket.start();
+    const loop = () => {
+      this.animate();
+      requestAnimationFrame(loop);
+    };
+    requestAnimationFrame(loop);
+  }
+
+  setWorld(scenario) {
+    this.world = worldFromScenario(scenario);
+    this.map.setWorld(this.world);
+  }
+
+  animate() {
+    const began = performance.now();
+    if (this.pendingFrame) {
+      const data = this.pendingFrame;
+      this.pendingFrame = null;
+      try {
+        this.showFrame(decodeFrame(data));
+      } catch (e) {
+        this.showError(`a state frame did not decode: ${e.message}`);
+      }
+    }
+    if (this.map.draw()) {
+      this.stats.drawn += 1;
+      this.stats.drawMs.push(performance.now() - began);
+      if (this.stats.drawMs.length > DRAW_SAMPLES_KEPT) this.stats.drawMs.shift();
+    }
+  }
+
+  // Every frame that arrives counts; only the newest waiting one is decoded and drawn. A gap in
+  // the live ticks is frames the server skipped for this client (a slow link): "frames dropped".
+  frameArrived(data) {
+    this.stats.received += 1;
+    this.pendingFrame = data;
+    if (data.byteLength < 16) return;
+    const view = new DataView(data);
+    if (view.getUint8(5) !== 1) return;
+    const tick = Number(view.getBigUint64(8, true));
+    if (this.lastLiveTick >= 0 && tick > this.lastLiveTick + 1) this.framesDropped += tick - this.lastLiveTick - 1;
+    this.lastLiveTick = tick;
+  }
+
+  showFrame(frame) {
+    this.frame = frame;
+    this.map.setFrame(frame);
+    if (!this.world) this.map.fitMap();
+    this.updateHud(frame);
+    const now = performance.now();
+    if (now - this.lastSwarmSample >= SWARM_SAMPLE_EVERY_MS) {
+      this.lastSwarmSample = now;
+      this.sampleSwarm(frame);
+    }
+    this.frameShown(frame);
+  }
+
+  // Live: a sample every 200 ms; the review overrides this with the recorded series.
+  sampleSwarm(frame) {
+    const zoa = (this.world?.zones.zoa ?? 4) * frame.summary.meanZoneScale;
+    const mean = frame.muMax > 0 ? frame.summary.meanMu / frame.muMax : 0;
+    this.swarmPlot.push(frame.time, mean, largestGroupFraction(frame, zoa), frame.summary.polarization);
+  }
+
+  frameShown() {}
+
+  updateHud(frame) {
+    const s = frame.summary;
+    let contacts = 0;
+    for (let i = 0; i < frame.count; i += 1) if (frame.robots.flags[i] & FLAG_IN_CONTACT) contacts += 1;
+    setText('hud-tick', String(frame.tick));
+    setText('hud-time', `${frame.time.toFixed(1)} s`);
+    setText('hud-speed', `${fixed(s.meanSpeed, 2)} m/s`);
+    setText('hud-zones', `×${fixed(s.meanZoneScale, 2)}`);
+    setText('hud-mean-mu', fixed(s.meanMu, 2));
+    setText('hud-min-mu', fixed(s.minMu, 2));
+    setText('hud-contacts', String(contacts));
+    setText('hud-robots', String(frame.count));
+    setText('hud-dropped', String(this.framesDropped));
+    setText('hud-ping', this.socket.rttMs === null ? '–' : `${this.socket.rttMs.toFixed(0)} ms`);
+    if (this.selected !== null && this.selected < frame.count) this.updateRobotPanel(frame);
+  }
+
+  connectionState(state, detail = '') {
+    const el = $('connection');
+    const label = { connecting: 'connecting…', joined: this.joinedLabel(), reconnecting: 'reconnecting', closed: 'closed' }[state];
+    el.dataset.state = state === 'joined' ? this.joinedLabel() : state;
+    el.textContent = detail ? `${label}: ${detail}` : label;
+    if (state === 'reconnecting') this.lastLiveTick = -1;
+  }
+
+  joinedLabel() {
+    return 'live';
+  }
+
+  message(m) {
+    switch (m.type) {
+      case 'welcome':
+        this.clientId = m.client_id;
+        this.role = m.role;
+        this.welcomed(m);
+        if (this.selected !== null) this.socket.send(buildFocus(this.selected));
+        break;
+      case 'presence':
+        this.presence = m;
+        this.showPresence();
+        break;
+      case 'robot':
+        this.robotTelemetry(m);
+        break;
+      case 'error':
+        this.showError(`${m.code}: ${m.message}`);
+        break;
+      default:
+        this.other(m);
+    }
+  }
+
+  welcomed() {}
+  other() {}
+
+  showError(text) {
+    const el = $(this.errorElementId());
+    el.textContent = text;
+    clearTimeout(this.errorTimer);
+    this.errorTimer = setTimeout(() => { el.textContent = ''; }, 6000);
+  }
+
+  errorElementId() {
+    return 'last-error';
+  }
+
+  showPresence() {
+    const list = $('presence');
+    const { clients, pilot } = this.presence;
+    list.replaceChildren(...clients.map((c) => {
+      const li = document.createElement('li');
+      li.dataset.client = c.id;
+      li.dataset.role = c.role;
+      const star = c.id === pilot ? '★ ' : '';
+      li.textContent = `${star}${c.name} · ${c.id === pilot ? 'pilot' : c.role}${c.id === this.clientId ? ' (you)' : ''}`;
+      if (c.id === pilot) li.classList.add('pilot-mark');
+      return li;
+    }));
+    const pilotClient = clients.find((c) => c.id === pilot);
+    setText('hud-pilot', pilotClient ? pilotClient.name : 'nobody');
+    setText('hud-watchers', String(clients.length));
+  }
+
+  // --- the selected robot ------------------------------------------------------------------
+
+  clicked(robot) {
+    this.select(robot);
+  }
+
+  select(robot) {
+    this.selected = robot;
+    this.map.select(robot);
+    this.robotPlot.clear();
+    $('robot-panel').hidden = robot === null;
+    this.socket.send(buildFocus(robot));
+    if (robot !== null) setText('robot-id', `#${robot}`);
+  }
+
+  robotTelemetry(m) {
+    if (m.robot !== this.selected) return;
+    this.map.telemetry = m;
+    this.map.dirty = true;
+    this.telemetry = m;
+    if (m.mu !== null && m.tick % ROBOT_SAMPLE_EVERY_TICKS === 0) {
+      const hz = this.tickHz ?? 30;
+      this.robotPlot.push(m.tick / hz, m.mu, m.d_n, m.d_o);
+    }
+  }
+
+  updateRobotPanel(frame) {
+    const i = this.selected;
+    const t = this.telemetry?.robot === i ? this.telemetry : null;
+    const linkDown = (frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0;
+    const parts = [
+      `μ ${fixed(t?.mu ?? frame.robots.mu[i], 2)}`,
+      `d_N ${fixed(t?.d_n, 2)} m`, `d_O ${fixed(t?.d_o, 2)} m`,
+      t ? `zones ${fixed(t.zones.zor, 2)} / ${fixed(t.zones.zoo, 2)} / ${fixed(t.zones.zoa, 2)} m` : '',
+      t ? `${fixed(t.speed, 2)} m/s` : '',
+      linkDown ? 'link DOWN' : 'link up',
+    ];
+    setText('robot-facts', parts.filter(Boolean).join(' · '));
+    setText('robot-link', linkDown ? 'Restore link' : 'Cut link');
+  }
+}

@@ -1,0 +1,123 @@
+// The review of a recorded session: a replay cursor of this viewer's own (hello {replay}), the
+// timeline with command and event marks, play/pause, speed 0.25x-16x, step +-1, the session's
+// plots from /api/sessions/ID/series, its CSV export and whether every stored hash matched.
+
+import { buildHello, buildReplay } from './proto.js';
+import { MissionView, setText } from './mission_view.js';
+import { Timeline } from './timeline.js';
+
+const $ = (id) => document.getElementById(id);
+
+export class ReviewView extends MissionView {
+  constructor({ sessionId, name }) {
+    super({ name });
+    this.sessionId = sessionId;
+    this.status = null;
+    this.timeline = null;
+    this.divergence = null;
+    $('live-panel').hidden = true;
+    $('review-panel').hidden = false;
+    $('timeline-box').hidden = false;
+    for (const el of document.querySelectorAll('.pilot-only')) el.hidden = true;
+    $('export-csv').href = `/api/sessions/${sessionId}/export.csv?every=30`;
+    $('export-csv').download = `session-${sessionId}.csv`;
+    $('replay-play').onclick = () => this.replay(this.status?.playing ? 'pause' : 'play');
+    $('replay-back').onclick = () => this.replay('step', { ticks: -1 });
+    $('replay-forward').onclick = () => this.replay('step', { ticks: 1 });
+    $('replay-speed').onchange = (e) => this.replay('speed', { speed: Number(e.target.value) });
+    window.addEventListener('keydown', (e) => {
+      if (e.target.closest?.('input, select, textarea')) return;
+      if (e.key === ',') this.replay('step', { ticks: -1 });
+      else if (e.key === '.') this.replay('step', { ticks: 1 });
+      else if (e.key === ' ') { e.preventDefault(); $('replay-play').click(); }
+    });
+  }
+
+  replay(action, options) {
+    this.socket.send(buildReplay(action, options));
+  }
+
+  hello() {
+    return buildHello({ replay: this.sessionId, name: this.name || undefined });
+  }
+
+  joinedLabel() {
+    return 'replay';
+  }
+
+  errorElementId() {
+    return 'review-error';
+  }
+
+  // The session's record and its series (the series re-simulates the session on the server the
+  // first time, which can take a while for a long one).
+  async load() {
+    const response = await fetch(`/api/sessions/${this.sessionId}`);
+    if (!response.ok) throw new Error(`session ${this.sessionId}: ${(await response.json()).error ?? response.status}`);
+    const session = await response.json();
+    this.session = session;
+    this.tickHz = session.tick_hz;
+    this.setWorld(session.scenario_json);
+    setText('crumbs', `session ${session.id} · ${session.mission_name} · ${session.scenario} · ${session.robots} robots · ${session.end_reason ?? 'still recording'}`);
+    this.timeline = new Timeline($('timeline'), {
+      lastTick: session.last_tick,
+      commands: session.commands,
+      events: session.events,
+      onSeek: (tick) => this.replay('seek', { tick }),
+    });
+    this.presence = { clients: [{ id: -1, name: 'you', role: 'replay' }], pilot: null };
+    this.showPresence();
+    this.loadSeries();
+  }
+
+  async loadSeries() {
+    const response = await fetch(`/api/sessions/${this.sessionId}/series`);
+    if (!response.ok) {
+      this.showVerification(null, 'series unavailable');
+      return;
+    }
+    const series = await response.json();
+    const times = series.tick.map((t) => t / this.tickHz);
+    this.swarmPlot.set(times, series.mean_mu, series.largest_group_fraction, series.polarization);
+    this.showVerification(series);
+  }
+
+  showVerification(series, failure) {
+    const badge = $('verify-badge');
+    if (failure) {
+      badge.textContent = failure;
+      badge.className = 'badge';
+      return;
+    }
+    const diverged = series.divergence_tick ?? this.divergence;
+    if (series.verified && diverged === null) {
+      badge.textContent = `every hash matched (${series.hashes_checked ?? 'all'} checked)`;
+      badge.className = 'badge ok';
+    } else {
+      badge.textContent = `diverged at tick ${diverged}`;
+      badge.className = 'badge bad';
+    }
+    badge.dataset.verified = String(badge.className.includes('ok'));
+  }
+
+  sampleSwarm() {} // the recorded series is plotted whole
+
+  frameShown(frame) {
+    this.timeline?.setCursor(frame.tick);
+    this.swarmPlot.setMarker(frame.time);
+  }
+
+  other(m) {
+    if (m.type !== 'replay_status') return;
+    this.status = m;
+    setText('replay-play', m.playing ? 'Pause' : 'Play');
+    $('replay-speed').value = String(m.speed);
+    if (m.divergence_tick !== null && this.divergence === null) {
+      this.divergence = m.divergence_tick;
+      const badge = $('verify-badge');
+      badge.textContent = `diverged at tick ${m.divergence_tick}`;
+      badge.className = 'badge bad';
+      badge.dataset.verified = 'false';
+    }
+  }
+}

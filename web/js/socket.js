@@ -1,0 +1,85 @@
+// The console's WebSocket to /ws: sends `hello` on every (re)connect, reconnects after a server
+// restart or a lost link with a growing delay (0.5 s doubling to 5 s), measures the round trip
+// with a `ping` every 2 s, and hands JSON messages and binary state frames to its owner.
+
+import { buildPing, PROTOCOL_VERSION } from './proto.js';
+
+const PING_EVERY_MS = 2000;
+const FIRST_RETRY_MS = 500;
+const LAST_RETRY_MS = 5000;
+
+export class SwarmSocket {
+  // hello(): the hello text to send; onMessage(json); onFrame(ArrayBuffer); onState(state, detail)
+  // with state one of connecting, joined, reconnecting, closed.
+  constructor({ hello, onMessage, onFrame, onState }) {
+    Object.assign(this, { hello, onMessage, onFrame, onState });
+    this.ws = null;
+    this.retryMs = FIRST_RETRY_MS;
+    this.stopped = false;
+    this.rttMs = null;
+    this.pingTimer = null;
+    this.retryTimer = null;
+  }
+
+  url() {
+    return `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+  }
+
+  start() {
+    this.stopped = false;
+    this.connect();
+  }
+
+  stop() {
+    this.stopped = true;
+    clearTimeout(this.retryTimer);
+    clearInterval(this.pingTimer);
+    if (this.ws) this.ws.close(1000);
+    this.ws = null;
+  }
+
+  // Sends a text message; false when there is no open connection.
+  send(text) {
+    if (!this.ws || this.ws.readyState !== WebSocket.OPEN) return false;
+    this.ws.send(text);
+    return true;
+  }
+
+  connect() {
+    this.onState('connecting');
+    const ws = new WebSocket(this.url());
+    ws.binaryType = 'arraybuffer';
+    this.ws = ws;
+    ws.onopen = () => {
+      ws.send(this.hello());
+      this.pingTimer = setInterval(() => this.send(buildPing(performance.now())), PING_EVERY_MS);
+    };
+    ws.onmessage = (event) => {
+      if (typeof event.data !== 'string') {
+        this.onFrame(event.data);
+        return;
+      }
+      let message;
+      try {
+        message = JSON.parse(event.data);
+      } catch {
+        return; // the server sends only JSON; ignore anything else
+      }
+      if (message.type === 'welcome') {
+        this.retryMs = FIRST_RETRY_MS;
+        if (message.protocol > PROTOCOL_VERSION) this.onState('joined', 'the server speaks a newer protocol');
+        else this.onState('joined');
+      }
+      if (message.type === 'pong') this.rttMs = performance.now() - message.t;
+      this.onMessage(message);
+    };
+    ws.onclose = (event) => {
+      clearInterval(this.pingTimer);
+      if (this.ws !== ws || this.stopped) return;
+      const why = event.code === 1013 ? 'the server is full' : event.code === 1001 ? 'the server shut down' : `closed (${event.code})`;
+      this.onState('reconnecting', `${why}; retrying in ${(this.retryMs / 1000).toFixed(1)} s`);
+      this.retryTimer = setTimeout(() => this.connect(), this.retryMs);
+      this.retryMs = Math.min(LAST_RETRY_MS, this.retryMs * 2);
+    };
+  }
+}
