@@ -254,3 +254,71 @@ test('the live view reconnects by itself after the server restarts', async () =>
     rmSync(dir, { recursive: true, force: true });
   }
 });
+
+test('a gamepad steers and rumbles with suppression; on-screen buttons and the link tool work', async () => {
+  const server = await startServer();
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.context.newPage();
+    // A standard-mapping pad whose left stick is pushed fully left, with a rumble motor.
+    await page.addInitScript(() => {
+      window.rumbles = [];
+      const pad = {
+        id: 'Test pad (STANDARD GAMEPAD)', connected: true, mapping: 'standard', index: 0,
+        axes: [-1, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, value: 0 })),
+        vibrationActuator: { playEffect: (type, p) => { window.rumbles.push({ type, ...p }); return Promise.resolve('complete'); } },
+      };
+      window.testPad = pad;
+      navigator.getGamepads = () => [pad];
+    });
+    const frames = watchFrames(page);
+    page.errors = [];
+    page.on('pageerror', (e) => page.errors.push(e.message));
+    await page.goto(server.operatorUrl('#/live/1'));
+    await page.locator('#gamepad-state', { hasText: 'Test pad' }).waitFor();
+    await waitForHud(page, 'hud-tick', (t) => t > 0, 'no frames');
+    const headingBefore = frames.last.summary.meanHeading;
+    await becomePilot(page);
+    await page.waitForTimeout(2000);
+    await page.evaluate(() => { window.testPad.axes[0] = 0; });
+    await page.waitForTimeout(300);
+    const turned = (Math.atan2(Math.sin(frames.last.summary.meanHeading - headingBefore),
+      Math.cos(frames.last.summary.meanHeading - headingBefore)) * 180) / Math.PI;
+    console.log(`the stick turned the swarm by ${turned.toFixed(1)} degrees`);
+    assert.ok(turned > 15, `the stick turned the swarm by ${turned.toFixed(1)} degrees`);
+    const rumbles = await page.evaluate(() => window.rumbles);
+    assert.ok(rumbles.length > 0, 'the pad never rumbled');
+    const suppression = 1 - frames.last.summary.meanMu / frames.last.muMax;
+    const last = rumbles[rumbles.length - 1];
+    assert.equal(last.type, 'dual-rumble');
+    assert.ok(Math.abs(last.strongMagnitude - suppression) < 0.1, `rumble ${last.strongMagnitude} for suppression ${suppression}`);
+
+    // The on-screen "faster" button, held down with the pointer.
+    const speedBefore = await hudNumber(page, 'hud-speed');
+    const button = await page.locator('[data-hold="faster"]').boundingBox();
+    await page.mouse.move(button.x + button.width / 2, button.y + button.height / 2);
+    await page.mouse.down();
+    await page.waitForTimeout(1000);
+    await page.mouse.up();
+    await waitForHud(page, 'hud-speed', (v) => v > speedBefore + 0.1, 'the faster button did nothing', 3000);
+
+    // The link tool: clicking robot 4 cuts its link, which the next frames carry.
+    await page.locator('#link-tool').check();
+    const at = await page.evaluate(() => {
+      const v = window.swarmpilot;
+      const [x, y] = v.map.toScreen(v.frame.robots.x[4], v.frame.robots.y[4]);
+      return { x, y };
+    });
+    await page.locator('#map').click({ position: at });
+    const deadline = Date.now() + 5000;
+    while (!(frames.last.robots.flags[4] & 1)) {
+      assert.ok(Date.now() < deadline, 'robot 4 kept its link');
+      await page.waitForTimeout(50);
+    }
+    await page.screenshot({ path: join(artifactsDir, 'console-gamepad-links.png') });
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});

@@ -62,8 +62,12 @@ export class PilotInput {
     const up = () => { this.held.delete(action); this.showHeld(); };
     button.addEventListener('pointerdown', (e) => {
       if (button.disabled) return;
-      button.setPointerCapture?.(e.pointerId);
       this.held.add(action);
+      try {
+        button.setPointerCapture(e.pointerId); // keeps the hold while a finger slides off
+      } catch {
+        // a pointer the browser does not track (synthetic events): hold without capture
+      }
       this.showHeld();
     });
     button.addEventListener('pointerup', up);
