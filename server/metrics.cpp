@@ -121,6 +121,7 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
     out << "swarmpilot_connections_closed_total{reason=\"stalled\"} " << m.closed_stalled.load()
         << "\nswarmpilot_connections_closed_total{reason=\"too_big\"} " << m.closed_oversize.load()
         << "\nswarmpilot_connections_closed_total{reason=\"binary\"} " << m.closed_binary.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"flooding\"} " << m.closed_flooding.load()
         << '\n';
     single(out, "swarmpilot_outbound_queued_bytes", "gauge",
            "Bytes waiting in the clients' send queues (frames and control messages).",

@@ -61,20 +61,21 @@ std::optional<std::string> session_series(db::SessionStore& store, std::int64_t 
         if (cursor->tick() % static_cast<std::uint64_t>(every) == 0)
             sample();
     }
-    const std::string text = json{{"every", every},
-                                  {"tick", ticks},
-                                  {"mean_mu", mean_mu},
-                                  {"min_mu", min_mu},
-                                  {"polarization", polarization},
-                                  {"largest_group_fraction", group},
-                                  {"wall_contacts", walls},
-                                  {"robot_contacts", robots},
-                                  {"verified", !cursor->divergence().has_value()},
-                                  {"hashes_checked", cursor->hashes_checked()},
-                                  {"divergence_tick", cursor->divergence()
-                                                          ? json(cursor->divergence()->tick)
-                                                          : json(nullptr)}}
-                                 .dump();
+    const std::string text = json{
+        {"every", every},
+        {"tick", ticks},
+        {"mean_mu", mean_mu},
+        {"min_mu", min_mu},
+        {"polarization", polarization},
+        {"largest_group_fraction", group},
+        {"wall_contacts", walls},
+        {"robot_contacts", robots},
+        {"verified", !cursor->divergence().has_value()},
+        {"hashes_checked", cursor->hashes_checked()},
+        {"divergence_tick",
+         cursor->divergence()
+             ? json(cursor->divergence()->tick)
+             : json(nullptr)}}.dump();
     // A session still being recorded grows; only a finished one's series can be kept.
     if (cursor->log().session.end_reason)
         store.store_series(id, every, text);

@@ -159,13 +159,25 @@ private:
         queue_control(make_shared_text(proto::make_error_message(code, message, ref_seq)));
     }
 
+    // A client that goes on sending at many times the rate after being told: 5 s worth of
+    // messages refused in a row, and it is closed (1008) rather than answered forever.
+    bool flooding() const {
+        return static_cast<double>(refused_in_a_row_) > 5.0 * hub_->options.message_rate;
+    }
+
     void handle(const std::string& text) {
         if (!rate_.allow(Clock::now())) {
+            ++refused_in_a_row_;
+            if (flooding()) {
+                hub_->metrics.closed_flooding.fetch_add(1);
+                return close_with(websocket::close_code::policy_error);
+            }
             return refuse(proto::ErrorCode::rate_limited,
                           "more than " +
                               std::to_string(static_cast<int>(hub_->options.message_rate)) +
                               " messages a second; this one was dropped");
         }
+        refused_in_a_row_ = 0;
         if (text.size() > proto::kMaxTextMessageBytes) {
             return refuse(proto::ErrorCode::too_large,
                           "message: " + std::to_string(text.size()) + " bytes, over the limit of " +
@@ -323,6 +335,7 @@ private:
     RateLimiter rate_;
     std::shared_ptr<Mission> mission_;
     std::unique_ptr<ReplayViewer> replay_;
+    std::uint64_t refused_in_a_row_ = 0;  // rate-limited messages since the last one taken
     std::atomic<std::int64_t>* role_gauge_ = nullptr;
 
     OutboundQueue queue_;
