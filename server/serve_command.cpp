@@ -23,23 +23,35 @@ std::filesystem::path default_web_dir() {
     return SWARM_DEFAULT_WEB_DIR;
 }
 
-// --operator-token, else $SWARMPILOT_OPERATOR_TOKEN, else a new random one. "" on a bad token.
-std::string choose_token(const std::string& given) {
-    std::string token = given;
-    std::string source = "--operator-token";
-    if (token.empty()) {
-        if (const char* env = std::getenv("SWARMPILOT_OPERATOR_TOKEN"); env && *env) {
-            token = env;
-            source = "SWARMPILOT_OPERATOR_TOKEN";
-        }
+struct ChosenToken {
+    std::string token;   // "" when the given one is unusable
+    std::string source;  // where it came from: --operator-token, the variable, or generated
+};
+
+// --operator-token, else $SWARMPILOT_OPERATOR_TOKEN, else a new random one.
+ChosenToken choose_token(const std::string& given) {
+    ChosenToken chosen{given, "--operator-token"};
+    if (chosen.token.empty()) {
+        if (const char* env = std::getenv("SWARMPILOT_OPERATOR_TOKEN"); env && *env)
+            chosen = {env, "SWARMPILOT_OPERATOR_TOKEN"};
     }
-    if (token.empty())
-        return generate_operator_token();
-    if (const auto problem = operator_token_problem(token)) {
-        std::cerr << "swarmpilot serve: " << source << ": " << *problem << "\n";
-        return "";
+    if (chosen.token.empty())
+        return {generate_operator_token(), ""};
+    if (const auto problem = operator_token_problem(chosen.token)) {
+        std::cerr << "swarmpilot serve: " << chosen.source << ": " << *problem << "\n";
+        return {"", chosen.source};
     }
-    return token;
+    return chosen;
+}
+
+// The operator URL. A token the server made up is printed, once, here: there is no other way to
+// learn it. One the operator gave is not, so that it stays out of logs and terminals.
+std::string operator_url(const std::string& url, const ChosenToken& chosen) {
+    if (chosen.source.empty())
+        return url + "?token=" + chosen.token +
+               "  (a new token each start; set "
+               "SWARMPILOT_OPERATOR_TOKEN to keep one)";
+    return url + "?token=<the token from " + chosen.source + ">";
 }
 
 bool is_loopback(const std::string& host) {
@@ -51,9 +63,10 @@ int serve(ServeArgs args) {
         std::cerr << "swarmpilot serve: no index.html in --web " << args.options.web_dir << "\n";
         return 2;
     }
-    args.options.operator_token = choose_token(args.options.operator_token);
-    if (args.options.operator_token.empty())
+    const ChosenToken chosen = choose_token(args.options.operator_token);
+    if (chosen.token.empty())
         return 2;
+    args.options.operator_token = chosen.token;
     try {
         {
             db::Database store(args.options.db_path);
@@ -75,7 +88,7 @@ int serve(ServeArgs args) {
                       << "\n";
         }
         std::cout << "console: " << url << "\n"
-                  << "operator: " << url << "?token=" << args.options.operator_token << "\n"
+                  << "operator: " << operator_url(url, chosen) << "\n"
                   << std::flush;
         http.run();
         std::cout << "swarmpilot: stopped\n";

@@ -35,8 +35,9 @@ double angle_between(double a, double b) {
 TEST(WebSocket, WelcomeThenFramesAtTheMissionsRate) {
     ServerProcess server(server_args());
     EXPECT_NE(server.output().find("operator: http://127.0.0.1:" + std::to_string(server.port()) +
-                                   "/?token=" + kTestToken),
-              std::string::npos);
+                                   "/?token=<the token from --operator-token>"),
+              std::string::npos)
+        << server.output();
     WsClient client(server.port());
     const json welcome = hello_observer(client);
     EXPECT_EQ(welcome["protocol"], 1);

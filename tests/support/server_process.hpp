@@ -23,7 +23,7 @@ public:
 
     std::uint16_t port() const { return port_; }
     pid_t pid() const { return pid_; }
-    const std::string& output() const { return output_; }
+    const std::string& output() const { return output_; }  // stdout and stderr, read so far
     // Sends `signal` and waits; returns the exit status as from waitpid (WIFEXITED etc.).
     int stop(int signal);
 
