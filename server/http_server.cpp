@@ -1,5 +1,6 @@
 #include "http_server.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -8,6 +9,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <stdexcept>
@@ -25,6 +27,16 @@ namespace http = beast::http;
 using tcp = asio::ip::tcp;
 
 namespace {
+
+// RFC 6455 4.1: the key is 16 random bytes in base64, so 22 base64 characters and "==" (Beast
+// checks only its length).
+bool is_websocket_key(std::string_view key) {
+    if (key.size() != 24 || !key.ends_with("=="))
+        return false;
+    return std::all_of(key.begin(), key.end() - 2, [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '/';
+    });
+}
 
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
@@ -189,6 +201,11 @@ private:
             hub_->metrics.refused_origin.fetch_add(1);
             return write(text_response(asked, http::status::forbidden,
                                        "origin not allowed (see --allow-origin)\n"),
+                         false);
+        }
+        if (!is_websocket_key(request[http::field::sec_websocket_key])) {
+            return write(text_response(asked, http::status::bad_request,
+                                       "Sec-WebSocket-Key: must be 16 bytes in base64\n"),
                          false);
         }
         stream_.expires_never();

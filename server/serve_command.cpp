@@ -146,6 +146,10 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
                     "Seconds a write may stay unfinished before the client is dropped")
         ->check(CLI::Range(0.1, 3600.0))
         ->capture_default_str();
+    cmd->add_option("--request-timeout", o.request_timeout_s,
+                    "Seconds an HTTP request (headers and body) may take to arrive whole")
+        ->check(CLI::Range(1, 300))
+        ->capture_default_str();
     cmd->add_option("--idle-timeout", o.idle_timeout_s,
                     "Seconds without any data from a client (pings included) before it is closed")
         ->check(CLI::Range(2, 86400))

@@ -120,7 +120,8 @@ HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
     std::size_t sent = 0;
     while (sent < raw_request.size()) {
-        const ssize_t n = send(fd, raw_request.data() + sent, raw_request.size() - sent, 0);
+        const ssize_t n =
+            send(fd, raw_request.data() + sent, raw_request.size() - sent, MSG_NOSIGNAL);
         if (n <= 0)
             break;
         sent += static_cast<std::size_t>(n);
