@@ -31,7 +31,8 @@ public:
         : ws_(std::move(socket)),
           hub_(std::move(hub)),
           id_(hub_->new_client_id()),
-          rate_(hub_->options.message_rate, hub_->options.message_burst) {}
+          rate_(hub_->options.message_rate, hub_->options.message_burst),
+          refusals_(hub_->options.message_rate, 5 * hub_->options.message_rate) {}
 
     ~WebSocketSession() override {
         hub_->metrics.queued_bytes.fetch_sub(static_cast<std::int64_t>(reported_queued_bytes_));
@@ -159,16 +160,12 @@ private:
         queue_control(make_shared_text(proto::make_error_message(code, message, ref_seq)));
     }
 
-    // A client that goes on sending at many times the rate after being told: 5 s worth of
-    // messages refused in a row, and it is closed (1008) rather than answered forever.
-    bool flooding() const {
-        return static_cast<double>(refused_in_a_row_) > 5.0 * hub_->options.message_rate;
-    }
-
     void handle(const std::string& text) {
         if (!rate_.allow(Clock::now())) {
-            ++refused_in_a_row_;
-            if (flooding()) {
+            // Refusals have a bucket of their own (the rate, bursts of 5 s worth): a client that
+            // goes on sending at more than twice the rate after being told is closed (1008)
+            // rather than answered forever.
+            if (!refusals_.allow(Clock::now())) {
                 hub_->metrics.closed_flooding.fetch_add(1);
                 return close_with(websocket::close_code::policy_error);
             }
@@ -177,7 +174,6 @@ private:
                               std::to_string(static_cast<int>(hub_->options.message_rate)) +
                               " messages a second; this one was dropped");
         }
-        refused_in_a_row_ = 0;
         if (text.size() > proto::kMaxTextMessageBytes) {
             return refuse(proto::ErrorCode::too_large,
                           "message: " + std::to_string(text.size()) + " bytes, over the limit of " +
@@ -333,9 +329,9 @@ private:
     std::shared_ptr<Hub> hub_;
     const std::int64_t id_;
     RateLimiter rate_;
+    RateLimiter refusals_;  // how many rate-limited messages are tolerated
     std::shared_ptr<Mission> mission_;
     std::unique_ptr<ReplayViewer> replay_;
-    std::uint64_t refused_in_a_row_ = 0;  // rate-limited messages since the last one taken
     std::atomic<std::int64_t>* role_gauge_ = nullptr;
 
     OutboundQueue queue_;

@@ -315,7 +315,7 @@ TEST(Hostile, AFloodIsRateLimitedAndAFloodThatNeverStopsIsClosed) {
     pilot.send_text(R"({"type":"ping","t":1})");
     EXPECT_EQ(next_reply(pilot)["type"], "pong");  // a burst costs the messages, not the link
 
-    // A client that keeps flooding is closed with 1008 once 5 s worth of messages were refused.
+    // A client that keeps flooding is closed with 1008 once 5 s worth of refusals are spent.
     WsClient flooder(server.port());
     hello_observer(flooder, "flooder");
     try {
