@@ -23,6 +23,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+constexpr double kRefusalBurst = 250;  // rate-limited messages tolerated at once
+
 class WebSocketSession : public MissionClient,
                          public Closable,
                          public std::enable_shared_from_this<WebSocketSession> {
@@ -32,7 +34,7 @@ public:
           hub_(std::move(hub)),
           id_(hub_->new_client_id()),
           rate_(hub_->options.message_rate, hub_->options.message_burst),
-          refusals_(hub_->options.message_rate, 5 * hub_->options.message_rate) {}
+          refusals_(hub_->options.message_rate, kRefusalBurst) {}
 
     ~WebSocketSession() override {
         hub_->metrics.queued_bytes.fetch_sub(static_cast<std::int64_t>(reported_queued_bytes_));
@@ -162,8 +164,8 @@ private:
 
     void handle(const std::string& text) {
         if (!rate_.allow(Clock::now())) {
-            // Refusals have a bucket of their own (the rate, bursts of 5 s worth): a client that
-            // goes on sending at more than twice the rate after being told is closed (1008)
+            // Refusals have a bucket of their own (the rate, bursts of kRefusalBurst): a client
+            // that goes on sending at more than twice the rate after being told is closed (1008)
             // rather than answered forever.
             if (!refusals_.allow(Clock::now())) {
                 hub_->metrics.closed_flooding.fetch_add(1);

@@ -29,7 +29,7 @@ std::string trial_db(int k) {
         .string();
 }
 
-// Steers until `deadline`: commands every tick or so, now and then a link cut, a pause and
+// Steers until `deadline`: commands, now and then a link cut, a pause and
 // resume, or a reset. Errors from the server (a reset in flight, say) are fine; a lost
 // connection ends it.
 void fly(std::uint16_t port, std::mt19937& random, std::chrono::steady_clock::time_point deadline) {
@@ -52,8 +52,13 @@ void fly(std::uint16_t port, std::mt19937& random, std::chrono::steady_clock::ti
         } else {
             pilot.send_text(R"({"type":"mission","action":"reset"})");
         }
-        if (!pilot.read(30ms) && !pilot.is_open())
-            return;
+        // 25 actions a second, within the 50 messages a second a client may send; read what
+        // came meanwhile.
+        const auto next = std::chrono::steady_clock::now() + 40ms;
+        while (std::chrono::steady_clock::now() < next) {
+            if (!pilot.read(5ms) && !pilot.is_open())
+                return;
+        }
     }
 }
 
@@ -67,10 +72,10 @@ TEST(Crash, TwentyKillsLeaveSoundDatabasesWhoseSessionsAllVerify) {
     std::mt19937 random(20261215);
     for (int trial = 0; trial < kTrials; ++trial) {
         const std::string db = trial_db(trial % kDatabases);
-        ServerProcess server({"--db", db, "--operator-token", kTestToken, "--scenario",
-                              "open_field"});
-        const auto delay = std::chrono::milliseconds(
-            std::uniform_int_distribution<int>(0, 2500)(random));
+        ServerProcess server(
+            {"--db", db, "--operator-token", kTestToken, "--scenario", "open_field"});
+        const auto delay =
+            std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 2500)(random));
         std::cout << "trial " << trial << ": SIGKILL after " << delay.count() << " ms\n";
         fly(server.port(), random, std::chrono::steady_clock::now() + delay);
         server.stop(SIGKILL);
@@ -90,8 +95,8 @@ TEST(Crash, TwentyKillsLeaveSoundDatabasesWhoseSessionsAllVerify) {
         }
         EXPECT_GE(count, kTrials / kDatabases);  // a session per start, one more per reset
         for (std::int64_t id = 1; id <= count; ++id) {
-            const auto verify = run_swarmpilot("sessions --db " + trial_db(d) + " verify " +
-                                               std::to_string(id));
+            const auto verify =
+                run_swarmpilot("sessions --db " + trial_db(d) + " verify " + std::to_string(id));
             EXPECT_EQ(verify.exit_code, 0) << "session " << id << ": " << verify.output;
             ++sessions;
         }

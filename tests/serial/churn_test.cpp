@@ -5,7 +5,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <thread>
 
 #include "live_server.hpp"
@@ -15,14 +14,6 @@ using namespace std::chrono_literals;
 using namespace testing_support;
 
 namespace {
-
-std::size_t open_files(pid_t pid) {
-    std::size_t n = 0;
-    for ([[maybe_unused]] const auto& entry :
-         std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd"))
-        ++n;
-    return n;
-}
 
 // One cycle of four kinds in turn: join and close cleanly; join as the pilot and drop the TCP
 // connection; connect and close before hello; a TCP connection that never upgrades.

@@ -100,4 +100,12 @@ std::uint64_t resident_kib(pid_t pid) {
     return 0;
 }
 
+std::size_t open_files(pid_t pid) {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& entry :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd"))
+        ++n;
+    return n;
+}
+
 }  // namespace testing_support

@@ -43,4 +43,7 @@ std::string temp_scenario(const std::string& tag, int robots);
 // VmRSS of a process in KiB, 0 when unknown.
 std::uint64_t resident_kib(pid_t pid);
 
+// The file descriptors a process has open (sockets included).
+std::size_t open_files(pid_t pid);
+
 }  // namespace testing_support
