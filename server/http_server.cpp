@@ -361,7 +361,8 @@ void HttpServer::run() {
     impl_->io.run();
     for (auto& t : helpers)
         t.join();
-    // The io threads have stopped: nothing else touches the missions now.
+    impl_->hub->work.stop_and_join();
+    // The io and work threads have stopped: nothing else touches the missions now.
     for (const auto& mission : impl_->hub->missions.all())
         mission->end_recording();
 }

@@ -20,6 +20,11 @@ void WorkPool::post(std::function<void()> job) {
     boost::asio::post(impl_->pool, std::move(job));
 }
 
+void WorkPool::stop_and_join() {
+    impl_->pool.stop();
+    impl_->pool.join();
+}
+
 boost::asio::thread_pool& WorkPool::pool() {
     return impl_->pool;
 }

@@ -18,6 +18,10 @@ public:
     WorkPool& operator=(const WorkPool&) = delete;
 
     void post(std::function<void()> job);
+    // Abandons the jobs not yet started and waits for the running ones. Call before the
+    // io_context goes away: a job that finished later could drop the last reference to a
+    // session or mission whose sockets and timers belong to it.
+    void stop_and_join();
     // For strands and timers that should run on the pool (in .cpp files).
     boost::asio::thread_pool& pool();
 
