@@ -13,7 +13,7 @@ namespace server {
 class WorkPool {
 public:
     explicit WorkPool(int threads);
-    ~WorkPool();  // runs what is queued, then joins
+    ~WorkPool();  // runs what is still queued (nothing after stop_and_join), then joins
     WorkPool(const WorkPool&) = delete;
     WorkPool& operator=(const WorkPool&) = delete;
 

@@ -5,11 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstring>
+#include <latch>
 #include <map>
 #include <sstream>
 #include <thread>
 
+#include "frame_tally.hpp"
 #include "live_server.hpp"
 #include "server_process.hpp"
 
@@ -44,14 +45,6 @@ double p99_bound(const std::map<double, double>& before, const std::map<double, 
     return 1e9;
 }
 
-// A frame's tick from its header alone: a hundred readers that decoded every robot would take
-// the CPU that this 2-core machine's server needs.
-std::uint64_t tick_of(const std::string& frame) {
-    std::uint64_t tick = 0;
-    std::memcpy(&tick, frame.data() + 8, sizeof tick);
-    return tick;
-}
-
 }  // namespace
 
 TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
@@ -63,29 +56,34 @@ TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
     const auto port = server.port();
     const auto ticks_before = tick_histogram(port);
 
+    // The frames are counted from the moment all the healthy have joined: a hundred clients
+    // joining at once is the test's setup, not the offenders' doing, and on this 2-core machine
+    // a busy moment during it costs those already in a few frames.
     constexpr int kHealthy = 100;
+    std::latch all_joined(kHealthy);
     std::vector<std::thread> threads;
-    std::vector<std::uint64_t> received(kHealthy), span(kHealthy);
+    std::vector<FrameTally> tallies(kHealthy);
     std::atomic<int> failures{0};
     for (int i = 0; i < kHealthy; ++i) {
         threads.emplace_back([&, i] {
+            bool counted_down = false;
             try {
                 WsClient client(port);
                 hello_observer(client, "healthy " + std::to_string(i));
-                const auto first = tick_of(client.read_frame());
-                std::uint64_t last = first, count = 1;
-                const auto until = std::chrono::steady_clock::now() + 8s;
-                while (std::chrono::steady_clock::now() < until) {
-                    last = tick_of(client.read_frame());
-                    ++count;
-                }
-                received[i] = count;
-                span[i] = last - first + 1;
+                client.read_frame();
+                all_joined.count_down();
+                counted_down = true;
+                while (!all_joined.try_wait())
+                    client.read_frame();
+                tallies[i] = tally_frames(client, 8s);
             } catch (const std::exception&) {
                 ++failures;
+                if (!counted_down)
+                    all_joined.count_down();
             }
         });
     }
+    all_joined.wait();
     // Stalled: joins, then never reads (a 4 KiB receive buffer fills in a tick or two).
     WsClient stalled(port, WsOptions{"", 4096});
     hello_observer(stalled, "stalled");
@@ -129,7 +127,7 @@ TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
         flood_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
     });
-    std::this_thread::sleep_for(2s);  // everyone has joined
+    std::this_thread::sleep_for(2s);  // the offenders have joined and begun
     const auto rss_joined = resident_kib(server.pid());
     for (auto& t : threads)
         t.join();
@@ -139,8 +137,10 @@ TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
     EXPECT_EQ(failures, 0);
     int full = 0;
     for (int i = 0; i < kHealthy; ++i) {
-        EXPECT_GE(received[i] * 100, span[i] * 99) << "healthy client " << i << " lost frames";
-        full += received[i] == span[i];
+        EXPECT_TRUE(tallies[i].kept_at_least(99))
+            << "healthy client " << i << " got " << tallies[i].received << " of " << tallies[i].span
+            << " frames, missing " << testing::PrintToString(tallies[i].missed);
+        full += tallies[i].missed.empty();
     }
     const double p99 = p99_bound(ticks_before, tick_histogram(port));
     const auto rss_end = resident_kib(server.pid());
@@ -148,7 +148,9 @@ TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
               << " healthy clients got every frame; tick p99 <= " << p99 * 1000 << " ms; RSS "
               << rss_joined / 1024 << " -> " << rss_end / 1024 << " MiB; slow client at tick "
               << slow_last << " (began at " << slow_first << "); the flooder was closed after "
-              << flood_seconds << " s\n";
+              << flood_seconds << " s; ticks late "
+              << metric(port, "swarmpilot_ticks_late_total{mission=\"1\"}") << ", frames dropped "
+              << metric(port, "swarmpilot_frames_dropped_total") << "\n";
     EXPECT_LE(p99, 0.033) << "the tick p99 is beyond its 33 ms period";
     EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"stalled\"}"), 1);
     EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"flooding\"}"), 1);

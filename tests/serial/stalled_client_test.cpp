@@ -5,6 +5,7 @@
 #include <atomic>
 #include <thread>
 
+#include "frame_tally.hpp"
 #include "live_server.hpp"
 #include "server_process.hpp"
 
@@ -21,22 +22,14 @@ TEST(WebSocket, AStalledClientIsDroppedWithoutSlowingTheOthers) {
     const auto rss_start = resident_kib(server.pid());
     constexpr int kHealthy = 49;
     std::vector<std::thread> readers;
-    std::vector<std::uint64_t> received(kHealthy), span(kHealthy);
+    std::vector<FrameTally> tallies(kHealthy);
     std::atomic<int> failures{0};
     for (int i = 0; i < kHealthy; ++i) {
         readers.emplace_back([&, i] {
             try {
                 WsClient client(server.port());
                 hello_observer(client, "healthy " + std::to_string(i));
-                const auto first = decode(client.read_frame()).tick;
-                std::uint64_t last = first, count = 1;
-                const auto until = std::chrono::steady_clock::now() + 8s;
-                while (std::chrono::steady_clock::now() < until) {
-                    last = decode(client.read_frame()).tick;
-                    ++count;
-                }
-                received[i] = count;
-                span[i] = last - first + 1;
+                tallies[i] = tally_frames(client, 8s);
             } catch (const std::exception&) {
                 ++failures;
             }
@@ -45,8 +38,10 @@ TEST(WebSocket, AStalledClientIsDroppedWithoutSlowingTheOthers) {
     for (auto& t : readers)
         t.join();
     EXPECT_EQ(failures, 0);
-    for (int i = 0; i < kHealthy; ++i)
-        EXPECT_GE(received[i] * 100, span[i] * 99) << "client " << i << " lost frames";
+    for (int i = 0; i < kHealthy; ++i) {
+        EXPECT_TRUE(tallies[i].kept_at_least(99))
+            << "client " << i << " got " << tallies[i].received << " of " << tallies[i].span;
+    }
     EXPECT_EQ(metric(server.port(), "swarmpilot_connections_closed_total{reason=\"stalled\"}"), 1);
     EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total"), 1);
     // What is queued is at most a frame and a few control messages a client, not a backlog.
