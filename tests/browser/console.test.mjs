@@ -7,8 +7,20 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { artifactsDir, launchBrowser, startServer } from './harness.mjs';
+import { artifactsDir, launchBrowser, startServer, steeringScenario } from './harness.mjs';
 import { decodeFrame } from '../../web/js/proto.js';
+
+// Runs `body` against a fresh server and browser, and stops both whatever happens.
+async function withServerAndBrowser(body, serverArgs = []) {
+  const server = await startServer(serverArgs);
+  const browser = await launchBrowser();
+  try {
+    await body(server, browser);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+}
 
 async function openPage(browser, url) {
   const page = await browser.context.newPage();
@@ -55,88 +67,69 @@ async function holdKey(page, key, ms) {
   await page.keyboard.up(key);
 }
 
-test('home lists the running mission and the recorded sessions', async () => {
-  const server = await startServer();
-  const browser = await launchBrowser();
-  try {
-    const page = await openPage(browser, server.url);
-    assert.equal(await page.title(), 'swarmpilot console');
-    const cssColor = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
-    assert.equal(cssColor, 'rgb(16, 20, 24)', 'the stylesheet was served and applied');
-    const mission = page.locator('#missions a[data-mission="1"]');
-    await mission.waitFor();
-    assert.match(await mission.innerText(), /zigzag/);
-    await page.locator('#sessions a[data-session="1"]').waitFor();
-    await page.screenshot({ path: join(artifactsDir, 'console-home.png') });
-    await mission.click();
-    await page.locator('#hud-robots', { hasText: '10' }).waitFor();
-    assert.deepEqual(page.errors, []);
-  } finally {
-    await browser.close();
-    await server.stop();
-  }
-});
+test('home lists the running mission and the recorded sessions', () => withServerAndBrowser(async (server, browser) => {
+  const page = await openPage(browser, server.url);
+  assert.equal(await page.title(), 'swarmpilot console');
+  const cssColor = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
+  assert.equal(cssColor, 'rgb(16, 20, 24)', 'the stylesheet was served and applied');
+  const mission = page.locator('#missions a[data-mission="1"]');
+  await mission.waitFor();
+  assert.match(await mission.innerText(), /zigzag/);
+  await page.locator('#sessions a[data-session="1"]').waitFor();
+  await page.screenshot({ path: join(artifactsDir, 'console-home.png') });
+  await mission.click();
+  await page.locator('#hud-robots', { hasText: '10' }).waitFor();
+  assert.deepEqual(page.errors, []);
+}));
 
-test('an observer sees the swarm move and its controls are disabled', async () => {
-  const server = await startServer();
-  const browser = await launchBrowser();
-  try {
-    const page = await openPage(browser, `${server.url}#/live/1`);
-    const first = await waitForHud(page, 'hud-tick', (t) => t > 0, 'the HUD shows no tick');
-    const before = await canvasPicture(page);
-    await page.waitForTimeout(1000);
-    const later = await waitForHud(page, 'hud-tick', (t) => t > first + 10, 'the tick does not rise');
-    assert.ok(later > first);
-    assert.notEqual(await canvasPicture(page), before, 'the map did not change');
-    for (const control of await page.locator('#live-panel .control').all()) {
-      assert.ok(await control.isDisabled(), `${await control.innerText()} is enabled for an observer`);
-    }
-    assert.ok(await page.locator('#take-control').isHidden(), 'an observer without the token is offered control');
-    assert.match(await page.locator('#pilot-note').innerText(), /operator URL/);
-    await holdKey(page, 'ArrowLeft', 500); // an observer's keys send nothing
-    const metrics = await (await fetch(`${server.url}metrics`)).text();
-    assert.match(metrics, /^swarmpilot_commands_accepted_total 0$/m);
-    await page.screenshot({ path: join(artifactsDir, 'console-observer.png') });
-    assert.deepEqual(page.errors, []);
-  } finally {
-    await browser.close();
-    await server.stop();
+test('an observer sees the swarm move and its controls are disabled', () => withServerAndBrowser(async (server, browser) => {
+  const page = await openPage(browser, `${server.url}#/live/1`);
+  const first = await waitForHud(page, 'hud-tick', (t) => t > 0, 'the HUD shows no tick');
+  const before = await canvasPicture(page);
+  await page.waitForTimeout(1000);
+  const later = await waitForHud(page, 'hud-tick', (t) => t > first + 10, 'the tick does not rise');
+  assert.ok(later > first);
+  assert.notEqual(await canvasPicture(page), before, 'the map did not change');
+  for (const control of await page.locator('#live-panel .control').all()) {
+    assert.ok(await control.isDisabled(), `${await control.innerText()} is enabled for an observer`);
   }
-});
+  assert.ok(await page.locator('#take-control').isHidden(), 'an observer without the token is offered control');
+  assert.match(await page.locator('#pilot-note').innerText(), /operator URL/);
+  await holdKey(page, 'ArrowLeft', 500); // an observer's keys send nothing
+  const metrics = await (await fetch(`${server.url}metrics`)).text();
+  assert.match(metrics, /^swarmpilot_commands_accepted_total 0$/m);
+  await page.screenshot({ path: join(artifactsDir, 'console-observer.png') });
+  assert.deepEqual(page.errors, []);
+}));
 
-test('a pilot holding ← turns the swarm left and ↑ raises the speed in the HUD', async () => {
-  const server = await startServer();
-  const browser = await launchBrowser();
-  try {
-    const page = await browser.context.newPage();
-    const frames = watchFrames(page);
-    await page.goto(server.operatorUrl('#/live/1'));
-    assert.ok(!page.url().includes('token='), 'the token stays in the address bar');
-    await becomePilot(page);
-    for (const control of await page.locator('#live-panel .control').all()) assert.ok(await control.isEnabled());
-    await waitForHud(page, 'hud-tick', (t) => t > 0, 'no frames');
-    const headingBefore = frames.last.summary.meanHeading;
-    await holdKey(page, 'ArrowLeft', 2500);
-    await page.waitForTimeout(300);
-    const turned = (Math.atan2(Math.sin(frames.last.summary.meanHeading - headingBefore),
-      Math.cos(frames.last.summary.meanHeading - headingBefore)) * 180) / Math.PI;
-    console.log(`mean heading turned by ${turned.toFixed(1)} degrees (left is positive)`);
-    assert.ok(turned > 15, `the swarm turned by ${turned.toFixed(1)} degrees, not left`);
+// The steering tests fly a swarm that nothing else turns (steeringScenario): in zigzag the walls
+// and the swarm's own dynamics moved the mean heading by tens of degrees either way.
+test('a pilot holding ← turns the swarm left and ↑ raises the speed in the HUD', () => withServerAndBrowser(async (server, browser) => {
+  const page = await browser.context.newPage();
+  const frames = watchFrames(page);
+  await page.goto(server.operatorUrl('#/live/1'));
+  assert.ok(!page.url().includes('token='), 'the token stays in the address bar');
+  await becomePilot(page);
+  for (const control of await page.locator('#live-panel .control').all()) assert.ok(await control.isEnabled());
+  await waitForHud(page, 'hud-tick', (t) => t > 0, 'no frames');
+  const headingBefore = frames.last.summary.meanHeading;
+  await holdKey(page, 'ArrowLeft', 2500);
+  await page.waitForTimeout(300);
+  const turned = (Math.atan2(Math.sin(frames.last.summary.meanHeading - headingBefore),
+    Math.cos(frames.last.summary.meanHeading - headingBefore)) * 180) / Math.PI;
+  console.log(`mean heading turned by ${turned.toFixed(1)} degrees (left is positive)`);
+  assert.ok(turned > 15, `the swarm turned by ${turned.toFixed(1)} degrees, not left`);
 
-    const speedBefore = await hudNumber(page, 'hud-speed');
-    await holdKey(page, 'ArrowUp', 1000);
-    const speedAfter = await waitForHud(page, 'hud-speed', (v) => v > speedBefore + 0.1, 'the speed did not rise', 3000);
-    console.log(`HUD speed ${speedBefore} -> ${speedAfter} m/s`);
-    const metrics = await (await fetch(`${server.url}metrics`)).text();
-    const accepted = Number(metrics.match(/^swarmpilot_commands_accepted_total (\d+)$/m)[1]);
-    // 3.5 s held at 15 commands a second.
-    assert.ok(accepted >= 30 && accepted <= 70, `${accepted} commands accepted`);
-    await page.screenshot({ path: join(artifactsDir, 'console-pilot.png') });
-  } finally {
-    await browser.close();
-    await server.stop();
-  }
-});
+  const speedBefore = await hudNumber(page, 'hud-speed');
+  await holdKey(page, 'ArrowUp', 1000);
+  const speedAfter = await waitForHud(page, 'hud-speed', (v) => v > speedBefore + 0.1, 'the speed did not rise', 3000);
+  console.log(`HUD speed ${speedBefore} -> ${speedAfter} m/s`);
+  const metrics = await (await fetch(`${server.url}metrics`)).text();
+  const accepted = Number(metrics.match(/^swarmpilot_commands_accepted_total (\d+)$/m)[1]);
+  // 3.5 s held at 15 commands a second.
+  assert.ok(accepted >= 30 && accepted <= 70, `${accepted} commands accepted`);
+  await page.screenshot({ path: join(artifactsDir, 'console-pilot.png') });
+}, ['--scenario', steeringScenario()]));
 
 test('two operators hand over control, and a second observer appears in the presence list', async () => {
   const server = await startServer();
@@ -172,65 +165,58 @@ test('two operators hand over control, and a second observer appears in the pres
   }
 });
 
-test('review: seeking moves the tick and the picture, the plots have data, every hash matched', async () => {
-  const server = await startServer();
-  const browser = await launchBrowser();
-  try {
-    // Fly a session: a turn, cut links, then reset, which ends session 1.
-    const pilot = await openPage(browser, server.operatorUrl('#/live/1'));
-    await becomePilot(pilot);
-    await holdKey(pilot, 'ArrowRight', 800);
-    await pilot.locator('#cut-count').fill('2');
-    await pilot.locator('#cut-random').click();
-    await holdKey(pilot, ']', 600);
-    await waitForHud(pilot, 'hud-tick', (t) => t > 150, 'the session is too short', 15000);
-    await pilot.locator('#reset').click();
-    await waitForHud(pilot, 'hud-tick', (t) => t < 60, 'the reset did not start over');
+test('review: seeking moves the tick and the picture, the plots have data, every hash matched', () => withServerAndBrowser(async (server, browser) => {
+  // Fly a session: a turn, cut links, then reset, which ends session 1.
+  const pilot = await openPage(browser, server.operatorUrl('#/live/1'));
+  await becomePilot(pilot);
+  await holdKey(pilot, 'ArrowRight', 800);
+  await pilot.locator('#cut-count').fill('2');
+  await pilot.locator('#cut-random').click();
+  await holdKey(pilot, ']', 600);
+  await waitForHud(pilot, 'hud-tick', (t) => t > 150, 'the session is too short', 15000);
+  await pilot.locator('#reset').click();
+  await waitForHud(pilot, 'hud-tick', (t) => t < 60, 'the reset did not start over');
 
-    const page = await openPage(browser, `${server.url}#/review/1`);
-    await page.locator('#verify-badge[data-verified="true"]').waitFor({ timeout: 30000 });
-    assert.ok(Number(await page.locator('#swarm-plot').getAttribute('data-points')) > 10, 'the swarm plot is empty');
-    const timeline = await page.locator('#timeline').boundingBox();
-    const seekTo = async (fraction) => {
-      await page.mouse.click(timeline.x + 6 + fraction * (timeline.width - 12), timeline.y + timeline.height / 2);
-    };
-    const lastTick = await page.evaluate(() => window.swarmpilot.session.last_tick);
-    await seekTo(0.2);
-    const early = await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.2 * lastTick) <= 2, 'the seek to 20% did not land');
-    await page.waitForTimeout(200);
-    const earlyPicture = await canvasPicture(page);
-    await seekTo(0.8);
-    const late = await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.8 * lastTick) <= 2, 'the seek to 80% did not land');
-    await page.waitForTimeout(200);
-    assert.ok(late > early);
-    assert.notEqual(await canvasPicture(page), earlyPicture, 'the picture did not change with the seek');
-    await page.locator('#replay-forward').click();
-    await waitForHud(page, 'hud-tick', (t) => t === late + 1, 'step +1');
-    await page.locator('#replay-back').click();
-    await waitForHud(page, 'hud-tick', (t) => t === late, 'step -1');
+  const page = await openPage(browser, `${server.url}#/review/1`);
+  await page.locator('#verify-badge[data-verified="true"]').waitFor({ timeout: 30000 });
+  assert.ok(Number(await page.locator('#swarm-plot').getAttribute('data-points')) > 10, 'the swarm plot is empty');
+  const timeline = await page.locator('#timeline').boundingBox();
+  const seekTo = async (fraction) => {
+    await page.mouse.click(timeline.x + 6 + fraction * (timeline.width - 12), timeline.y + timeline.height / 2);
+  };
+  const lastTick = await page.evaluate(() => window.swarmpilot.session.last_tick);
+  await seekTo(0.2);
+  const early = await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.2 * lastTick) <= 2, 'the seek to 20% did not land');
+  await page.waitForTimeout(200);
+  const earlyPicture = await canvasPicture(page);
+  await seekTo(0.8);
+  const late = await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.8 * lastTick) <= 2, 'the seek to 80% did not land');
+  await page.waitForTimeout(200);
+  assert.ok(late > early);
+  assert.notEqual(await canvasPicture(page), earlyPicture, 'the picture did not change with the seek');
+  await page.locator('#replay-forward').click();
+  await waitForHud(page, 'hud-tick', (t) => t === late + 1, 'step +1');
+  await page.locator('#replay-back').click();
+  await waitForHud(page, 'hud-tick', (t) => t === late, 'step -1');
 
-    // Select a robot and play: its Fig. 7 plot fills.
-    await seekTo(0.1);
-    await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.1 * lastTick) <= 2, 'the seek to 10%');
-    const at = await page.evaluate(() => {
-      const v = window.swarmpilot;
-      const [x, y] = v.map.toScreen(v.frame.robots.x[0], v.frame.robots.y[0]);
-      return { x, y };
-    });
-    await page.locator('#map').click({ position: at });
-    await page.locator('#robot-panel').waitFor({ state: 'visible' });
-    await page.locator('#replay-speed').selectOption('4');
-    await page.locator('#replay-play').click();
-    await page.waitForFunction(() => Number(document.getElementById('robot-plot').dataset.points) > 5);
-    assert.match(await page.locator('#robot-facts').innerText(), /d_N \d+\.\d+ m · d_O \d+\.\d+ m/);
-    assert.match(await page.locator('#export-csv').getAttribute('href'), /\/api\/sessions\/1\/export\.csv/);
-    await page.screenshot({ path: join(artifactsDir, 'console-review.png') });
-    assert.deepEqual([...pilot.errors, ...page.errors], []);
-  } finally {
-    await browser.close();
-    await server.stop();
-  }
-});
+  // Select a robot and play: its Fig. 7 plot fills.
+  await seekTo(0.1);
+  await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.1 * lastTick) <= 2, 'the seek to 10%');
+  const at = await page.evaluate(() => {
+    const v = window.swarmpilot;
+    const [x, y] = v.map.toScreen(v.frame.robots.x[0], v.frame.robots.y[0]);
+    return { x, y };
+  });
+  await page.locator('#map').click({ position: at });
+  await page.locator('#robot-panel').waitFor({ state: 'visible' });
+  await page.locator('#replay-speed').selectOption('4');
+  await page.locator('#replay-play').click();
+  await page.waitForFunction(() => Number(document.getElementById('robot-plot').dataset.points) > 5);
+  assert.match(await page.locator('#robot-facts').innerText(), /d_N \d+\.\d+ m · d_O \d+\.\d+ m/);
+  assert.match(await page.locator('#export-csv').getAttribute('href'), /\/api\/sessions\/1\/export\.csv/);
+  await page.screenshot({ path: join(artifactsDir, 'console-review.png') });
+  assert.deepEqual([...pilot.errors, ...page.errors], []);
+}));
 
 test('the live view reconnects by itself after the server restarts', async () => {
   const dir = mkdtempSync(join(tmpdir(), 'swarmpilot-restart-'));
@@ -255,70 +241,63 @@ test('the live view reconnects by itself after the server restarts', async () =>
   }
 });
 
-test('a gamepad steers and rumbles with suppression; on-screen buttons and the link tool work', async () => {
-  const server = await startServer();
-  const browser = await launchBrowser();
-  try {
-    const page = await browser.context.newPage();
-    // A standard-mapping pad whose left stick is pushed fully left, with a rumble motor.
-    await page.addInitScript(() => {
-      window.rumbles = [];
-      const pad = {
-        id: 'Test pad (STANDARD GAMEPAD)', connected: true, mapping: 'standard', index: 0,
-        axes: [-1, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, value: 0 })),
-        vibrationActuator: { playEffect: (type, p) => { window.rumbles.push({ type, ...p }); return Promise.resolve('complete'); } },
-      };
-      window.testPad = pad;
-      navigator.getGamepads = () => [pad];
-    });
-    const frames = watchFrames(page);
-    page.errors = [];
-    page.on('pageerror', (e) => page.errors.push(e.message));
-    await page.goto(server.operatorUrl('#/live/1'));
-    await page.locator('#gamepad-state', { hasText: 'Test pad' }).waitFor();
-    await waitForHud(page, 'hud-tick', (t) => t > 0, 'no frames');
-    const headingBefore = frames.last.summary.meanHeading;
-    await becomePilot(page);
-    await page.waitForTimeout(2000);
-    await page.evaluate(() => { window.testPad.axes[0] = 0; });
-    await page.waitForTimeout(300);
-    const turned = (Math.atan2(Math.sin(frames.last.summary.meanHeading - headingBefore),
-      Math.cos(frames.last.summary.meanHeading - headingBefore)) * 180) / Math.PI;
-    console.log(`the stick turned the swarm by ${turned.toFixed(1)} degrees`);
-    assert.ok(turned > 15, `the stick turned the swarm by ${turned.toFixed(1)} degrees`);
-    const rumbles = await page.evaluate(() => window.rumbles);
-    assert.ok(rumbles.length > 0, 'the pad never rumbled');
-    const suppression = 1 - frames.last.summary.meanMu / frames.last.muMax;
-    const last = rumbles[rumbles.length - 1];
-    assert.equal(last.type, 'dual-rumble');
-    assert.ok(Math.abs(last.strongMagnitude - suppression) < 0.1, `rumble ${last.strongMagnitude} for suppression ${suppression}`);
+test('a gamepad steers and rumbles with suppression; on-screen buttons and the link tool work', () => withServerAndBrowser(async (server, browser) => {
+  const page = await browser.context.newPage();
+  // A standard-mapping pad whose left stick is pushed fully left, with a rumble motor.
+  await page.addInitScript(() => {
+    window.rumbles = [];
+    const pad = {
+      id: 'Test pad (STANDARD GAMEPAD)', connected: true, mapping: 'standard', index: 0,
+      axes: [-1, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, value: 0 })),
+      vibrationActuator: { playEffect: (type, p) => { window.rumbles.push({ type, ...p }); return Promise.resolve('complete'); } },
+    };
+    window.testPad = pad;
+    navigator.getGamepads = () => [pad];
+  });
+  const frames = watchFrames(page);
+  page.errors = [];
+  page.on('pageerror', (e) => page.errors.push(e.message));
+  await page.goto(server.operatorUrl('#/live/1'));
+  await page.locator('#gamepad-state', { hasText: 'Test pad' }).waitFor();
+  await waitForHud(page, 'hud-tick', (t) => t > 0, 'no frames');
+  const headingBefore = frames.last.summary.meanHeading;
+  await becomePilot(page);
+  await page.waitForTimeout(2000);
+  await page.evaluate(() => { window.testPad.axes[0] = 0; });
+  await page.waitForTimeout(300);
+  const turned = (Math.atan2(Math.sin(frames.last.summary.meanHeading - headingBefore),
+    Math.cos(frames.last.summary.meanHeading - headingBefore)) * 180) / Math.PI;
+  console.log(`the stick turned the swarm by ${turned.toFixed(1)} degrees`);
+  assert.ok(turned > 15, `the stick turned the swarm by ${turned.toFixed(1)} degrees`);
+  const rumbles = await page.evaluate(() => window.rumbles);
+  assert.ok(rumbles.length > 0, 'the pad never rumbled');
+  const suppression = 1 - frames.last.summary.meanMu / frames.last.muMax;
+  const last = rumbles[rumbles.length - 1];
+  assert.equal(last.type, 'dual-rumble');
+  assert.ok(Math.abs(last.strongMagnitude - suppression) < 0.1, `rumble ${last.strongMagnitude} for suppression ${suppression}`);
 
-    // The on-screen "faster" button, held down with the pointer.
-    const speedBefore = await hudNumber(page, 'hud-speed');
-    const button = await page.locator('[data-hold="faster"]').boundingBox();
-    await page.mouse.move(button.x + button.width / 2, button.y + button.height / 2);
-    await page.mouse.down();
-    await page.waitForTimeout(1000);
-    await page.mouse.up();
-    await waitForHud(page, 'hud-speed', (v) => v > speedBefore + 0.1, 'the faster button did nothing', 3000);
+  // The on-screen "faster" button, held down with the pointer.
+  const speedBefore = await hudNumber(page, 'hud-speed');
+  const button = await page.locator('[data-hold="faster"]').boundingBox();
+  await page.mouse.move(button.x + button.width / 2, button.y + button.height / 2);
+  await page.mouse.down();
+  await page.waitForTimeout(1000);
+  await page.mouse.up();
+  await waitForHud(page, 'hud-speed', (v) => v > speedBefore + 0.1, 'the faster button did nothing', 3000);
 
-    // The link tool: clicking robot 4 cuts its link, which the next frames carry.
-    await page.locator('#link-tool').check();
-    const at = await page.evaluate(() => {
-      const v = window.swarmpilot;
-      const [x, y] = v.map.toScreen(v.frame.robots.x[4], v.frame.robots.y[4]);
-      return { x, y };
-    });
-    await page.locator('#map').click({ position: at });
-    const deadline = Date.now() + 5000;
-    while (!(frames.last.robots.flags[4] & 1)) {
-      assert.ok(Date.now() < deadline, 'robot 4 kept its link');
-      await page.waitForTimeout(50);
-    }
-    await page.screenshot({ path: join(artifactsDir, 'console-gamepad-links.png') });
-    assert.deepEqual(page.errors, []);
-  } finally {
-    await browser.close();
-    await server.stop();
+  // The link tool: clicking robot 4 cuts its link, which the next frames carry.
+  await page.locator('#link-tool').check();
+  const at = await page.evaluate(() => {
+    const v = window.swarmpilot;
+    const [x, y] = v.map.toScreen(v.frame.robots.x[4], v.frame.robots.y[4]);
+    return { x, y };
+  });
+  await page.locator('#map').click({ position: at });
+  const deadline = Date.now() + 5000;
+  while (!(frames.last.robots.flags[4] & 1)) {
+    assert.ok(Date.now() < deadline, 'robot 4 kept its link');
+    await page.waitForTimeout(50);
   }
-});
+  await page.screenshot({ path: join(artifactsDir, 'console-gamepad-links.png') });
+  assert.deepEqual(page.errors, []);
+}, ['--scenario', steeringScenario()]));

@@ -26,6 +26,23 @@ export function fieldScenario(robots) {
   return path;
 }
 
+// A scenario in which only the operator turns the swarm: 10 robots heading east, spawned so close
+// that each lies inside every other's orientation zone (zor 0.3 m, zoo 8 m), in an empty 100 m
+// square. Unsteered, the mean heading stays at 0 to the degree; 2 s of left commands at 4.5 degrees
+// and 15 Hz turn it 61-62 degrees (`swarmpilot run`, seeds 1-3). The fuzzy controller still damps
+// the commands a little (mean mu 0.82-0.85), so a gamepad has something to rumble about.
+export function steeringScenario() {
+  const scenario = {
+    name: 'steering',
+    world: { bounds: [0, 0, 100, 100] },
+    swarm: { count: 10, spawn: { box: [47, 47, 53, 53] }, heading_deg: 0, speed: 0.5, zones: { zor: 0.3, zoo: 8, zoa: 10 } },
+    sim: { dt: 1 / 30, seed: 1 },
+  };
+  const path = join(mkdtempSync(join(tmpdir(), 'swarmpilot-scenario-')), 'steering.json');
+  writeFileSync(path, JSON.stringify(scenario));
+  return path;
+}
+
 // `swarmpilot serve` with the test token. `dir` keeps the database in a folder of the caller's
 // (for a restart); by default a fresh folder is made and removed by stop().
 export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {}) {
