@@ -122,6 +122,7 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         << "\nswarmpilot_connections_closed_total{reason=\"too_big\"} " << m.closed_oversize.load()
         << "\nswarmpilot_connections_closed_total{reason=\"binary\"} " << m.closed_binary.load()
         << "\nswarmpilot_connections_closed_total{reason=\"flooding\"} " << m.closed_flooding.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"idle\"} " << m.closed_idle.load()
         << '\n';
     single(out, "swarmpilot_outbound_queued_bytes", "gauge",
            "Bytes waiting in the clients' send queues (frames and control messages).",

@@ -44,7 +44,7 @@ struct ServerMetrics {
     std::atomic<std::uint64_t> connections_accepted{0};
     std::atomic<std::uint64_t> refused_origin{0}, refused_full{0};
     std::atomic<std::uint64_t> closed_stalled{0}, closed_oversize{0}, closed_binary{0},
-        closed_flooding{0};
+        closed_flooding{0}, closed_idle{0};
     std::atomic<std::int64_t> queued_bytes{0};  // waiting in every connection's queue
 
     void count_rejection(proto::ErrorCode code) {

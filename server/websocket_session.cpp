@@ -141,6 +141,8 @@ private:
         if (ec) {
             if (ec == websocket::error::message_too_big)
                 hub_->metrics.closed_oversize.fetch_add(1);  // Beast closes with 1009
+            if (ec == beast::error::timeout)
+                hub_->metrics.closed_idle.fetch_add(1);  // not even a pong within --idle-timeout
             return finish();
         }
         if (!ws_.got_text()) {

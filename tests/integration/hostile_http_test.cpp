@@ -158,3 +158,63 @@ TEST(HostileHttp, EachIsRefusedAndNoneHoldsAConnectionPastTheTimeout) {
     // And the server still answers everyone else.
     EXPECT_EQ(http_get(port, "/healthz").status, 200);
 }
+
+// A client that upgrades and then sends nothing, not even a pong to the server's pings, is closed
+// at --idle-timeout; an observer that only reads stays, because its pongs count as data.
+TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietReaderIsNot) {
+    constexpr int kIdleS = 2;
+    ServerProcess server(server_args({"--idle-timeout", std::to_string(kIdleS)}));
+    const auto port = server.port();
+    const std::size_t files_before = open_files(server.pid());
+
+    const int silent = connect_to(port);
+    const std::string request = upgrade("/ws", "", "dGhlIHNhbXBsZSBub25jZQ==");
+    ASSERT_EQ(send(silent, request.data(), request.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(request.size()));
+    const auto began = std::chrono::steady_clock::now();  // the idle clock starts after this
+    WsClient quiet(port);
+    hello_observer(quiet, "quiet");
+
+    std::string received;
+    for (;;) {
+        // The quiet observer reads all the while, and so answers its own pings.
+        while (quiet.read(1ms)) {
+        }
+        ASSERT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(kIdleS + 5))
+            << "the silent client is still open";
+        pollfd p{silent, POLLIN, 0};
+        if (poll(&p, 1, 50) <= 0)
+            continue;
+        char buffer[4096];
+        const ssize_t n = recv(silent, buffer, sizeof buffer, 0);
+        if (n <= 0)
+            break;
+        received.append(buffer, static_cast<std::size_t>(n));
+    }
+    const double open_for =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    close(silent);
+    std::cout << "the silent client was closed after " << open_for << " s\n";
+    const auto head_end = received.find("\r\n\r\n");
+    ASSERT_NE(head_end, std::string::npos);
+    EXPECT_EQ(received.rfind("HTTP/1.1 101", 0), 0u) << received.substr(0, head_end);
+    // The server pinged before it gave up (an unmasked ping frame starts with 0x89).
+    ASSERT_GT(received.size(), head_end + 4);
+    EXPECT_EQ(static_cast<unsigned char>(received[head_end + 4]), 0x89);
+    EXPECT_GE(open_for, kIdleS - 0.2);
+    EXPECT_LE(open_for, kIdleS + 4.0);  // a busy machine may be slow to get round to it
+    EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"idle\"}"), 1);
+
+    // The quiet observer, twice the timeout later, still gets frames and answers a ping.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(kIdleS);
+    while (std::chrono::steady_clock::now() < until)
+        quiet.read_frame();
+    EXPECT_TRUE(quiet.is_open());
+    quiet.send_text(R"({"type":"ping","t":7})");
+    EXPECT_TRUE(quiet.read_until(
+        [](const WsMessage& m) {
+            return !m.binary && m.data.find("\"pong\"") != std::string::npos;
+        },
+        5s));
+    EXPECT_LE(open_files(server.pid()), files_before + 1);  // the quiet observer's socket only
+}
