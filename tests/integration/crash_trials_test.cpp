@@ -22,6 +22,9 @@ namespace {
 
 constexpr int kTrials = 20;
 constexpr int kDatabases = 4;
+// The recorder commits every 250 ms and a crash may lose the last batch (db/recorder.hpp), so a
+// server killed sooner may leave no trace of its session; one that lived this long must.
+constexpr auto kSurelyCommitted = 1000ms;
 
 std::string trial_db(int k) {
     return (std::filesystem::temp_directory_path() /
@@ -70,6 +73,7 @@ TEST(Crash, TwentyKillsLeaveSoundDatabasesWhoseSessionsAllVerify) {
             std::filesystem::remove(trial_db(d) + suffix);
     }
     std::mt19937 random(20261215);
+    std::vector<int> lived(kDatabases);  // starts that ran at least kSurelyCommitted
     for (int trial = 0; trial < kTrials; ++trial) {
         const std::string db = trial_db(trial % kDatabases);
         ServerProcess server(
@@ -79,6 +83,7 @@ TEST(Crash, TwentyKillsLeaveSoundDatabasesWhoseSessionsAllVerify) {
         std::cout << "trial " << trial << ": SIGKILL after " << delay.count() << " ms\n";
         fly(server.port(), random, std::chrono::steady_clock::now() + delay);
         server.stop(SIGKILL);
+        lived[trial % kDatabases] += delay >= kSurelyCommitted;
     }
     int sessions = 0;
     for (int d = 0; d < kDatabases; ++d) {
@@ -93,7 +98,7 @@ TEST(Crash, TwentyKillsLeaveSoundDatabasesWhoseSessionsAllVerify) {
             ASSERT_TRUE(ids.step());
             count = ids.int64(0);
         }
-        EXPECT_GE(count, kTrials / kDatabases);  // a session per start, one more per reset
+        EXPECT_GE(count, lived[d]);  // a session per start that lived, one more per reset
         for (std::int64_t id = 1; id <= count; ++id) {
             const auto verify =
                 run_swarmpilot("sessions --db " + trial_db(d) + " verify " + std::to_string(id));

@@ -165,6 +165,13 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
     constexpr int kIdleS = 2;
     ServerProcess server(server_args({"--idle-timeout", std::to_string(kIdleS)}));
     const auto port = server.port();
+    WsClient quiet(port);
+    hello_observer(quiet, "quiet");
+    // Counted once the server has settled (its recorder opens the database on a thread of its
+    // own), with the quiet observer's socket in.
+    for (const auto until = std::chrono::steady_clock::now() + 500ms;
+         std::chrono::steady_clock::now() < until;)
+        quiet.read_frame();
     const std::size_t files_before = open_files(server.pid());
 
     const int silent = connect_to(port);
@@ -172,8 +179,6 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
     ASSERT_EQ(send(silent, request.data(), request.size(), MSG_NOSIGNAL),
               static_cast<ssize_t>(request.size()));
     const auto began = std::chrono::steady_clock::now();  // the idle clock starts after this
-    WsClient quiet(port);
-    hello_observer(quiet, "quiet");
 
     std::string received;
     for (;;) {
@@ -203,7 +208,11 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
     EXPECT_EQ(static_cast<unsigned char>(received[head_end + 4]), 0x89);
     EXPECT_GE(open_for, kIdleS - 0.2);
     EXPECT_LE(open_for, kIdleS + 4.0);  // a busy machine may be slow to get round to it
-    EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"idle\"}"), 1);
+    // Counted when the server's read ends, which may come just after the socket closed.
+    const std::string idle_closes = "swarmpilot_connections_closed_total{reason=\"idle\"}";
+    for (int i = 0; i < 50 && metric(port, idle_closes) != 1; ++i)
+        std::this_thread::sleep_for(20ms);
+    EXPECT_EQ(metric(port, idle_closes), 1);
 
     // The quiet observer, twice the timeout later, still gets frames and answers a ping.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(kIdleS);
@@ -216,5 +225,5 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
             return !m.binary && m.data.find("\"pong\"") != std::string::npos;
         },
         5s));
-    EXPECT_LE(open_files(server.pid()), files_before + 1);  // the quiet observer's socket only
+    EXPECT_LE(open_files(server.pid()), files_before);  // the silent client's socket is gone
 }
