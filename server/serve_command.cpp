@@ -25,7 +25,7 @@ std::filesystem::path default_web_dir() {
 
 struct ChosenToken {
     std::string token;   // "" when the given one is unusable
-    std::string source;  // where it came from: --operator-token, the variable, or generated
+    std::string source;  // "--operator-token", "SWARMPILOT_OPERATOR_TOKEN", or "" when generated
 };
 
 // --operator-token, else $SWARMPILOT_OPERATOR_TOKEN, else a new random one.

@@ -3,7 +3,6 @@
 // Each is refused, and none holds a connection (a file descriptor of the server) past the
 // request timeout.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -21,17 +20,6 @@ namespace {
 
 constexpr int kRequestTimeoutS = 3;
 
-int connect_to(std::uint16_t port) {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(port);
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-        throw std::runtime_error("cannot connect");
-    return fd;
-}
-
 std::string upgrade(const std::string& path, const std::string& origin, const std::string& key,
                     const std::string& version = "13") {
     return "GET " + path +
@@ -44,7 +32,7 @@ std::string upgrade(const std::string& path, const std::string& origin, const st
 // Sends `request` one byte a second until the server closes; returns the seconds that took,
 // and whether any answer came.
 std::pair<double, bool> trickle(std::uint16_t port, const std::string& request) {
-    const int fd = connect_to(port);
+    const int fd = connect_loopback(port);
     const auto began = std::chrono::steady_clock::now();
     bool answered = false;
     for (char c : request) {
@@ -134,7 +122,7 @@ TEST(HostileHttp, EachIsRefusedAndNoneHoldsAConnectionPastTheTimeout) {
     // Fifty that send half a request and wait: all gone after the timeout.
     std::vector<int> stalled;
     for (int i = 0; i < 50; ++i) {
-        stalled.push_back(connect_to(port));
+        stalled.push_back(connect_loopback(port));
         send(stalled.back(), "GET / HTTP/1.1\r\nHo", 18, MSG_NOSIGNAL);
     }
     std::size_t peak = 0;
@@ -174,7 +162,7 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
         quiet.read_frame();
     const std::size_t files_before = open_files(server.pid());
 
-    const int silent = connect_to(port);
+    const int silent = connect_loopback(port);
     const std::string request = upgrade("/ws", "", "dGhlIHNhbXBsZSBub25jZQ==");
     ASSERT_EQ(send(silent, request.data(), request.size(), MSG_NOSIGNAL),
               static_cast<ssize_t>(request.size()));

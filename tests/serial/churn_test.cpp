@@ -1,8 +1,6 @@
 // Churn: 10,000 WebSocket connect/disconnect cycles (joins, hand-overs, abrupt closes) leave the
 // server with no more open files and no more memory than after a warm-up.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <thread>
@@ -35,15 +33,8 @@ void cycle(std::uint16_t port, int k) {
             c.close();
             break;
         }
-        default: {
-            const int fd = socket(AF_INET, SOCK_STREAM, 0);
-            sockaddr_in addr{};
-            addr.sin_family = AF_INET;
-            addr.sin_port = htons(port);
-            addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-            close(fd);
-        }
+        default:
+            close(connect_loopback(port));
     }
 }
 

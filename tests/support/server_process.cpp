@@ -106,7 +106,7 @@ int ServerProcess::stop(int signal) {
     return status;
 }
 
-HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
+int connect_loopback(std::uint16_t port) {
     const int fd = socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
@@ -116,6 +116,11 @@ HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
         close(fd);
         throw std::runtime_error("cannot connect to port " + std::to_string(port));
     }
+    return fd;
+}
+
+HttpReply http_raw(std::uint16_t port, const std::string& raw_request) {
+    const int fd = connect_loopback(port);
     timeval patience{15, 0};  // a server that never answers fails the test instead of hanging it
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
     std::size_t sent = 0;

@@ -40,6 +40,10 @@ struct HttpReply {
     std::string body;
 };
 
+// A TCP connection to 127.0.0.1:port, as a file descriptor for the caller to close; throws
+// std::runtime_error when it cannot connect.
+int connect_loopback(std::uint16_t port);
+
 // One blocking HTTP/1.1 request over loopback (Connection: close), raw bytes so that malformed
 // requests can be sent too. `raw_request` is sent as it is.
 HttpReply http_raw(std::uint16_t port, const std::string& raw_request);
