@@ -3,13 +3,13 @@ project(swarmpilot VERSION 0.1.0 LANGUAGES CXX)
 
 option(SWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SWARM_WERROR "Treat compiler warnings as errors" OFF)
-option(SWARM_BUILD_TESTS "Build the tests and benchmarks (needs GTest, Google Benchmark, Node.js)" ON)
+option(SWARM_BUILD_TESTS "Build the tests and benchmarks (needs tests/packages.txt: GTest, Google Benchmark, fuzzylite, ...)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-# Determinism (DESIGN.md section 2): no fused multiply-add contraction, never -ffast-math.
+# Determinism (ARCHITECTURE.md section 2): no fused multiply-add contraction, never -ffast-math.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
 if(SWARM_WERROR)
   add_compile_options(-Werror)
@@ -25,14 +25,6 @@ find_package(SQLite3 REQUIRED)
 find_package(Boost 1.81 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-
-# A build id that is stored with every recorded session: replay is bit-exact only on the same build.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SWARM_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SWARM_GIT_REV)
-  set(SWARM_GIT_REV "unknown")
-endif()
-set(SWARM_BUILD_ID "${PROJECT_VERSION}-${SWARM_GIT_REV}-${CMAKE_BUILD_TYPE}")
 
 add_subdirectory(sim)
 add_subdirectory(proto)

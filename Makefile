@@ -1,17 +1,22 @@
 # swarmpilot: `make run` and `make test` work on a fresh Debian 12 machine; both install what is
 # missing first (through sudo when not root) and are no-ops for packages already there.
+#   make run    needs only docker/packages-server.txt (+ Node.js for the console's uPlot) and builds
+#               only the swarmpilot executable (preset `release`, no tests);
+#   make test   adds tests/packages.txt and the browser tests' npm packages (preset `dev`);
+#   make bench  the same packages, preset `bench` (release flags, with the benchmarks).
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= $(shell nproc)
 ARGS ?=
+# Extra arguments for every `cmake --preset` configure step (the setup check hides packages so).
+CMAKE_ARGS ?=
 
-# Needed to build and run the server.
-RUN_PACKAGES := cmake ninja-build g++ make git libboost1.81-dev libeigen3-dev nlohmann-json3-dev \
-                libsqlite3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-# Needed by the tests on top: the reference fuzzy engine, the browser, the fuzzers' compiler.
-TEST_PACKAGES := libfuzzylite-dev chromium clang libclang-rt-14-dev
+package_list = $(shell grep -v '^\s*\(\#\|$$\)' $(1))
+SERVER_PACKAGES := $(call package_list,docker/packages-server.txt)
+CONSOLE_PACKAGES := $(call package_list,docker/packages-console.txt)
+TEST_PACKAGES := $(call package_list,tests/packages.txt)
 
 define install_missing
 	@missing=$$(for p in $(1); do \
@@ -33,19 +38,20 @@ define npm_ci
 	fi
 endef
 
-.PHONY: help deps test-deps build-release build-dev run test bench format clean
+.PHONY: help deps test-deps build-release build-dev build-bench run test bench format clean
 
 help:
-	@echo "make run    install what is missing, build (release), serve the console on 127.0.0.1:8080"
-	@echo "make test   install what is missing, build (dev: ASan+UBSan), run every test with ctest"
-	@echo "make bench  build (release) and run the benchmarks"
+	@echo "make run    install what the server needs, build it (release), serve the console on 127.0.0.1:8080"
+	@echo "make test   install what the tests need too, build (dev: ASan+UBSan), run every test with ctest"
+	@echo "make bench  build (bench: release flags with benchmarks) and run the benchmarks"
 	@echo "make format clang-format every C++ file"
 
 deps:
-	$(call install_missing,$(RUN_PACKAGES))
+	$(call install_missing,$(SERVER_PACKAGES))
 	@command -v node >/dev/null && command -v npm >/dev/null || { \
 	  echo "make: installing Node.js"; \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq nodejs npm; }
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $(CONSOLE_PACKAGES); }
 	$(call npm_ci,web,uplot,the console)
 
 test-deps: deps
@@ -53,12 +59,16 @@ test-deps: deps
 	$(call npm_ci,tests/browser,playwright-core,the browser tests)
 
 build-release: deps
-	cmake --preset release
+	cmake --preset release $(CMAKE_ARGS)
 	cmake --build --preset release -j $(JOBS)
 
 build-dev: test-deps
-	cmake --preset dev
+	cmake --preset dev $(CMAKE_ARGS)
 	cmake --build --preset dev -j $(JOBS)
+
+build-bench: test-deps
+	cmake --preset bench $(CMAKE_ARGS)
+	cmake --build --preset bench -j $(JOBS)
 
 run: build-release
 	./build/release/server/swarmpilot serve --db swarmpilot.db $(ARGS)
@@ -66,10 +76,10 @@ run: build-release
 test: build-dev
 	ctest --preset dev -j $(JOBS)
 
-bench: build-release test-deps
-	@for b in build/release/tests/bench/*_bench; do echo "== $$b"; $$b; done
+bench: build-bench
+	@for b in build/bench/tests/bench/*_bench; do echo "== $$b"; $$b; done
 	@echo "== tests/browser/render_bench.mjs"
-	SWARMPILOT_BIN=build/release/server/swarmpilot SWARM_ARTIFACTS=build/release/artifacts \
+	SWARMPILOT_BIN=build/bench/server/swarmpilot SWARM_ARTIFACTS=build/bench/artifacts \
 	  node tests/browser/render_bench.mjs
 
 format:

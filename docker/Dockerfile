@@ -3,11 +3,11 @@
 # Not exercised here: the development machines have no Docker engine (see README).
 
 FROM debian:bookworm AS build
+# The same package lists as `make run` (docker/packages-*.txt), so the two cannot drift.
+COPY docker/packages-server.txt docker/packages-console.txt /tmp/
 RUN apt-get update \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      cmake ninja-build g++ make git ca-certificates \
-      libboost1.81-dev libeigen3-dev nlohmann-json3-dev libsqlite3-dev libcli11-dev \
-      nodejs npm \
+ && grep -hv '^\s*\(#\|$\)' /tmp/packages-server.txt /tmp/packages-console.txt \
+    | DEBIAN_FRONTEND=noninteractive xargs apt-get install -y --no-install-recommends ca-certificates \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt CMakePresets.json ./
@@ -18,7 +18,11 @@ COPY server server
 COPY web web
 # The console's npm packages (uPlot), exactly as locked.
 RUN npm ci --prefix web --omit=dev --no-audit --no-fund
-RUN cmake --preset release -DSWARM_BUILD_TESTS=OFF && cmake --build --preset release
+# The build context has no .git: pass the commit, e.g. --build-arg SWARM_BUILD_REVISION=$(git
+# rev-parse --short=12 HEAD), or the build id says "unknown".
+ARG SWARM_BUILD_REVISION=
+# The `release` preset builds the swarmpilot executable alone, as `make run` does.
+RUN cmake --preset release && cmake --build --preset release
 
 FROM debian:bookworm-slim AS run
 RUN apt-get update \

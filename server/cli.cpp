@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "build_id.hpp"
 #include "fuzzy_command.hpp"
 #include "lab_command.hpp"
 #include "run_command.hpp"
@@ -14,7 +15,7 @@ namespace server {
 int run_cli(int argc, char** argv) {
     CLI::App app{"swarmpilot: steer a robot swarm in real time, watch it, replay it"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", SWARM_BUILD_ID);
+    app.set_version_flag("--version", std::string(build_id()));
     std::function<int()> run;
     add_serve_command(app, run);
     add_run_command(app, run);

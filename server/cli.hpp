@@ -1,5 +1,6 @@
 #pragma once
-// The `swarmpilot` command line (DESIGN.md section 3): one executable, one subcommand per job.
+// The `swarmpilot` command line (ARCHITECTURE.md section 3): one executable, one subcommand per
+// job.
 
 namespace server {
 

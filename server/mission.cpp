@@ -10,6 +10,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "build_id.hpp"
 #include "db/keyframe.hpp"
 #include "db/recorder.hpp"
 #include "proto/frame.hpp"
@@ -61,7 +62,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         if (!config.recorder)
             return;
         session = config.recorder->begin_session({config.name, config.scenario.source_json,
-                                                  config.scenario.seed, SWARM_BUILD_ID,
+                                                  config.scenario.seed, std::string(build_id()),
                                                   info.tick_hz, config.scenario.swarm.count});
         session_open = true;
         keyframe_due = true;

@@ -1,5 +1,5 @@
 #pragma once
-// The files a headless run writes (DESIGN.md section 3): metrics.json and trajectories.csv.
+// The files a headless run writes (ARCHITECTURE.md section 3): metrics.json and trajectories.csv.
 #include <cstdio>
 #include <filesystem>
 #include <memory>

@@ -66,7 +66,13 @@ target_link_libraries(reference_tests PRIVATE fuzzylite_support GTest::gtest_mai
 gtest_discover_tests(reference_tests TEST_PREFIX "reference." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit)
 
-# Module boundaries (DESIGN.md section 1): Debian puts Boost in /usr/include, so the compiler
+# The newcomer's `make run`, with every test-only package out of sight: it must build the server
+# alone and serve; the build id must follow commits (a release build of its own, a few minutes).
+add_test(NAME setup.make_run_without_test_packages
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup/make_run_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(setup.make_run_without_test_packages PROPERTIES LABELS setup TIMEOUT 1800)
+
+# Module boundaries (ARCHITECTURE.md section 1): Debian puts Boost in /usr/include, so the compiler
 # cannot hide it from sim/proto/db; this check fails the build's tests when one includes it.
 add_test(NAME layering.module_boundaries
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P

@@ -3,7 +3,7 @@
 // --disable-gpu), measured inside the requestAnimationFrame callback that does the work, and the
 // animation-frame rate the page keeps meanwhile. Prints a table; asserts nothing.
 //
-//   SWARMPILOT_BIN=build/release/server/swarmpilot node tests/browser/render_bench.mjs [seconds]
+//   SWARMPILOT_BIN=build/bench/server/swarmpilot node tests/browser/render_bench.mjs [seconds]
 import { join } from 'node:path';
 import { artifactsDir, fieldScenario, launchBrowser, startServer } from './harness.mjs';
 

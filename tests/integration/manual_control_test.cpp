@@ -40,7 +40,7 @@ TEST(RoutePilot, BringsAllTenRobotsBetweenTheTwoObstacles) {
 }
 
 TEST(RoutePilot, EachManoeuvreNeedsTheOperator) {
-    // DESIGN.md section 2: a swarm that is never steered does not reach either goal.
+    // ARCHITECTURE.md section 2: a swarm that is never steered does not reach either goal.
     for (const char* scenario : {"zigzag", "two_obstacles"}) {
         const auto m = run_metrics(std::string("--scenario ") + scenario +
                                    " --pilot none --until-goal --max-ticks 12000");

@@ -1,4 +1,4 @@
-# Fails when a module includes what DESIGN.md section 1 forbids it:
+# Fails when a module includes what ARCHITECTURE.md section 1 forbids it:
 #   sim:   Boost, SQLite, sockets, proto/db/server headers
 #   proto: Boost, SQLite, db/server headers
 #   db:    Boost, server headers

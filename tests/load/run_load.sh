@@ -5,7 +5,7 @@
 set -euo pipefail
 robots=${1:?robots}; observers=${2:?observers}; seconds=${3:?seconds}; shift 3
 root=$(cd "$(dirname "$0")/../.." && pwd)
-bin=${SWARMPILOT_BUILD:-$root/build/release}
+bin=${SWARMPILOT_BUILD:-$root/build/bench}
 work=$(mktemp -d)
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 

@@ -1,5 +1,5 @@
 #pragma once
-// Records live missions into the session store from a writer thread of its own (DESIGN.md
+// Records live missions into the session store from a writer thread of its own (ARCHITECTURE.md
 // section 5): the caller's calls only queue, so the real-time loop never waits for the disk. The
 // writer commits what has queued at most every `batch_interval` in one transaction, in WAL mode
 // with synchronous=NORMAL: a crashed process loses at most the last batch. Commands, events and

@@ -1,5 +1,5 @@
 #pragma once
-// The session store's schema and its forward migrations (DESIGN.md section 5).
+// The session store's schema and its forward migrations (ARCHITECTURE.md section 5).
 //
 // `PRAGMA user_version` holds the schema version. Opening an older database applies every
 // migration after its version, each in its own transaction; a database from a newer build is

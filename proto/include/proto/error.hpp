@@ -1,5 +1,5 @@
 #pragma once
-// Error replies of the wire protocol (DESIGN.md section 4; proto/PROTOCOL.md is the reference).
+// Error replies of the wire protocol (ARCHITECTURE.md section 4; proto/PROTOCOL.md is the reference).
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The fuzzy controller of the paper's section III-B (DESIGN.md section 2): from a robot's
+// The fuzzy controller of the paper's section III-B (ARCHITECTURE.md section 2): from a robot's
 // normalised distance to the nearest obstacle and its normalised separation from the swarm, the
 // integrity of the swarm, and from that mu, the weight of the operator's d_angle in eq. 10.
 //

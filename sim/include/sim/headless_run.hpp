@@ -1,7 +1,7 @@
 #pragma once
 // Running a scenario to the end without a clock (`swarmpilot run`, the lab): as fast as the CPU
-// allows, with an optional scripted pilot, measuring the metrics of DESIGN.md section 3. No I/O:
-// the caller observes each tick and writes what it wants.
+// allows, with an optional scripted pilot, measuring the metrics of ARCHITECTURE.md section 3. No
+// I/O: the caller observes each tick and writes what it wants.
 #include <cstdint>
 #include <functional>
 #include <optional>

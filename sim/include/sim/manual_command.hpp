@@ -1,6 +1,6 @@
 #pragma once
-// The operator's broadcast (paper section III-A, DESIGN.md section 2): speed and zone radii as
-// fractional changes (eq. 6-9), heading as a relative angle that eq. 10 weighs by mu.
+// The operator's broadcast (paper section III-A, ARCHITECTURE.md section 2): speed and zone radii
+// as fractional changes (eq. 6-9), heading as a relative angle that eq. 10 weighs by mu.
 #include <string>
 
 namespace sim {

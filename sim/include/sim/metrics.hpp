@@ -1,5 +1,5 @@
 #pragma once
-// Group measures of DESIGN.md section 3 and Couzin et al. (2002).
+// Group measures of ARCHITECTURE.md section 3 and Couzin et al. (2002).
 #include <cstdint>
 #include <span>
 #include <vector>

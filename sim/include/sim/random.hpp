@@ -1,5 +1,5 @@
 #pragma once
-// Counter-based randomness (DESIGN.md section 2, determinism).
+// Counter-based randomness (ARCHITECTURE.md section 2, determinism).
 //
 // Every random number is a pure function of (seed, tick, robot, purpose): nothing depends on the
 // order in which robots are evaluated or on how many threads evaluate them, so a replay that
