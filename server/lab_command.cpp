@@ -19,9 +19,15 @@ namespace fs = std::filesystem;
 struct LabArgs {
     std::string experiment;
     int seeds = 10;
+    int first_seed = 1;  // the seeds are first_seed .. first_seed + seeds - 1
     double couzin_step = 3.0;
     std::string out = "lab-out";
 };
+
+// "101-130": the seeds a run of the lab uses, for its tables.
+std::string seed_range(const LabArgs& args) {
+    return std::to_string(args.first_seed) + "-" + std::to_string(args.first_seed + args.seeds - 1);
+}
 
 constexpr std::uint64_t kMaxTicks = 12000;  // 400 s at dt 1/30: a run that is not there gave up
 constexpr double kPx = 9;                   // pixels per metre in the maps
@@ -129,14 +135,15 @@ Section fig5(const LabArgs& args, const fs::path& out) {
     std::ostringstream csv;
     csv << "seed,success,time_to_goal_s,wall_contacts,robot_contacts,rooms_covered_m2\n";
     int successes = 0;
-    double time_sum = 0, contacts = 0, covered = 0;
-    for (int seed = 1; seed <= args.seeds; ++seed) {
-        progress("fig5 seed", seed, args.seeds);
+    double time_sum = 0, contacts = 0, robot_contacts = 0, covered = 0;
+    for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
+        progress("fig5 seed", seed - args.first_seed + 1, args.seeds);
         auto run =
             sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), 0, kMaxTicks, 10, rooms);
         successes += run.report.goal_reached;
         time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
         contacts += static_cast<double>(run.report.wall_contacts);
+        robot_contacts += static_cast<double>(run.report.robot_contacts);
         covered += run.rooms_covered_m2;
         csv << seed << "," << run.report.goal_reached << "," << fmt(run.time_to_goal_s, 1) << ","
             << run.report.wall_contacts << "," << run.report.robot_contacts << ","
@@ -147,16 +154,20 @@ Section fig5(const LabArgs& args, const fs::path& out) {
     write_paths_csv(out / "fig5_trajectories.csv", {runs.front()}, scenario.dt, 10);
     Svg svg(40 * kPx + 100, 60 * kPx + 70);
     draw_map(svg, 0, scenario, runs.front().paths, false,
-             "Fig. 5: 10 robots through the zigzag corridor (seed 1)");
+             "Fig. 5: 10 robots through the zigzag corridor (seed " +
+                 std::to_string(args.first_seed) + ")");
     write_text_file(out / "fig5.svg", svg.str());
 
-    const std::vector<std::string> header = {"seeds", "success", "mean time (s)",
-                                             "wall contacts/run", "rooms covered (m2)"};
+    const std::vector<std::string> header = {"seeds",
+                                             "success",
+                                             "mean time (s)",
+                                             "wall contacts/run",
+                                             "robot contacts/run (pairs)",
+                                             "rooms covered (m2)"};
     const std::vector<std::vector<std::string>> rows = {
-        {"1-" + std::to_string(args.seeds),
-         std::to_string(successes) + "/" + std::to_string(args.seeds),
+        {seed_range(args), std::to_string(successes) + "/" + std::to_string(args.seeds),
          successes ? fmt(time_sum / successes, 1) : "-", fmt(contacts / args.seeds, 1),
-         fmt(covered / args.seeds, 1)}};
+         fmt(robot_contacts / args.seeds, 1), fmt(covered / args.seeds, 1)}};
     print_table("fig5 (zigzag, route pilot)", header, rows);
     return {"<h2>Fig. 5: manoeuvring through a narrow corridor</h2><img src=\"fig5.svg\">" +
             html_table(header, rows) + "<p>Data: fig5.csv, fig5_trajectories.csv</p>"};
@@ -165,28 +176,34 @@ Section fig5(const LabArgs& args, const fs::path& out) {
 Section fig6(const LabArgs& args, const fs::path& out) {
     const sim::Scenario scenario = sim::load_scenario("two_obstacles");
     std::ostringstream csv;
-    csv << "failed_links,seed,success,time_to_goal_s,path_deviation_m\n";
+    csv << "failed_links,seed,success,time_to_goal_s,path_deviation_m,wall_contacts,"
+           "robot_contacts\n";
     std::vector<std::vector<std::string>> rows;
     std::vector<sim::ManoeuvreRun> first_runs;
     const std::vector<int> failures = {0, 5, 8, 9};
     for (int failed : failures) {
         int successes = 0;
-        double deviation = 0, time_sum = 0;
-        for (int seed = 1; seed <= args.seeds; ++seed) {
-            progress("fig6 failed links " + std::to_string(failed) + ", seed", seed, args.seeds);
+        double deviation = 0, time_sum = 0, wall_contacts = 0, robot_contacts = 0;
+        for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
+            progress("fig6 failed links " + std::to_string(failed) + ", seed",
+                     seed - args.first_seed + 1, args.seeds);
             auto run = sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), failed,
                                           kMaxTicks, 10);
             successes += run.report.goal_reached;
             deviation += run.report.path_deviation_m / args.seeds;
             time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
+            wall_contacts += static_cast<double>(run.report.wall_contacts) / args.seeds;
+            robot_contacts += static_cast<double>(run.report.robot_contacts) / args.seeds;
             csv << failed << "," << seed << "," << run.report.goal_reached << ","
-                << fmt(run.time_to_goal_s, 1) << "," << fmt(run.report.path_deviation_m, 3) << "\n";
-            if (seed == 1)
+                << fmt(run.time_to_goal_s, 1) << "," << fmt(run.report.path_deviation_m, 3) << ","
+                << run.report.wall_contacts << "," << run.report.robot_contacts << "\n";
+            if (seed == args.first_seed)
                 first_runs.push_back(std::move(run));
         }
         rows.push_back({std::to_string(failed) + "/10",
                         std::to_string(successes) + "/" + std::to_string(args.seeds),
-                        fmt(deviation, 2), successes ? fmt(time_sum / successes, 1) : "-"});
+                        fmt(deviation, 2), successes ? fmt(time_sum / successes, 1) : "-",
+                        fmt(wall_contacts, 1), fmt(robot_contacts, 1)});
     }
     write_text_file(out / "fig6.csv", csv.str());
     write_paths_csv(out / "fig6_trajectories.csv", first_runs, scenario.dt, 10);
@@ -195,13 +212,14 @@ Section fig6(const LabArgs& args, const fs::path& out) {
     draw_map(svg, 0, scenario, {}, true, "Desired manoeuvre");
     for (std::size_t k = 0; k < first_runs.size(); ++k) {
         draw_map(svg, panel * static_cast<double>(k + 1), scenario, first_runs[k].paths, false,
-                 std::to_string(failures[k]) + " of 10 links failed (seed 1)");
+                 std::to_string(failures[k]) + " of 10 links failed (seed " +
+                     std::to_string(args.first_seed) + ")");
     }
     write_text_file(out / "fig6.svg", svg.str());
-    const std::vector<std::string> header = {"links failed", "success", "path deviation (m)",
-                                             "mean time (s)"};
-    print_table("fig6 (two_obstacles, route pilot, seeds 1-" + std::to_string(args.seeds) + ")",
-                header, rows);
+    const std::vector<std::string> header = {"links failed",       "success",
+                                             "path deviation (m)", "mean time (s)",
+                                             "wall contacts/run",  "robot contacts/run (pairs)"};
+    print_table("fig6 (two_obstacles, route pilot, seeds " + seed_range(args) + ")", header, rows);
     return {"<h2>Fig. 6: robustness to communication failures</h2><img src=\"fig6.svg\">" +
             html_table(header, rows) + "<p>Data: fig6.csv, fig6_trajectories.csv</p>"};
 }
@@ -273,6 +291,63 @@ Section fig7(const LabArgs&, const fs::path& out) {
             html_table(header, rows) + "<p>Data: fig7a.csv, fig7b.csv</p>"};
 }
 
+// Couzin's phase diagram at four points, under each reading of the combination: which one
+// reproduces the states that Couzin et al. (2002) report there.
+struct CouzinProbe {
+    double d_ro, d_ra;
+    const char* expected;
+};
+constexpr CouzinProbe kCouzinProbes[] = {
+    {0, 14, "swarm"}, {2, 14, "torus"}, {10, 10, "parallel"}, {15, 3, "highly parallel"}};
+
+// "parallel" is either parallel state (dynamic or highly); the others must be exact.
+bool as_couzin(const std::string& state, const std::string& expected) {
+    return state == expected || (expected == "parallel" && state.ends_with("parallel"));
+}
+
+struct CouzinReading {
+    sim::Combination combination;
+    const char* name;  // the scenario's swarm.combine
+};
+constexpr CouzinReading kCouzinReadings[] = {{sim::Combination::couzin_sums, "couzin_sums"},
+                                             {sim::Combination::couzin_unit_terms,
+                                              "couzin_unit_terms"},
+                                             {sim::Combination::paper, "paper"}};
+
+std::string couzin_readings(const LabArgs& args, const fs::path& out) {
+    constexpr int kSeeds = 4;
+    std::ostringstream csv;
+    csv << "reading,d_ro_m,d_ra_m,expected,polarization,angular_momentum,state\n";
+    std::vector<std::vector<std::string>> rows;
+    int done = 0;
+    for (const auto& reading : kCouzinReadings) {
+        int matches = 0;
+        for (const auto& probe : kCouzinProbes) {
+            progress("couzin reading", ++done, 12);
+            const auto c =
+                sim::couzin_cell(probe.d_ro, probe.d_ra, kSeeds, 2000, reading.combination,
+                                 static_cast<std::uint64_t>(args.first_seed));
+            const bool match = as_couzin(c.state, probe.expected);
+            matches += match;
+            csv << reading.name << "," << probe.d_ro << "," << probe.d_ra << "," << probe.expected
+                << "," << fmt(c.polarization, 4) << "," << fmt(c.angular_momentum, 4) << ","
+                << c.state << "\n";
+            rows.push_back({reading.name, fmt(probe.d_ro, 0) + ", " + fmt(probe.d_ra, 0),
+                            probe.expected, fmt(c.polarization, 3), fmt(c.angular_momentum, 3),
+                            c.state + (match ? " (as Couzin)" : "")});
+        }
+        rows.push_back({reading.name, "", "", "", "", std::to_string(matches) + " of 4 as Couzin"});
+    }
+    write_text_file(out / "couzin_readings.csv", csv.str());
+    const std::vector<std::string> header = {"reading", "d_ro, d_ra (m)", "Couzin 2002", "p",
+                                             "m",       "state here"};
+    const std::string title = "couzin readings (N = 100, seeds " + std::to_string(args.first_seed) +
+                              "-" + std::to_string(args.first_seed + kSeeds - 1) + ")";
+    print_table(title, header, rows);
+    return "<h3>Which reading of Couzin et al. (2002) reproduces its phases</h3>" +
+           html_table(header, rows) + "<p>Data: couzin_readings.csv</p>";
+}
+
 Section couzin(const LabArgs& args, const fs::path& out) {
     std::vector<double> steps;
     for (double d = 0; d <= 15.0 + 1e-9; d += args.couzin_step)
@@ -285,7 +360,8 @@ Section couzin(const LabArgs& args, const fs::path& out) {
     for (double d_ro : steps) {
         for (double d_ra : steps) {
             progress("couzin cell", ++done, static_cast<int>(steps.size() * steps.size()));
-            cells.push_back(sim::couzin_cell(d_ro, d_ra, seeds, 2000));
+            cells.push_back(sim::couzin_cell(d_ro, d_ra, seeds, 2000, sim::Combination::couzin_sums,
+                                             static_cast<std::uint64_t>(args.first_seed)));
             const auto& c = cells.back();
             csv << d_ro << "," << d_ra << "," << fmt(c.polarization, 4) << ","
                 << fmt(c.angular_momentum, 4) << "," << c.state << "\n";
@@ -329,8 +405,15 @@ Section couzin(const LabArgs& args, const fs::path& out) {
     return {
         "<h2>Couzin et al. (2002): collective states</h2><img src=\"couzin.svg\"><p>S swarm, "
         "T torus, DP dynamic parallel, HP highly parallel (p &lt; 0.5: torus when m &gt; 0.5, "
-        "else swarm; p &gt; 0.9: highly parallel; otherwise dynamic parallel)</p>" +
-        html_table(header, rows) + "<p>Data: couzin.csv</p>"};
+        "else swarm; p &gt; 0.9: highly parallel; otherwise dynamic parallel). The sweep uses "
+        "scenario <code>\"combine\": \"couzin\"</code>, which is Couzin's printed form "
+        "(couzin_sums): d_o sums the unit headings in the zone of orientation with the robot's "
+        "own, d_a the unit offsets in the zone of attraction, d = (d_o + d_a) / 2 unnormalised, "
+        "and neighbours in the zone of repulsion are seen all round. This is a 2-D version of a "
+        "3-D model: a disc of perception instead of a sphere, a blind sector of 90 degrees "
+        "instead of a cone, turns in the plane, so densities and the torus's shape differ "
+        "from the paper's.</p>" +
+        html_table(header, rows) + "<p>Data: couzin.csv</p>" + couzin_readings(args, out)};
 }
 
 int run_lab(const LabArgs& args) {
@@ -352,9 +435,10 @@ int run_lab(const LabArgs& args) {
             "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}"
             "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
             "padding:4px 8px}img{max-width:100%}</style></head><body><h1>swarmpilot lab</h1>"
-            "<p>Seeds 1-" +
-            std::to_string(args.seeds) + ". Rerun: <code>swarmpilot lab " + args.experiment +
-            " --seeds " + std::to_string(args.seeds) + "</code></p>";
+            "<p>Seeds " +
+            seed_range(args) + ". Rerun: <code>swarmpilot lab " + args.experiment +
+            " --first-seed " + std::to_string(args.first_seed) + " --seeds " +
+            std::to_string(args.seeds) + "</code></p>";
         for (const auto& s : sections)
             html += s.html;
         write_text_file(out / "index.html", html + "</body></html>\n");
@@ -378,6 +462,10 @@ void add_lab_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--seeds", args->seeds,
                     "Seeds per condition (couzin uses one seed per 5 of these)")
         ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--first-seed", args->first_seed,
+                    "The first seed: tune on 1-20, report on held-out seeds such as 101-130")
+        ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
     cmd->add_option("--couzin-step", args->couzin_step,
                     "Grid step of the Couzin sweep over d_ro and d_ra, 0-15 m")

@@ -108,6 +108,7 @@ std::string session_json(const db::SessionRecord& s) {
                 {"build_id", s.build_id},
                 {"tick_hz", s.tick_hz},
                 {"robots", s.robots},
+                {"model", s.model},
                 {"started_at", s.started_at},
                 {"ended_at", s.ended_at ? json(*s.ended_at) : json(nullptr)},
                 {"end_reason", s.end_reason ? json(*s.end_reason) : json(nullptr)},

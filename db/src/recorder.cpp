@@ -5,6 +5,7 @@
 
 #include "db/database.hpp"
 #include "db/statement.hpp"
+#include "sim/simulation.hpp"
 
 namespace db {
 namespace {
@@ -169,7 +170,7 @@ void Recorder::writer_loop() {
 void Recorder::write_batch(Database& database, const std::vector<Row>& rows) {
     Statement begin(database,
                     "INSERT INTO sessions (id, mission_name, scenario_json, seed, build_id, "
-                    "tick_hz, started_at, robots) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+                    "tick_hz, started_at, robots, model) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     Statement command(database,
                       "INSERT INTO commands (session_id, tick, seq, client, d_speed, d_zones, "
                       "d_angle_deg) VALUES (?, ?, ?, ?, ?, ?, ?)");
@@ -196,6 +197,7 @@ void Recorder::write_batch(Database& database, const std::vector<Row>& rows) {
                     .bind(6, r.start.tick_hz)
                     .bind(7, r.text)
                     .bind(8, static_cast<std::int64_t>(r.start.robots))
+                    .bind(9, static_cast<std::int64_t>(sim::kModelVersion))
                     .run();
                 break;
             case Row::command:

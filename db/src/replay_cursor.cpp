@@ -14,6 +14,12 @@ ReplayCursor::ReplayCursor(SessionLog log, KeyframeLoader load_keyframe,
       options_(std::move(options)),
       scenario_(sim::parse_scenario(log_.session.scenario_json, "recorded scenario")) {
     scenario_.seed = log_.session.seed;
+    if (log_.session.model != sim::kModelVersion) {
+        throw sim::ScenarioError(
+            "recorded with simulation model " + std::to_string(log_.session.model) +
+            ", this build simulates model " + std::to_string(sim::kModelVersion) +
+            " (solid robots, eq. 10 only with an angle command): it cannot be replayed exactly");
+    }
     if (log_.session.robots != 0 && log_.session.robots != scenario_.swarm.count) {
         throw sim::ScenarioError(
             "recorded scenario: the session has " + std::to_string(log_.session.robots) +

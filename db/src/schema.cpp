@@ -8,7 +8,7 @@ namespace {
 
 // Migration k takes a database from version k to k + 1. Never edit one that has shipped: add a
 // new one, and say in it why (a change that breaks replay of old recordings must say so here).
-constexpr std::array<const char*, 2> kMigrations = {
+constexpr std::array<const char*, 3> kMigrations = {
     // 0 -> 1: the first schema.
     R"sql(
     CREATE TABLE sessions (
@@ -62,6 +62,16 @@ constexpr std::array<const char*, 2> kMigrations = {
         every      INTEGER NOT NULL,
         json       TEXT    NOT NULL
     );
+    )sql",
+    // 2 -> 3: the simulation model a session was recorded with (sim::kModelVersion). This
+    // breaks replay of older recordings, on purpose: every session before it is model 1, where
+    // robots passed through each other, eq. 10 damped every tick's steering (d_angle = 0 without
+    // a command), a command could turn a robot past the turning rate, and a failed link still
+    // received speed and zone commands. Model 2 changed all four, so a model-1 session cannot
+    // re-simulate to its stored hashes; replay and verify refuse it and say why, instead of
+    // reporting a divergence at its first tick. Its commands, events and series stay readable.
+    R"sql(
+    ALTER TABLE sessions ADD COLUMN model INTEGER NOT NULL DEFAULT 1;
     )sql",
 };
 

@@ -7,7 +7,7 @@ namespace {
 
 constexpr const char* kSessionColumns =
     "id, mission_name, scenario_json, seed, build_id, tick_hz, started_at, ended_at, end_reason, "
-    "last_tick, robots";
+    "last_tick, robots, model";
 
 SessionRecord read_session(const Statement& row) {
     SessionRecord s;
@@ -24,6 +24,7 @@ SessionRecord read_session(const Statement& row) {
         s.end_reason = row.text(8);
     s.last_tick = static_cast<std::uint64_t>(row.int64(9));
     s.robots = static_cast<int>(row.int64(10));
+    s.model = static_cast<int>(row.int64(11));
     return s;
 }
 

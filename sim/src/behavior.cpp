@@ -4,18 +4,21 @@
 
 namespace sim {
 
-ZoneSums::ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov)
+ZoneSums::ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov,
+                   bool blind_in_zor)
     : direction_(direction),
       radii_(radii),
       zoa2_(radii.zoa * radii.zoa),
-      cos_half_fov_(cos_half_fov) {
+      cos_half_fov_(cos_half_fov),
+      blind_in_zor_(blind_in_zor) {
     nearest_.fill(radii.zoa);
 }
 
 void ZoneSums::add_perceived(const Vec2& offset, const Vec2& other_direction, double d2) {
     const double d = std::sqrt(d2);
     const Vec2 unit = offset / d;
-    if (cos_half_fov_ > -1.0 && unit.dot(direction_) < cos_half_fov_) {
+    if (cos_half_fov_ > -1.0 && (blind_in_zor_ || d >= radii_.zor) &&
+        unit.dot(direction_) < cos_half_fov_) {
         return;  // in the blind angle behind
     }
     if (d < radii_.zor) {
@@ -58,18 +61,27 @@ Combined combine_directions(const ZoneSums& sums, const Vec2& direction,
     if (sums.count_r() > 0)
         return {sums.repulsion(), SteeringRule::repulsion};
     const bool o = sums.count_o() > 0, a = sums.count_a() > 0;
+    // Couzin's d_o counts the robot itself among those it aligns with.
+    const Vec2 d_o = sums.orientation_sum() + direction;
     if (o && a) {
-        if (combination == Combination::couzin) {
-            const Vec2 o = sums.orientation(), a = sums.attraction();
-            const Vec2 o_unit = o.norm() > 0 ? Vec2(o.normalized()) : o;
-            const Vec2 a_unit = a.norm() > 0 ? Vec2(a.normalized()) : a;
-            return {0.5 * (o_unit + a_unit), SteeringRule::orientation_attraction};
+        switch (combination) {
+            case Combination::couzin_unit_terms: {
+                const Vec2 o_mean = sums.orientation(), a_mean = sums.attraction();
+                const Vec2 o_unit = o_mean.norm() > 0 ? Vec2(o_mean.normalized()) : o_mean;
+                const Vec2 a_unit = a_mean.norm() > 0 ? Vec2(a_mean.normalized()) : a_mean;
+                return {0.5 * (o_unit + a_unit), SteeringRule::orientation_attraction};
+            }
+            case Combination::couzin_sums:
+                return {0.5 * (d_o + sums.attraction_sum()), SteeringRule::orientation_attraction};
+            case Combination::paper:
+                break;
         }
         return {0.5 * (sums.orientation() + sums.attraction()),
                 SteeringRule::orientation_attraction};
     }
     if (o)
-        return {sums.orientation(), SteeringRule::orientation};
+        return {combination == Combination::couzin_sums ? d_o : sums.orientation(),
+                SteeringRule::orientation};
     if (a)
         return {sums.attraction(), SteeringRule::attraction};
     return {direction, SteeringRule::none};

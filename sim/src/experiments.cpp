@@ -147,7 +147,7 @@ std::string collective_state(double p, double m) {
 }
 
 CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
-                       Combination combination) {
+                       Combination combination, std::uint64_t first_seed) {
     Scenario s = parse_scenario(R"({"name": "couzin", "world": {"bounds": [0, 0, 6000, 6000]},
       "swarm": {"count": 100, "spawn": {"box": [2985, 2985, 3015, 3015]}, "heading_deg": "random",
                 "speed": 3, "min_speed": 3, "max_speed": 3, "robot_radius": 0.05,
@@ -157,7 +157,7 @@ CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
     s.swarm.combine = combination;
     CouzinCell cell{d_ro, d_ra, 0, 0, ""};
     for (int k = 0; k < seeds; ++k) {
-        s.seed = static_cast<std::uint64_t>(k + 1);
+        s.seed = first_seed + static_cast<std::uint64_t>(k);
         Simulation simulation(s);
         const RunReport report = run_headless(simulation, {ticks, false, 0});
         cell.polarization += report.polarization / seeds;

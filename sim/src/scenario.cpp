@@ -231,10 +231,13 @@ SwarmDef read_swarm(Node swarm, const Box& bounds) {
     def.noise_rad = swarm.number_or("noise_rad", def.noise_rad, 0, 10);
     if (swarm.has("combine")) {
         const std::string combine = swarm.string("combine");
-        if (combine == "couzin") {
-            def.combine = Combination::couzin;
+        if (combine == "couzin" || combine == "couzin_sums") {
+            def.combine = Combination::couzin_sums;
+        } else if (combine == "couzin_unit_terms") {
+            def.combine = Combination::couzin_unit_terms;
         } else if (combine != "paper") {
-            fail("swarm.combine", "must be \"paper\" or \"couzin\"");
+            fail("swarm.combine",
+                 "must be \"paper\", \"couzin\" (= \"couzin_sums\") or \"couzin_unit_terms\"");
         }
     }
     swarm.finish();
@@ -302,6 +305,7 @@ ControlDef read_control(Node control, int robot_count) {
     ControlDef def;
     if (control.has("lost_channels")) {
         const json& channels = control.array("lost_channels");
+        def.lost_speed = def.lost_zones = false;  // only what the list names
         bool angle = false;
         for (std::size_t i = 0; i < channels.size(); ++i) {
             const auto path = index_path("control.lost_channels", i);

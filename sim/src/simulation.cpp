@@ -91,8 +91,9 @@ Simulation::Simulation(Scenario scenario, SimulationOptions options)
     decisions_.resize(n);
     positions_.resize(n);
     directions_.resize(n);
+    moved_to_.resize(n);
+    wall_touch_.resize(n);
     began_wall_.resize(n);
-    began_robot_.resize(n);
     spawn();
 }
 
@@ -103,24 +104,21 @@ void Simulation::spawn() {
     state_.robots.resize(static_cast<std::size_t>(swarm.count));
     for (std::uint32_t i = 0; i < state_.robots.size(); ++i) {
         // The attempt number takes the tick's place in the key: spawning precedes tick 0.
+        // Robots are solid: a spot must be clear of walls and of every robot placed before.
         std::optional<Vec2> free_spot;
-        for (std::uint64_t attempt = 0; attempt < kSpawnAttempts; ++attempt) {
+        for (std::uint64_t attempt = 0; attempt < kSpawnAttempts && !free_spot; ++attempt) {
             const RandomKey kx{scenario_.seed, attempt, i, RandomPurpose::spawn_x};
             const RandomKey ky{scenario_.seed, attempt, i, RandomPurpose::spawn_y};
             const Vec2 p(box.x0 + random_uniform(kx) * box.width(),
                          box.y0 + random_uniform(ky) * box.height());
-            if (!world_.is_free(p, swarm.robot_radius))
-                continue;
-            if (!free_spot)
+            if (world_.is_free(p, swarm.robot_radius) && !occupancy.overlaps(p))
                 free_spot = p;
-            if (!occupancy.overlaps(p)) {
-                free_spot = p;
-                break;
-            }
         }
         if (!free_spot) {
-            throw ScenarioError("swarm.spawn.box: no room clear of walls for robot " +
-                                std::to_string(i));
+            throw ScenarioError("swarm.spawn.box: no room for robot " + std::to_string(i) +
+                                " clear of walls and of the other robots (" +
+                                std::to_string(swarm.count) + " robots of radius " +
+                                std::to_string(swarm.robot_radius) + " m)");
         }
         occupancy.add(*free_spot);
         RobotState& robot = state_.robots[i];
@@ -159,32 +157,16 @@ void Simulation::for_each_candidate(std::size_t i, Visit&& visit) const {
     }
 }
 
-void Simulation::run_parallel(std::size_t count,
-                              const std::function<void(std::size_t, std::size_t)>& body) {
-    if (options_.parallel_for) {
-        options_.parallel_for(count, body);
-    } else {
-        body(0, count);
-    }
-}
-
 void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand& command) {
     const SwarmDef& swarm = scenario_.swarm;
-    const double touch2 = 4.0 * swarm.robot_radius * swarm.robot_radius;
     const double d_angle = deg_to_rad(command.d_angle_deg);
     for (std::size_t i = begin; i < end; ++i) {
         const RobotState& robot = state_.robots[i];
         const Vec2& p = positions_[i];
         const Vec2& dir = directions_[i];
         const ZoneRadii radii = scaled(swarm.zones, robot.zone_scale);
-        ZoneSums sums(dir, radii, cos_half_fov_);
-        bool touching = false;
-        for_each_candidate(i, [&](const Vec2& pj, const Vec2& vj) {
-            const Vec2 offset = pj - p;
-            const double d2 = offset.squaredNorm();
-            touching = touching || (d2 < touch2 && d2 > 0.0);
-            sums.add(offset, vj);
-        });
+        ZoneSums sums(dir, radii, cos_half_fov_, blind_in_zor(swarm.combine));
+        for_each_candidate(i, [&](const Vec2& pj, const Vec2& vj) { sums.add(pj - p, vj); });
         const auto wall = world_.nearest_wall_point(p, radii.zoa);
         const double obstacle_distance = wall ? (p - *wall).norm() : radii.zoa;
         std::optional<Vec2> away;
@@ -206,10 +188,14 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         decision.mu = scenario_.fuzzy.mu_max > 0.0 ? fuzzy_.mu(obstacle_distance / radii.zoa,
                                                                decision.separation / radii.zoa)
                                                    : 0.0;
-        // A robot whose link is down hears nothing and steers by the swarm alone (eq. 5).
-        decision.alpha =
-            robot.link_up ? final_angle(decision.alpha_s, decision.mu, d_angle) : decision.alpha_s;
-        began_robot_[i] = touching;  // turned into "began" by act()
+        // Eq. 10 weighs the operator's wish against the swarm's, so it acts only on a tick with
+        // an angle command that reaches the robot; otherwise the swarm steers alone (eq. 5). The
+        // turning rate bounds the result too: no command turns a robot faster than it can.
+        const bool hears_angle = robot.link_up && d_angle != 0.0;
+        decision.alpha = hears_angle
+                             ? std::clamp(final_angle(decision.alpha_s, decision.mu, d_angle),
+                                          -max_turn_, max_turn_)
+                             : decision.alpha_s;
     }
 }
 
@@ -231,12 +217,22 @@ void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& co
         directions_[i] = unit_from_heading(robot.heading);
         const Vec2 delta = directions_[i] * (robot.speed * scenario_.dt);
         const Motion motion = world_.move_disc(robot.position, delta, swarm.robot_radius);
-        robot.position = motion.end;
-        began_wall_[i] = motion.touching && !robot.touching_wall;
-        robot.touching_wall = motion.touching;
-        const bool touching_robot = began_robot_[i] != 0;
-        began_robot_[i] = touching_robot && !robot.touching_robot;
-        robot.touching_robot = touching_robot;
+        moved_to_[i] = motion.end;
+        wall_touch_[i] = motion.touching;
+    }
+}
+
+void Simulation::settle(std::size_t begin, std::size_t end) {
+    const double radius = scenario_.swarm.robot_radius;
+    const bool solid = options_.solid_robots;
+    for (std::size_t i = begin; i < end; ++i) {
+        RobotState& robot = state_.robots[i];
+        robot.position = moved_to_[i];
+        const bool pushed = solid && contacts_.moved()[i];
+        const bool wall = pushed ? world_.touches_wall(robot.position, radius) : wall_touch_[i];
+        began_wall_[i] = wall && !robot.touching_wall;
+        robot.touching_wall = wall;
+        robot.touching_robot = solid && contacts_.touching()[i];
     }
 }
 
@@ -262,12 +258,16 @@ void Simulation::step(const ManualCommand& command) {
             slot_directions_[k] = directions_[items[k]];
         }
     }
-    run_parallel(n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
-    run_parallel(n, [&](std::size_t b, std::size_t e) { act(b, e, command); });
-    for (std::size_t i = 0; i < n; ++i) {
-        state_.contacts.wall += began_wall_[i];
-        state_.contacts.robot += began_robot_[i];
+    const ParallelFor& parallel = options_.parallel_for;
+    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
+    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e, command); });
+    if (options_.solid_robots) {
+        state_.contacts.robot += contacts_.resolve(world_, scenario_.swarm.robot_radius, positions_,
+                                                   moved_to_, parallel);
     }
+    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { settle(b, e); });
+    for (std::size_t i = 0; i < n; ++i)
+        state_.contacts.wall += began_wall_[i];
     ++state_.tick;
 }
 

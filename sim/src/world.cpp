@@ -191,9 +191,13 @@ Motion World::move_disc(const Vec2& from, const Vec2& delta, double radius) cons
         }
     }
     if (!motion.touching) {
-        motion.touching = nearest_wall_point(motion.end, radius + 2.0 * kSkin).has_value();
+        motion.touching = touches_wall(motion.end, radius);
     }
     return motion;
+}
+
+bool World::touches_wall(const Vec2& p, double radius) const {
+    return nearest_wall_point(p, radius + 2.0 * kSkin).has_value();
 }
 
 bool World::is_free(const Vec2& p, double radius) const {

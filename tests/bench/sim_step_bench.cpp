@@ -1,5 +1,6 @@
 // Step time against swarm size at the open field's spawn density (30 robots in 100 m^2), the
-// grid neighbour search against the all-pairs reference. Run with `make bench` (release).
+// grid neighbour search against the all-pairs reference, and with and without resolving the
+// contacts of solid robots. Run with `make bench` (build/bench).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -22,11 +23,13 @@ sim::Scenario field_of(int count) {
     return s;
 }
 
-void step_time(benchmark::State& state, sim::NeighborSearch search, int threads) {
+void step_time(benchmark::State& state, sim::NeighborSearch search, int threads,
+               bool solid = true) {
     const int count = static_cast<int>(state.range(0));
     sim::WorkerPool pool(threads);
     sim::SimulationOptions options;
     options.search = search;
+    options.solid_robots = solid;
     if (threads > 1)
         options.parallel_for = pool.parallel_for();
     sim::Simulation simulation(field_of(count), options);
@@ -49,6 +52,13 @@ void BM_StepGrid(benchmark::State& state) {
 void BM_StepGrid2Threads(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::grid, 2);
 }
+// Robots that pass through each other: the difference to BM_StepGrid is contact resolution.
+void BM_StepGridNoContacts(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, 1, false);
+}
+void BM_StepGrid2ThreadsNoContacts(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, 2, false);
+}
 void BM_StepAllPairs(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::all_pairs, 1);
 }
@@ -57,6 +67,13 @@ void BM_StepAllPairs(benchmark::State& state) {
 
 BENCHMARK(BM_StepGrid)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepGrid2Threads)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepGridNoContacts)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepGrid2ThreadsNoContacts)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepAllPairs)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

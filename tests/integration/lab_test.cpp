@@ -130,6 +130,32 @@ TEST(Lab, CouzinNoOrientationZoneIsDisorderedALargeOneIsParallel) {
     EXPECT_NE(read_file(out + "/couzin.svg").find("polarization p"), std::string::npos);
 }
 
+TEST(Lab, HeldOutSeedsAndRobotContactsAreInTheTables) {
+    const auto out = lab("fig5", "--first-seed 101 --seeds 2");
+    const auto rows = read_csv(out + "/fig5.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].at("seed"), "101");
+    EXPECT_EQ(rows[1].at("seed"), "102");
+    for (const auto& row : rows)
+        EXPECT_GE(std::stoi(row.at("robot_contacts")), 0);
+    const auto index = read_file(out + "/index.html");
+    EXPECT_NE(index.find("Seeds 101-102"), std::string::npos);
+    EXPECT_NE(index.find("robot contacts/run (pairs)"), std::string::npos);
+}
+
+TEST(Lab, CouzinReadingsAreProbedAtFourPointsOfThePhaseDiagram) {
+    const auto out = lab("couzin", "--seeds 1 --couzin-step 15");
+    const auto rows = read_csv(out + "/couzin_readings.csv");
+    ASSERT_EQ(rows.size(), 12u);  // 3 readings x 4 points
+    std::map<std::string, int> points;
+    for (const auto& row : rows) {
+        ++points[row.at("reading")];
+        EXPECT_FALSE(row.at("state").empty());
+    }
+    EXPECT_EQ(points.size(), 3u);
+    EXPECT_NE(read_file(out + "/index.html").find("couzin_sums"), std::string::npos);
+}
+
 TEST(Lab, UnknownExperimentIsAUsageError) {
     const auto r = run_swarmpilot("lab fig8");
     EXPECT_NE(r.exit_code, 0);

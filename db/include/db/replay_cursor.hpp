@@ -1,5 +1,5 @@
 #pragma once
-// The replay cursor (DESIGN.md section 5): a recorded session re-simulated on demand. A seek
+// The replay cursor (ARCHITECTURE.md section 5): a recorded session re-simulated on demand. A seek
 // restores the nearest keyframe before the tick and steps from there with the recorded
 // commands and link changes; every step is checked against the stored state hash, and the first
 // mismatch is kept as the session's divergence.
@@ -25,7 +25,8 @@ using KeyframeLoader = std::function<std::string(std::uint64_t tick)>;
 
 class ReplayCursor {
 public:
-    // Starts at tick 0. Throws sim::ScenarioError when the recorded scenario does not load.
+    // Starts at tick 0. Throws sim::ScenarioError when the recorded scenario does not load or was
+    // recorded under another simulation model (sim::kModelVersion).
     ReplayCursor(SessionLog log, KeyframeLoader load_keyframe, sim::SimulationOptions options = {});
     ReplayCursor(const ReplayCursor&) = delete;
     ReplayCursor& operator=(const ReplayCursor&) = delete;

@@ -23,6 +23,7 @@ struct SessionRecord {
     std::optional<std::string> end_reason;  // shutdown, reset, crashed
     std::uint64_t last_tick = 0;            // the last tick with a stored hash
     int robots = 0;
+    int model = 0;  // the simulation model it was recorded with (sim::kModelVersion then)
 };
 
 struct RecordedCommand {

@@ -25,12 +25,14 @@ inline ZoneRadii scaled(const ZoneRadii& z, double scale) {
 // One robot's perceived neighbours, summed by zone. A neighbour at distance d lies in ZOR when
 // d < zor, in ZOO when zor <= d < zoo, in ZOA when zoo <= d < zoa; it is not perceived at all
 // when farther, when it sits exactly on the robot (d = 0), or when it is in the blind angle
-// behind (the angle between the robot's direction and the offset exceeds half the field of view).
+// behind (the angle between the robot's direction and the offset exceeds half the field of view;
+// unless `blind_in_zor` is false, this holds in the ZOR too).
 class ZoneSums {
 public:
     // `direction`: the robot's unit direction of movement; `cos_half_fov`: cos(fov / 2), -1 for a
     // full 360 degree view.
-    ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov);
+    ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_half_fov,
+             bool blind_in_zor = true);
 
     // `offset` = p_j - p_i; `other_direction`: robot j's unit direction of movement.
     // Inline: called for every candidate neighbour of every robot, and most are out of range.
@@ -46,6 +48,9 @@ public:
     Vec2 repulsion() const;    // eq. 1: v_R
     Vec2 attraction() const;   // eq. 2: v_A
     Vec2 orientation() const;  // eq. 3: v_O
+    // The unnormalised sums of unit vectors behind eq. 2 and 3 (zero when the zone is empty).
+    const Vec2& attraction_sum() const { return sum_a_; }
+    const Vec2& orientation_sum() const { return sum_o_; }
 
     // Mean distance to the 4 nearest perceived neighbours, each missing one counted as zoa.
     double separation() const;
@@ -59,6 +64,7 @@ private:
     ZoneRadii radii_;
     double zoa2_;
     double cos_half_fov_;
+    bool blind_in_zor_;
     int n_r_ = 0, n_o_ = 0, n_a_ = 0;
     Vec2 sum_r_ = Vec2::Zero(), sum_o_ = Vec2::Zero(), sum_a_ = Vec2::Zero();
     std::array<double, 4> nearest_;  // ascending
@@ -79,11 +85,22 @@ struct Combined {
     SteeringRule rule;
 };
 
-// How eq. 4 averages orientation and attraction when both zones are occupied.
+// How orientation and attraction combine when both zones are occupied: the paper's eq. 4, or
+// one of two readings of Couzin et al. (2002) for validating the swarm model against its phases.
 enum class Combination {
-    paper,   // 1/2 (v_O + v_A) of the means, exactly as eq. 4 (the default)
-    couzin,  // 1/2 (v_O / |v_O| + v_A / |v_A|), as Couzin et al. (2002) do; for validation
+    paper,  // 1/2 (v_O + v_A) of the means, exactly as eq. 4 (the default)
+    // 1/2 (v_O / |v_O| + v_A / |v_A|): each term normalised first; blind angle in every zone.
+    couzin_unit_terms,
+    // Couzin's printed form: d_o = the sum of the unit directions in the ZOO with the robot's
+    // own included, d_a = the sum of the unit offsets in the ZOA, 1/2 (d_o + d_a) unnormalised
+    // (so the fuller zone weighs more), and no blind angle inside the ZOR. Scenario "couzin".
+    couzin_sums,
 };
+
+// Whether the reading sees neighbours in the ZOR behind it (Couzin's printed form does).
+inline bool blind_in_zor(Combination c) {
+    return c != Combination::couzin_sums;
+}
 
 // Eq. 4. `away_from_obstacle`: the unit vector from the nearest obstacle point in ZOR to the
 // robot, when there is one. With nobody perceived and no obstacle, v_C = direction (rule none).

@@ -49,7 +49,8 @@ Fig7Result fig7_obstacle(std::uint64_t seed);
 
 // Couzin et al. (2002): N = 100, r_r = 1 m, field of view 270 degrees, 40 deg/s, 3 m/s,
 // noise 0.05 rad, dt 0.1 s; zoo = r_r + d_ro, zoa = zoo + d_ra; orientation and attraction
-// averaged as Couzin does (Combination::couzin). `combination` paper gives eq. 4's form instead.
+// combined by `combination`: Couzin's printed form by default, the unit-terms reading or the
+// paper's eq. 4 for comparison.
 struct CouzinCell {
     double d_ro = 0, d_ra = 0;
     double polarization = 0;  // mean over the seeds of the mean after the transient
@@ -57,8 +58,10 @@ struct CouzinCell {
     std::string state;  // swarm, torus, dynamic parallel, highly parallel
 };
 
+// Seeds first_seed .. first_seed + seeds - 1.
 CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
-                       Combination combination = Combination::couzin);
+                       Combination combination = Combination::couzin_sums,
+                       std::uint64_t first_seed = 1);
 
 // Couzin's four collective states from p and m.
 std::string collective_state(double polarization, double angular_momentum);

@@ -1,5 +1,5 @@
 #pragma once
-// Scripted operators for headless runs (DESIGN.md section 3). They stand in for the person at
+// Scripted operators for headless runs (ARCHITECTURE.md section 3). They stand in for the person at
 // the console: they see only what the console shows (SwarmView) and steer only by broadcast.
 #include <cstdint>
 #include <map>
@@ -16,7 +16,9 @@ namespace sim {
 class RoutePilot : public Pilot {
 public:
     struct Params {
-        double command_hz = 10;       // commands per second
+        // Commands per second: the console's rate while a key is held. Tuned on seeds 1-20 with
+        // solid robots (10 Hz got 9 of 20 through Fig. 6 with 9 links down, 15 Hz 14 of 20).
+        double command_hz = 15;
         double gain = 0.3;            // d_angle per degree of heading error
         double max_angle_deg = 20;    // |d_angle_deg| per command, <= 45
         double max_zone_step = 0.01;  // |d_zones| per command, < 1
@@ -36,7 +38,7 @@ private:
 };
 
 // Replays commands keyed by tick, from JSON lines {"tick", "d_speed", "d_zones", "d_angle_deg"}
-// (missing fields are 0). Two lines for one tick are merged as DESIGN.md section 2 says.
+// (missing fields are 0). Two lines for one tick are merged as ARCHITECTURE.md section 2 says.
 class ScriptPilot : public Pilot {
 public:
     // Throws std::invalid_argument naming the line and field when a line is malformed or a

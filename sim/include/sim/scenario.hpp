@@ -1,7 +1,7 @@
 #pragma once
-// Scenario files (DESIGN.md section 2): the world, the swarm, the controller, the route and the
-// goal of one mission, as JSON. Loading is strict: an unknown key, a wrong type or a value out of
-// range is a ScenarioError whose message names the key path and the problem, e.g.
+// Scenario files (ARCHITECTURE.md section 2): the world, the swarm, the controller, the route and
+// the goal of one mission, as JSON. Loading is strict: an unknown key, a wrong type or a value out
+// of range is a ScenarioError whose message names the key path and the problem, e.g.
 // "swarm.zones.zoa: must be >= zoo (1.5), got 1".
 #include <cstdint>
 #include <filesystem>
@@ -39,11 +39,12 @@ struct SwarmDef {
     Combination combine = Combination::paper;  // "paper" (eq. 4) or "couzin" (validation)
 };
 
-// Which manual channels a robot with its link down loses. The angle is always lost (the
-// paper's experiment); speed and zones only when listed in `control.lost_channels`.
+// Which manual channels a robot with its link down loses: by default all three (a dead radio
+// loses everything); `control.lost_channels: ["angle"]` is the paper's literal reading, where a
+// failed robot still obeys speed and zone commands. The angle is always lost.
 struct ControlDef {
-    bool lost_speed = false;
-    bool lost_zones = false;
+    bool lost_speed = true;
+    bool lost_zones = true;
     std::vector<int> failed_links;  // robots whose link is down from the start
 };
 

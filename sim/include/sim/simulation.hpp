@@ -1,20 +1,24 @@
 #pragma once
-// The swarm simulation: one scenario, advanced one fixed tick at a time (DESIGN.md section 2).
+// The swarm simulation: one scenario, advanced one fixed tick at a time (ARCHITECTURE.md section
+// 2).
 //
 // A tick has two phases so that no robot sees a half-updated neighbour:
 //   1. sense and decide, for every robot from the previous state only: zones (eq. 1-3),
 //      the nearest obstacle point, combination (eq. 4), steering angle (eq. 5), the fuzzy
-//      weight mu and the final angle (eq. 10). This phase may run on several threads.
+//      weight mu and, on a tick with an angle command it receives, the final angle (eq. 10),
+//      clamped to the turning rate again. This phase may run on several threads.
 //   2. act: turn, apply the command's speed and zone changes (eq. 6-9, clamped to the
-//      scenario's limits), move without ever crossing a wall, count contacts.
+//      scenario's limits), move without ever crossing a wall, push solid robots apart
+//      (sim/contact_solver.hpp), count contacts.
 // Same scenario + seed + commands per tick => the same state, bit for bit, on the same build.
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <vector>
 
+#include "sim/contact_solver.hpp"
 #include "sim/manual_command.hpp"
 #include "sim/neighbor_grid.hpp"
+#include "sim/parallel_for.hpp"
 #include "sim/scenario.hpp"
 
 namespace sim {
@@ -26,13 +30,13 @@ struct RobotState {
     double zone_scale = 1;  // the current radii are the scenario's zones times this
     bool link_up = true;    // receives the operator's broadcast
     bool touching_wall = false;
-    bool touching_robot = false;
+    bool touching_robot = false;  // another robot's disc within kTouchMargin_m
 };
 
 // What phase 1 decided for a robot in the last tick (for metrics, plots and frames).
 struct RobotDecision {
     double alpha_s = 0;            // rad, eq. 5
-    double alpha = 0;              // rad, applied this tick (eq. 10, or alpha_s)
+    double alpha = 0;              // rad, applied this tick: eq. 10 clamped, or alpha_s
     double mu = 0;                 // fuzzy weight of the manual angle, [0, mu_max]
     double obstacle_distance = 0;  // m to the nearest wall point, r_ZOA when none within it
     double separation = 0;         // m, mean distance to the 4 nearest (missing: r_ZOA)
@@ -41,18 +45,17 @@ struct RobotDecision {
 
 struct ContactCounts {
     std::uint64_t wall = 0;   // times a robot began touching a wall
-    std::uint64_t robot = 0;  // times a robot began touching another robot (a pair counts twice)
+    std::uint64_t robot = 0;  // times two robots began touching (each pair once)
 };
-
-// Runs body(begin, end) over disjoint ranges covering [0, count), possibly concurrently.
-using ParallelFor = std::function<void(std::size_t count,
-                                       const std::function<void(std::size_t, std::size_t)>& body)>;
 
 enum class NeighborSearch { grid, all_pairs };  // all_pairs: the O(N^2) reference
 
 struct SimulationOptions {
     ParallelFor parallel_for;  // empty: one thread
     NeighborSearch search = NeighborSearch::grid;
+    // false: robots pass through each other and robot contacts go uncounted. Only for measuring
+    // what contact resolution costs (sim_step_bench); no run or recording uses it.
+    bool solid_robots = true;
 };
 
 // The complete mutable state: enough to resume a run exactly (keyframes).
@@ -62,14 +65,20 @@ struct SimulationState {
     ContactCounts contacts;
 };
 
+// The simulation model that a recording was made with: a recording re-simulates exactly only
+// under the same model (db/schema.cpp says what each changed). Model 2: solid robots, eq. 10
+// only with an angle command, the final angle clamped to the turning rate, failed links lose
+// every channel by default.
+inline constexpr int kModelVersion = 2;
+
 // K distinct robots out of `count`, chosen by the seed alone (the same K for the same seed,
 // the K of a larger K among them), in ascending order. 0 <= k <= count.
 std::vector<int> pick_robots(std::uint64_t seed, int count, int k);
 
 class Simulation {
 public:
-    // Places the swarm: uniformly in the spawn box, clear of walls and of each other where
-    // possible, from the scenario's seed. Throws ScenarioError when the spawn box has no room.
+    // Places the swarm: uniformly in the spawn box, clear of walls and of each other, from the
+    // scenario's seed. Throws ScenarioError when the spawn box has no room for that.
     explicit Simulation(Scenario scenario, SimulationOptions options = {});
 
     // Advances one tick; `command` is what the robots with a working link receive this tick.
@@ -103,9 +112,10 @@ private:
     void refresh_directions();
     void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
     void act(std::size_t begin, std::size_t end, const ManualCommand& command);
+    // Takes the positions the contact solver left, and the contact flags.
+    void settle(std::size_t begin, std::size_t end);
     template <class Visit>
     void for_each_candidate(std::size_t i, Visit&& visit) const;
-    void run_parallel(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);
 
     Scenario scenario_;
     SimulationOptions options_;
@@ -116,8 +126,10 @@ private:
     std::vector<Vec2> positions_;   // phase-1 snapshot for the grid
     std::vector<Vec2> directions_;  // unit headings of the current state (kept by act())
     std::vector<Vec2> slot_positions_, slot_directions_;  // the same, in grid slot order
-    std::vector<std::uint8_t> began_wall_, began_robot_;
+    std::vector<Vec2> moved_to_;  // phase 2: where each robot's move ends, then the contacts'
+    std::vector<std::uint8_t> wall_touch_, began_wall_;
     NeighborGrid grid_;
+    ContactSolver contacts_;
     double max_turn_ = 0;
     double cos_half_fov_ = -1;
 };

@@ -43,6 +43,9 @@ public:
     // from every wall (to within 1e-9 m) when it started so.
     Motion move_disc(const Vec2& from, const Vec2& delta, double radius) const;
 
+    // Whether a disc of `radius` at `p` touches a wall, as Motion::touching says after a move.
+    bool touches_wall(const Vec2& p, double radius) const;
+
     // True when a disc of `radius` at `p` lies inside the bounds, overlaps no wall and is not
     // inside an obstacle.
     bool is_free(const Vec2& p, double radius) const;

@@ -146,6 +146,26 @@ TEST(Recording, ATamperedCommandIsCaughtAtTheTickItActsOn) {
     EXPECT_EQ(cursor.divergence()->tick, 71u);
 }
 
+TEST(Recording, ASessionOfAnotherSimulationModelIsRefusedWithTheReason) {
+    const auto path = fresh_db("model");
+    RecordedRun run;
+    {
+        db::Recorder recorder(path.string());
+        run = record_run(recorder, 30);
+    }
+    db::SessionStore store(path.string());
+    EXPECT_EQ(store.find(run.session)->model, sim::kModelVersion);
+    EXPECT_NO_THROW(cursor_for(store, run.session));
+    // What schema migration 2 -> 3 makes of every session recorded before it.
+    store.database().execute("UPDATE sessions SET model = 1");
+    try {
+        cursor_for(store, run.session);
+        FAIL() << "a model-1 session was replayed";
+    } catch (const sim::ScenarioError& e) {
+        EXPECT_NE(std::string(e.what()).find("simulation model 1"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Recording, ASessionACrashLeftOpenIsMarkedCrashedAtTheNextOpen) {
     const auto path = fresh_db("crashed");
     {

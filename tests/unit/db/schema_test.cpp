@@ -72,12 +72,13 @@ TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
     db::Database reopened(path.string());
     EXPECT_EQ(reopened.user_version(), 1);
     db::migrate(reopened);
-    EXPECT_EQ(reopened.user_version(), 2);
-    db::Statement row(reopened, "SELECT mission_name, seed, robots FROM sessions");
+    EXPECT_EQ(reopened.user_version(), 3);
+    db::Statement row(reopened, "SELECT mission_name, seed, robots, model FROM sessions");
     ASSERT_TRUE(row.step());
     EXPECT_EQ(row.text(0), "old");
     EXPECT_EQ(row.int64(1), 5);
     EXPECT_EQ(row.int64(2), 0);
+    EXPECT_EQ(row.int64(3), 1);  // recorded before solid robots: simulation model 1
     EXPECT_NO_THROW(reopened.execute("SELECT session_id, every, json FROM series"));
     std::filesystem::remove(path);
 }

@@ -150,18 +150,38 @@ TEST(Behavior, Eq10FinalAngleWeighsTheCommandByMu) {
     EXPECT_DOUBLE_EQ(sim::final_angle(0.1, 0.0, 0.5), 0.1);               // swarm only
     EXPECT_DOUBLE_EQ(sim::final_angle(0.1, 1.0, 0.5), 0.3);               // (0.1 + 0.5) / 2
     EXPECT_DOUBLE_EQ(sim::final_angle(0.1, 3.0, -0.5), (0.1 - 1.5) / 4);  // (0.1 + 3 * -0.5) / 4
-    EXPECT_DOUBLE_EQ(sim::final_angle(0.2, 1.0, 0.0), 0.1);  // continuous broadcast, no command
+    // The formula alone; the simulation applies it only on a tick with an angle command.
+    EXPECT_DOUBLE_EQ(sim::final_angle(0.2, 1.0, 0.0), 0.1);
 }
 
-TEST(Behavior, CouzinCombinationNormalisesBeforeAveraging) {
+TEST(Behavior, CouzinReadingsCombineUnitTermsOrUnnormalisedSums) {
     sim::ZoneSums sums(kEast, kRadii, -1.0);
     sums.add({1.5, 0}, {0, 1});   // v_O = (0, 1)
     sums.add({1.6, 0}, {0, -1});  // v_O = (0, 0): cancelled headings ...
     sums.add({0, 1.4}, {1, 0});   // ... plus (1, 0): v_O = (1/3, 0)
     sums.add({0, 2.5}, kEast);    // v_A = (0, 1)
     const auto paper = sim::combine_directions(sums, kEast, std::nullopt);
-    const auto couzin =
-        sim::combine_directions(sums, kEast, std::nullopt, sim::Combination::couzin);
+    const auto unit_terms =
+        sim::combine_directions(sums, kEast, std::nullopt, sim::Combination::couzin_unit_terms);
+    const auto printed =
+        sim::combine_directions(sums, kEast, std::nullopt, sim::Combination::couzin_sums);
     expect_vec(paper.v_c, {1.0 / 6.0, 0.5});
-    expect_vec(couzin.v_c, {0.5, 0.5});
+    expect_vec(unit_terms.v_c, {0.5, 0.5});
+    // d_o = (0, 1) + (0, -1) + (1, 0) + the robot's own (1, 0); d_a = (0, 1); 1/2 (d_o + d_a).
+    expect_vec(printed.v_c, {1.0, 0.5});
+}
+
+TEST(Behavior, CouzinsPrintedFormSeesRepulsionBehindIt) {
+    const double cos_half_fov = std::cos(sim::deg_to_rad(270.0) / 2.0);
+    const sim::Vec2 behind(-0.5, 0.0);  // inside the ZOR, straight behind: in the blind angle
+    sim::ZoneSums blind(kEast, kRadii, cos_half_fov, true);
+    sim::ZoneSums sees(kEast, kRadii, cos_half_fov, false);
+    blind.add(behind, kEast);
+    sees.add(behind, kEast);
+    EXPECT_EQ(blind.count_r(), 0);
+    EXPECT_EQ(sees.count_r(), 1);
+    sees.add({-2.0, 0.0}, kEast);  // behind in the ZOA: still blind
+    EXPECT_EQ(sees.count_a(), 0);
+    EXPECT_FALSE(sim::blind_in_zor(sim::Combination::couzin_sums));
+    EXPECT_TRUE(sim::blind_in_zor(sim::Combination::couzin_unit_terms));
 }

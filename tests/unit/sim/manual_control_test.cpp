@@ -86,23 +86,70 @@ TEST(ManualControl, ValidationRejectsAndNamesTheField) {
     EXPECT_EQ(sim::validate_command({0, 0, -INFINITY}), "d_angle_deg: must be finite");
 }
 
-TEST(ManualControl, LostChannelsDecideWhatAFailedLinkStillReceives) {
-    auto angle_only = lone_robot(R"(, "control": {"failed_links": [0]})");
-    sim::Simulation a(angle_only);
-    a.step({0.1, 0.1, 20});
-    EXPECT_EQ(a.robots()[0].heading, 0.0);       // no d_angle
-    EXPECT_DOUBLE_EQ(a.robots()[0].speed, 1.1);  // speed and zones still arrive
-    EXPECT_DOUBLE_EQ(a.robots()[0].zone_scale, 1.1);
-    sim::Simulation all(lone_robot(
-        R"(, "control": {"failed_links": [0], "lost_channels": ["angle", "speed", "zones"]})"));
-    all.step({0.1, 0.1, 20});
-    EXPECT_EQ(all.robots()[0].heading, 0.0);
-    EXPECT_DOUBLE_EQ(all.robots()[0].speed, 1.0);
-    EXPECT_DOUBLE_EQ(all.robots()[0].zone_scale, 1.0);
-    ASSERT_TRUE(all.set_link(0, true));  // restored at run time
-    all.step({0.1, 0.1, 20});
-    EXPECT_GT(all.robots()[0].heading, 0.0);
-    EXPECT_DOUBLE_EQ(all.robots()[0].speed, 1.1);
+TEST(ManualControl, AFailedLinkLosesEveryChannelByDefault) {
+    // A dead radio: no angle, no speed, no zones.
+    sim::Simulation dead(lone_robot(R"(, "control": {"failed_links": [0]})"));
+    dead.step({0.1, 0.1, 20});
+    EXPECT_EQ(dead.robots()[0].heading, 0.0);
+    EXPECT_DOUBLE_EQ(dead.robots()[0].speed, 1.0);
+    EXPECT_DOUBLE_EQ(dead.robots()[0].zone_scale, 1.0);
+    ASSERT_TRUE(dead.set_link(0, true));  // restored at run time
+    dead.step({0.1, 0.1, 20});
+    EXPECT_GT(dead.robots()[0].heading, 0.0);
+    EXPECT_DOUBLE_EQ(dead.robots()[0].speed, 1.1);
+    EXPECT_DOUBLE_EQ(dead.robots()[0].zone_scale, 1.1);
+}
+
+TEST(ManualControl, ThePapersAngleOnlyFailureStillObeysSpeedAndZones) {
+    sim::Simulation angle_only(
+        lone_robot(R"(, "control": {"failed_links": [0], "lost_channels": ["angle"]})"));
+    angle_only.step({0.1, 0.1, 20});
+    EXPECT_EQ(angle_only.robots()[0].heading, 0.0);       // no d_angle
+    EXPECT_DOUBLE_EQ(angle_only.robots()[0].speed, 1.1);  // speed and zones still arrive
+    EXPECT_DOUBLE_EQ(angle_only.robots()[0].zone_scale, 1.1);
+    sim::Simulation speed_lost(
+        lone_robot(R"(, "control": {"failed_links": [0], "lost_channels": ["angle", "speed"]})"));
+    speed_lost.step({0.1, 0.1, 20});
+    EXPECT_DOUBLE_EQ(speed_lost.robots()[0].speed, 1.0);
+    EXPECT_DOUBLE_EQ(speed_lost.robots()[0].zone_scale, 1.1);
+}
+
+TEST(ManualControl, NoCommandTurnsARobotFasterThanItsTurningRate) {
+    // 20 degrees a command against 4 degrees a tick (120 deg/s at 30 Hz), every tick, in the
+    // corridor world where the swarm's own steering and the walls add their own turns.
+    sim::Simulation s(sim::load_scenario("zigzag"));
+    const double max_turn = sim::deg_to_rad(s.scenario().swarm.turn_rate_deg_s) * s.scenario().dt;
+    int clamped = 0;
+    for (int t = 0; t < 600; ++t) {
+        std::vector<double> before;
+        for (const auto& r : s.robots())
+            before.push_back(r.heading);
+        s.step({0, 0, t % 200 < 100 ? 20.0 : -20.0});
+        for (std::size_t i = 0; i < before.size(); ++i) {
+            const double turn = std::abs(sim::wrap_angle(s.robots()[i].heading - before[i]));
+            ASSERT_LE(turn, max_turn + 1e-12) << "robot " << i << " at tick " << t;
+            clamped += turn > max_turn - 1e-12;
+        }
+    }
+    EXPECT_GT(clamped, 1000);  // the limit was reached, not merely never approached
+}
+
+TEST(ManualControl, WithoutCommandsFailedLinksChangeNothing) {
+    // Eq. 10 acts only on a tick with an angle command: 9 failed links and none move alike.
+    sim::Scenario none = sim::load_scenario("two_obstacles");
+    sim::Scenario nine = none;
+    nine.control.failed_links = sim::pick_robots(nine.seed, nine.swarm.count, 9);
+    sim::Simulation a(none), b(nine);
+    for (int t = 0; t < 900; ++t) {
+        // Commands without an angle reach only the connected robots: none are sent here.
+        a.step();
+        b.step();
+        for (std::size_t i = 0; i < a.robots().size(); ++i) {
+            ASSERT_EQ(a.robots()[i].position, b.robots()[i].position) << i << " at " << t;
+            ASSERT_EQ(a.robots()[i].heading, b.robots()[i].heading) << i << " at " << t;
+        }
+    }
+    EXPECT_NE(a.state_hash(), b.state_hash());  // the link flags are part of the state
 }
 
 TEST(ManualControl, AFailedLinkNeverTurnsByTheCommandYetStaysWithTheSwarm) {
