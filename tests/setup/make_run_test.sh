@@ -11,6 +11,7 @@ set -euo pipefail
 set -m # background jobs get a process group of their own, so the server can be stopped whole
 
 src=$(cd "$1" && pwd)
+here=$(cd "$(dirname "$0")" && pwd)
 scratch=$(mktemp -d /tmp/swarmpilot-setup-XXXXXX)
 tree=$scratch/tree
 make_pid=
@@ -58,7 +59,9 @@ hide+=" -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
 
 step "make -n run names no test package"
 plan=$(make -C "$tree" -n run)
-for package in $(grep -v '^\s*\(#\|$\)' "$tree/tests/packages.txt"); do
+# The list beside this script, so that a tree without one (an older main) is judged too.
+test_packages=$here/../packages.txt
+for package in $(grep -v '^\s*\(#\|$\)' "$test_packages"); do
   ! grep -qw -- "$package" <<<"$plan" || fail "make run would install the test package $package"
 done
 ! grep -q 'tests/browser' <<<"$plan" || fail "make run would install the browser tests' npm packages"

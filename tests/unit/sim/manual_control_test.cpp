@@ -1,6 +1,8 @@
 // Eq. 6-10 through the simulation, merging, validation, and link failures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "sim/headless_run.hpp"
 #include "sim/metrics.hpp"
 #include "sim/simulation.hpp"
@@ -160,9 +162,15 @@ TEST(ManualControl, AFailedLinkNeverTurnsByTheCommandYetStaysWithTheSwarm) {
     for (int t = 0; t < 3000; ++t) {
         const sim::ManualCommand turn{0, 0, (t / 300) % 2 == 0 ? 8.0 : -8.0};
         s.step(turn);
-        // The failed robot steered by alpha_s alone, whatever the command.
+        // The failed robot steered by alpha_s alone, whatever the command; a connected one by
+        // eq. 10, clamped to the turning rate.
         ASSERT_EQ(s.decisions()[4].alpha, s.decisions()[4].alpha_s) << t;
-        ASSERT_NE(s.decisions()[3].alpha, s.decisions()[3].alpha_s) << t;
+        const sim::RobotDecision& d = s.decisions()[3];
+        const double max_turn = sim::deg_to_rad(scenario.swarm.turn_rate_deg_s) * scenario.dt;
+        ASSERT_EQ(d.alpha,
+                  std::clamp(sim::final_angle(d.alpha_s, d.mu, sim::deg_to_rad(turn.d_angle_deg)),
+                             -max_turn, max_turn))
+            << t;
     }
     const auto c = sim::centroid(s.robots());
     EXPECT_LT((s.robots()[4].position - c).norm(), scenario.swarm.zones.zoa);

@@ -74,7 +74,9 @@ TEST(Metrics, HeadlessRunReportsTheGoalAndTheLastQuarter) {
     EXPECT_GT(report.ticks, 70u);
     EXPECT_LT(report.ticks, 110u);
     EXPECT_GT(report.polarization, 0.9);
-    EXPECT_LT(report.path_deviation_m, 1.0);
+    // 1.51 m with solid robots and eq. 10 only on commanded ticks (below 1 m before): the three
+    // robots' own steering is no longer damped between commands.
+    EXPECT_LT(report.path_deviation_m, 2.0);
     EXPECT_GT(report.coverage_m2, 2.0);
     EXPECT_EQ(report.state_hash, simulation.state_hash());
 }

@@ -38,7 +38,7 @@ TEST(ScriptPilot, MalformedLinesNameTheLineAndField) {
               "line 1: d_angle_deg: must be within [-45, 45], got 90");
 }
 
-TEST(RoutePilot, CommandsAtTenHertzBoundedAndTowardTheWaypoint) {
+TEST(RoutePilot, CommandsAtFifteenHertzBoundedAndTowardTheWaypoint) {
     const std::vector<sim::Waypoint> route = {{{10, 0}, 1.0}, {{10, 10}, 0.5}};
     sim::RoutePilot pilot(route, 1.0 / 30.0);
     sim::SwarmView view;
@@ -55,7 +55,7 @@ TEST(RoutePilot, CommandsAtTenHertzBoundedAndTowardTheWaypoint) {
         EXPECT_GE(c->d_angle_deg, -20.0);
         EXPECT_EQ(sim::validate_command(*c), "");
     }
-    EXPECT_EQ(commands, 10);
+    EXPECT_EQ(commands, 15);  // the console's rate
     // Near the first waypoint it moves on and starts shrinking toward the second's scale.
     view.tick = 30;
     view.centroid = {9.5, 0};

@@ -120,7 +120,8 @@ TEST(Scenario, MalformedFilesNameTheKeyAndTheProblem) {
         {with("/goal/box", {15, 30, 25, 48}), "bad.json: goal.box: must lie inside world.bounds"},
         {with("/world/walls/0/2", "x"), "bad.json: world.walls[0][2]: must be a finite number"},
         {with("/swarm/combine", "mean"),
-         "bad.json: swarm.combine: must be \"paper\" or \"couzin\""},
+         "bad.json: swarm.combine: must be \"paper\", \"couzin\" (= \"couzin_sums\") or "
+         "\"couzin_unit_terms\""},
     };
     for (const auto& c : cases) {
         EXPECT_EQ(error_of(c.text).substr(0, c.message.size()), c.message) << c.text;

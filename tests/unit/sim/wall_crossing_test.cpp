@@ -69,8 +69,9 @@ TEST(WallCrossing, ThousandRobotsAtMaxSpeedTenThousandTicksInZigzag) {
 }
 
 TEST(WallCrossing, AbsurdSpeedStillNeverCrosses) {
-    // 100 m/s: 3.3 m a tick, more than the corridor is wide.
+    // 100 m/s: 3.3 m a tick, more than the corridor is wide. Solid robots that such jumps
+    // squeeze together stay put for the tick (67,171 of 200,000 robot-ticks moved).
     std::uint64_t contacts = 0;
-    EXPECT_GT(moves_without_crossing(fast_zigzag(200, 100.0), 1000, &contacts), 100'000u);
+    EXPECT_GT(moves_without_crossing(fast_zigzag(200, 100.0), 1000, &contacts), 50'000u);
     EXPECT_GT(contacts, 0u);
 }
