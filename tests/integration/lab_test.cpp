@@ -63,18 +63,20 @@ TEST(Lab, Fig5TheSwarmGetsThroughTheZigzagInAtLeastNineOfTenSeeds) {
     EXPECT_GT(read_csv(out + "/fig5_trajectories.csv").size(), 1000u);
 }
 
+// The goal as issue "Physical fidelity" states it: with 9 of 10 links down, at least 24 of the 30
+// held-out seeds 101-130 (tuning used 1-20 only) complete the manoeuvre.
 TEST(Lab, Fig6NineFailedLinksStillManoeuvreAndDeviateMore) {
-    const auto out = lab("fig6", "--seeds 10");
+    const auto out = lab("fig6", "--first-seed 101 --seeds 30");
     const auto rows = read_csv(out + "/fig6.csv");
-    ASSERT_EQ(rows.size(), 40u);
+    ASSERT_EQ(rows.size(), 120u);
     std::map<int, int> successes;
     std::map<int, double> deviation;
     for (const auto& row : rows) {
         const int failed = std::stoi(row.at("failed_links"));
         successes[failed] += row.at("success") == "1";
-        deviation[failed] += std::stod(row.at("path_deviation_m")) / 10.0;
+        deviation[failed] += std::stod(row.at("path_deviation_m")) / 30.0;
     }
-    EXPECT_GE(successes[9], 8);
+    EXPECT_GE(successes[9], 24);
     EXPECT_GT(deviation[9], deviation[0]);
     expect_figure(out + "/fig6.svg");
 }
@@ -115,7 +117,7 @@ TEST(Lab, Fig7MuDropsWhileSeparatedAndNearTheObstacle) {
     EXPECT_NE(index.find("<table>"), std::string::npos);
 }
 
-TEST(Lab, CouzinNoOrientationZoneIsDisorderedALargeOneIsParallel) {
+TEST(Lab, CouzinNoOrientationZoneIsDisorderedALargeOneIsParallelAndReadingsAreProbed) {
     const auto out = lab("couzin", "--seeds 1 --couzin-step 15");
     const auto rows = read_csv(out + "/couzin.csv");
     ASSERT_EQ(rows.size(), 4u);  // d_ro, d_ra in {0, 15}
@@ -128,6 +130,17 @@ TEST(Lab, CouzinNoOrientationZoneIsDisorderedALargeOneIsParallel) {
         }
     }
     EXPECT_NE(read_file(out + "/couzin.svg").find("polarization p"), std::string::npos);
+    // Each reading of the combination at Couzin's four landmark points of the phase diagram.
+    const auto readings = read_csv(out + "/couzin_readings.csv");
+    ASSERT_EQ(readings.size(), 12u);  // 3 readings x 4 points
+    std::map<std::string, int> points;
+    for (const auto& row : readings) {
+        ++points[row.at("reading")];
+        EXPECT_FALSE(row.at("state").empty());
+    }
+    EXPECT_EQ(points, (std::map<std::string, int>{
+                          {"couzin_sums", 4}, {"couzin_unit_terms", 4}, {"paper", 4}}));
+    EXPECT_NE(read_file(out + "/index.html").find("couzin_sums"), std::string::npos);
 }
 
 TEST(Lab, HeldOutSeedsAndRobotContactsAreInTheTables) {
@@ -141,19 +154,6 @@ TEST(Lab, HeldOutSeedsAndRobotContactsAreInTheTables) {
     const auto index = read_file(out + "/index.html");
     EXPECT_NE(index.find("Seeds 101-102"), std::string::npos);
     EXPECT_NE(index.find("robot contacts/run (pairs)"), std::string::npos);
-}
-
-TEST(Lab, CouzinReadingsAreProbedAtFourPointsOfThePhaseDiagram) {
-    const auto out = lab("couzin", "--seeds 1 --couzin-step 15");
-    const auto rows = read_csv(out + "/couzin_readings.csv");
-    ASSERT_EQ(rows.size(), 12u);  // 3 readings x 4 points
-    std::map<std::string, int> points;
-    for (const auto& row : rows) {
-        ++points[row.at("reading")];
-        EXPECT_FALSE(row.at("state").empty());
-    }
-    EXPECT_EQ(points.size(), 3u);
-    EXPECT_NE(read_file(out + "/index.html").find("couzin_sums"), std::string::npos);
 }
 
 TEST(Lab, UnknownExperimentIsAUsageError) {
