@@ -309,10 +309,10 @@ struct CouzinReading {
     sim::Combination combination;
     const char* name;  // the scenario's swarm.combine
 };
-constexpr CouzinReading kCouzinReadings[] = {{sim::Combination::couzin_sums, "couzin_sums"},
-                                             {sim::Combination::couzin_unit_terms,
-                                              "couzin_unit_terms"},
-                                             {sim::Combination::paper, "paper"}};
+constexpr CouzinReading kCouzinReadings[] = {
+    {sim::Combination::couzin_sums, "couzin_sums"},
+    {sim::Combination::couzin_unit_terms, "couzin_unit_terms"},
+    {sim::Combination::paper, "paper"}};
 
 std::string couzin_readings(const LabArgs& args, const fs::path& out) {
     constexpr int kSeeds = 4;

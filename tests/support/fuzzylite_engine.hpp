@@ -1,6 +1,7 @@
 #pragma once
 // The reference fuzzy engine (fuzzylite 6, a test-only dependency) built from a FuzzyDef with
-// the settings ARCHITECTURE.md section 2 fixes: AND min, implication min, aggregation max, centroid.
+// the settings ARCHITECTURE.md section 2 fixes: AND min, implication min, aggregation max,
+// centroid.
 #include <memory>
 
 #include "sim/fuzzy.hpp"

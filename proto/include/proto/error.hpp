@@ -1,5 +1,6 @@
 #pragma once
-// Error replies of the wire protocol (ARCHITECTURE.md section 4; proto/PROTOCOL.md is the reference).
+// Error replies of the wire protocol (ARCHITECTURE.md section 4; proto/PROTOCOL.md is the
+// reference).
 #include <cstdint>
 #include <optional>
 #include <string>
