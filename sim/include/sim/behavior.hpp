@@ -54,8 +54,6 @@ public:
 
     // Mean distance to the 4 nearest perceived neighbours, each missing one counted as zoa.
     double separation() const;
-    // Whether a perceived neighbour is closer than `distance` (robots touching: 2 radii).
-    bool nearest_closer_than(double distance) const { return nearest_[0] < distance; }
 
 private:
     void add_perceived(const Vec2& offset, const Vec2& other_direction, double d2);
