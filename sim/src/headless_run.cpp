@@ -1,5 +1,9 @@
 #include "sim/headless_run.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "sim/metrics.hpp"
 
 namespace sim {
@@ -51,10 +55,19 @@ RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* p
         if (observer)
             observer(simulation);
     };
-    auto goal_now = [&] { return scenario.goal && robots_in_box(simulation, *scenario.goal) == n; };
+    // The last tick on which reaching the goal still counts (the scenario's time limit).
+    const std::uint64_t last_goal_tick =
+        scenario.goal_time_limit_s ? static_cast<std::uint64_t>(std::floor(
+                                         *scenario.goal_time_limit_s / scenario.dt + 1e-9))
+                                   : std::numeric_limits<std::uint64_t>::max();
+    auto goal_now = [&] {
+        return scenario.goal && simulation.tick() <= last_goal_tick &&
+               robots_in_box(simulation, *scenario.goal) == n;
+    };
 
     measure();
-    const std::uint64_t end = limits.until_goal ? limits.max_ticks : limits.ticks;
+    const std::uint64_t end =
+        limits.until_goal ? std::min(limits.max_ticks, last_goal_tick) : limits.ticks;
     std::optional<ManualCommand> command;
     while (simulation.tick() < end && !(limits.until_goal && report.goal_tick)) {
         if (pilot)

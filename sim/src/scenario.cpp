@@ -396,6 +396,8 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
             s.goal = read_box(goal.get("box"), "goal.box");
             if (!box_inside(*s.goal, s.world.bounds))
                 fail("goal.box", "must lie inside world.bounds");
+            if (goal.has("time_limit_s"))
+                s.goal_time_limit_s = goal.number("time_limit_s", 1e-3, 86400);
             goal.finish();
         }
         top.finish();

@@ -125,13 +125,23 @@ double steer(WsClient& pilot, int& seq, double d_angle_deg, int count) {
     return turned;
 }
 
+// Ten robots heading east, each in every other's zone of orientation: unsteered, their mean
+// heading stays put (0.0 degrees over 30 ticks headless), so any turn is the pilot's. A freshly
+// spread open field's mean heading drifts by itself (23.7 degrees in 30 ticks headless).
+std::string steering_scenario() {
+    const std::string path = testing_support::fresh_temp_dir("steer") + "/steering.json";
+    std::ofstream(path) << R"({"name": "steering", "world": {"bounds": [0, 0, 100, 100]},
+      "swarm": {"count": 10, "spawn": {"box": [47, 47, 53, 53]}, "heading_deg": 0,
+                "speed": 0.5, "zones": {"zor": 0.3, "zoo": 8, "zoa": 10}}})";
+    return path;
+}
+
 TEST(WebSocket, ThePilotsAngleCommandsTurnTheSwarm) {
-    ServerProcess server(server_args({"--scenario", "open_field"}));
+    ServerProcess server(server_args({"--scenario", steering_scenario()}));
     WsClient pilot(server.port());
     become_pilot(pilot, "pilot");
     int seq = 0;
-    // Left, then right: the turn follows the sign of the command. (The freshly spread swarm's
-    // attraction resists, so 30 commands of 8 degrees turn it by about 20 degrees, not 80.)
+    // Left, then right: the turn follows the sign of the command (mu weighs each 8 degrees).
     const double left = steer(pilot, seq, 8, 30);
     const double right = steer(pilot, seq, -8, 30);
     EXPECT_GT(left, 15.0 * std::numbers::pi / 180);
@@ -281,9 +291,16 @@ TEST(WebSocket, MoreMessagesThanTheRateAllowsAreRateLimited) {
     for (int i = 0; i < 40; ++i)
         client.send_text(R"({"type":"ping","t":)" + std::to_string(i) + "}");
     int pongs = 0, limited = 0;
+    // Frames, presence and events arrive in between on their own: skip them, count answers.
+    const auto is_answer = [](const auto& m) {
+        if (m->binary)
+            return false;
+        const std::string type = json::parse(m->data)["type"];
+        return type == "pong" || type == "error";
+    };
     for (int i = 0; i < 40; ++i) {
         auto m = client.read(2s);
-        while (m && m->binary)
+        while (m && !is_answer(m))
             m = client.read(2s);
         ASSERT_TRUE(m) << "every message gets an answer";
         const json j = json::parse(m->data);

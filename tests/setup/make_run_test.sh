@@ -97,7 +97,8 @@ step "only the server was configured and built"
 build=$tree/build/release
 [ -x "$build/server/swarmpilot" ] || fail "no swarmpilot executable"
 [ ! -e "$build/tests" ] || fail "the release build configured the tests"
-! grep -qi 'fuzzylite\|GTest_DIR:PATH=/\|benchmark_DIR:PATH=/' "$build/CMakeCache.txt" ||
+# A package that was looked up leaves its variables in the cache (FUZZYLITE_FOUND, GTest_DIR).
+! grep -q '^\(FUZZYLITE_\|GTest_DIR\|GMock_DIR\|benchmark_DIR\)' "$build/CMakeCache.txt" ||
   fail "the release configure looked up a test package"
 [ ! -e "$tree/tests/browser/node_modules" ] || fail "make run installed the browser tests' npm packages"
 

@@ -32,8 +32,10 @@ public:
 };
 
 struct RunLimits {
-    std::uint64_t ticks = 0;      // run exactly this many ticks (when until_goal is false)
-    bool until_goal = false;      // stop at the first tick with every robot in the goal box
+    std::uint64_t ticks = 0;  // run exactly this many ticks (when until_goal is false)
+    // Stop at the first tick with every robot in the goal box, or at the scenario's
+    // goal.time_limit_s, after which reaching it no longer counts.
+    bool until_goal = false;
     std::uint64_t max_ticks = 0;  // with until_goal: give up after this many
 };
 

@@ -64,6 +64,9 @@ struct Scenario {
     std::uint64_t seed = 1;
     std::vector<Waypoint> route;
     std::optional<Box> goal;  // the mission is accomplished when every robot is inside
+    // s: ... within this much simulated time (nullopt: any time). A budget that an unsteered
+    // swarm, wandering, does not meet keeps the manoeuvre a test of the operator.
+    std::optional<double> goal_time_limit_s;
     std::string source_json;  // the text it was loaded from (recorded with every session)
 };
 

@@ -60,6 +60,28 @@ TEST(Metrics, CoverageCountsEachCellOnce) {
     EXPECT_DOUBLE_EQ(coverage.covered_m2(), 0.5);
 }
 
+TEST(Metrics, AGoalReachedAfterTheScenariosTimeLimitDoesNotCount) {
+    const std::string text = R"({"name": "t", "world": {"bounds": [0, 0, 40, 10]},
+        "swarm": {"count": 3, "spawn": {"box": [1, 4, 2, 6]}, "heading_deg": 0, "speed": 1,
+                  "zones": {"zor": 0.5, "zoo": 1.0, "zoa": 3.0}},
+        "sim": {"dt": 0.1}, "goal": {"box": [10, 0, 20, 10], "time_limit_s": LIMIT}})";
+    const auto with_limit = [&](const std::string& limit) {
+        std::string t = text;
+        t.replace(t.find("LIMIT"), 5, limit);
+        sim::Simulation simulation(sim::parse_scenario(t));
+        return sim::run_headless(simulation, {0, true, 1000});
+    };
+    const auto in_time = with_limit("60");
+    ASSERT_TRUE(in_time.goal_reached);  // about 9 s of driving east
+    const auto late = with_limit("5");
+    EXPECT_FALSE(late.goal_reached);
+    EXPECT_EQ(late.ticks, 50u);  // --until-goal stops at the limit
+    sim::Simulation fixed(
+        sim::parse_scenario(std::string(text).replace(text.find("LIMIT"), 5, "5")));
+    EXPECT_FALSE(sim::run_headless(fixed, {200, false, 0}).goal_reached);  // in the box, too late
+    EXPECT_EQ(fixed.tick(), 200u);
+}
+
 TEST(Metrics, HeadlessRunReportsTheGoalAndTheLastQuarter) {
     auto scenario = sim::parse_scenario(R"({"name": "t", "world": {"bounds": [0, 0, 40, 10]},
         "swarm": {"count": 3, "spawn": {"box": [1, 4, 2, 6]}, "heading_deg": 0, "speed": 1,

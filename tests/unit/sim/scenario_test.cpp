@@ -119,6 +119,8 @@ TEST(Scenario, MalformedFilesNameTheKeyAndTheProblem) {
         {with("/route/0", {60, 6, 1.0}), "bad.json: route[0]: must lie inside world.bounds"},
         {with("/goal/box", {15, 30, 25, 48}), "bad.json: goal.box: must lie inside world.bounds"},
         {with("/world/walls/0/2", "x"), "bad.json: world.walls[0][2]: must be a finite number"},
+        {with("/goal/time_limit_s", 0),
+         "bad.json: goal.time_limit_s: must be in [0.001, 86400], got 0"},
         {with("/swarm/combine", "mean"),
          "bad.json: swarm.combine: must be \"paper\", \"couzin\" (= \"couzin_sums\") or "
          "\"couzin_unit_terms\""},
