@@ -74,6 +74,14 @@ RecordedRun record_run(db::Recorder& recorder, int ticks) {
     return run;
 }
 
+// A fresh store named `name` holding one recorded run of `ticks` ticks.
+std::pair<std::filesystem::path, RecordedRun> recorded_store(const std::string& name, int ticks) {
+    const auto path = fresh_db(name);
+    db::Recorder recorder(path.string());
+    RecordedRun run = record_run(recorder, ticks);
+    return {path, run};
+}
+
 db::ReplayCursor cursor_for(db::SessionStore& store, std::int64_t id) {
     return db::ReplayCursor(*store.load(id),
                             [&store, id](std::uint64_t tick) { return store.keyframe(id, tick); });
@@ -98,12 +106,7 @@ TEST(Keyframe, RoundTripsTheWholeState) {
 }
 
 TEST(Recording, ReplaysWithEveryHashMatchingAndSeeksAnywhere) {
-    const auto path = fresh_db("replay");
-    RecordedRun run;
-    {
-        db::Recorder recorder(path.string());
-        run = record_run(recorder, 400);
-    }
+    const auto [path, run] = recorded_store("replay", 400);
     db::SessionStore store(path.string());
     const auto session = store.find(run.session);
     ASSERT_TRUE(session);
@@ -131,12 +134,7 @@ TEST(Recording, ReplaysWithEveryHashMatchingAndSeeksAnywhere) {
 }
 
 TEST(Recording, ATamperedCommandIsCaughtAtTheTickItActsOn) {
-    const auto path = fresh_db("tamper");
-    RecordedRun run;
-    {
-        db::Recorder recorder(path.string());
-        run = record_run(recorder, 200);
-    }
+    const auto [path, run] = recorded_store("tamper", 200);
     db::SessionStore store(path.string());
     store.database().execute("UPDATE commands SET d_angle_deg = 7 WHERE tick = 71 AND seq = 70");
     auto cursor = cursor_for(store, run.session);
@@ -147,12 +145,7 @@ TEST(Recording, ATamperedCommandIsCaughtAtTheTickItActsOn) {
 }
 
 TEST(Recording, ASessionOfAnotherSimulationModelIsRefusedWithTheReason) {
-    const auto path = fresh_db("model");
-    RecordedRun run;
-    {
-        db::Recorder recorder(path.string());
-        run = record_run(recorder, 30);
-    }
+    const auto [path, run] = recorded_store("model", 30);
     db::SessionStore store(path.string());
     EXPECT_EQ(store.find(run.session)->model, sim::kModelVersion);
     EXPECT_NO_THROW(cursor_for(store, run.session));
