@@ -86,7 +86,9 @@ echo "served after $((SECONDS - started)) s"
 console=$(sed -n 's/^console: \(http:[^ ]*\).*/\1/p' "$scratch/make-run.log")
 [ -n "$console" ] || fail "no console URL in the banner"
 grep -q '^operator: http://.*?token=' "$scratch/make-run.log" || fail "no operator URL with a token"
-curl -sf "$console" | grep -q '<title>swarmpilot console</title>' || fail "the console page"
+# Read whole before matching: `curl | grep -q` fails under pipefail when grep stops reading.
+page=$(curl -sf "$console") || fail "GET $console"
+grep -q '<title>swarmpilot console</title>' <<<"$page" || fail "the console page"
 [ "$(curl -sf "${console}healthz")" = ok ] || fail "/healthz"
 curl -sf "${console}node_modules/uplot/dist/uPlot.min.css" >/dev/null || fail "uPlot not served"
 kill -INT -- "-$make_pid"
