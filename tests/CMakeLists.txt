@@ -4,7 +4,7 @@ include(GoogleTest)
 function(swarm_unit_test name module_lib)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}/*.cpp)
   add_executable(${name}_tests ${sources})
-  target_link_libraries(${name}_tests PRIVATE ${module_lib} GTest::gtest_main)
+  target_link_libraries(${name}_tests PRIVATE ${module_lib} test_support GTest::gtest_main)
   gtest_discover_tests(${name}_tests TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS unit)
 endfunction()
@@ -27,7 +27,7 @@ set_target_properties(proto_vectors_tool PROPERTIES OUTPUT_NAME proto_vectors)
 target_link_libraries(proto_vectors_tool PRIVATE proto_vectors)
 
 # Support for tests that drive the real executable.
-add_library(test_support STATIC support/server_process.cpp)
+add_library(test_support STATIC support/server_process.cpp support/scratch.cpp)
 target_include_directories(test_support PUBLIC support)
 
 # A WebSocket client for the server tests and the load tool; Beast comes compiled with swarm_server.

@@ -11,6 +11,16 @@ mkdirSync(artifactsDir, { recursive: true });
 
 export const TEST_TOKEN = 'browser-test-operator-token';
 
+// One scratch folder per test process, removed with everything in it when the process exits
+// (also after failed tests): the files a test makes do not outlive it.
+const scratch = mkdtempSync(join(tmpdir(), 'swarmpilot-test-'));
+process.on('exit', () => rmSync(scratch, { recursive: true, force: true }));
+
+// A fresh empty folder in the scratch folder, named after `tag`.
+export function scratchDir(tag) {
+  return mkdtempSync(join(scratch, `${tag}-`));
+}
+
 // A scenario file: open_field with `robots` robots spread at 0.3 robots per square metre.
 export function fieldScenario(robots) {
   const scenario = JSON.parse(readFileSync(new URL('../../sim/scenarios/open_field.json', import.meta.url), 'utf8'));
@@ -21,7 +31,7 @@ export function fieldScenario(robots) {
   scenario.swarm.spawn.box = [1, 1, side - 1, side - 1];
   scenario.route = [];
   scenario.goal = { box: [side * 0.7, side * 0.7, side - 1, side - 1] };
-  const path = join(mkdtempSync(join(tmpdir(), 'swarmpilot-scenario-')), `field_${robots}.json`);
+  const path = join(scratchDir('scenario'), `field_${robots}.json`);
   writeFileSync(path, JSON.stringify(scenario));
   return path;
 }
@@ -38,7 +48,7 @@ export function steeringScenario() {
     swarm: { count: 10, spawn: { box: [47, 47, 53, 53] }, heading_deg: 0, speed: 0.5, zones: { zor: 0.3, zoo: 8, zoa: 10 } },
     sim: { dt: 1 / 30, seed: 1 },
   };
-  const path = join(mkdtempSync(join(tmpdir(), 'swarmpilot-scenario-')), 'steering.json');
+  const path = join(scratchDir('scenario'), 'steering.json');
   writeFileSync(path, JSON.stringify(scenario));
   return path;
 }

@@ -12,6 +12,7 @@
 #include "db/database.hpp"
 #include "db/statement.hpp"
 #include "live_server.hpp"
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 using namespace std::chrono_literals;
@@ -27,9 +28,7 @@ constexpr int kDatabases = 4;
 constexpr auto kSurelyCommitted = 1000ms;
 
 std::string trial_db(int k) {
-    return (std::filesystem::temp_directory_path() /
-            ("swarmpilot-crash-" + std::to_string(::getpid()) + "-" + std::to_string(k) + ".db"))
-        .string();
+    return (testing_support::scratch_dir() / ("crash-" + std::to_string(k) + ".db")).string();
 }
 
 // Steers until `deadline`: commands, now and then a link cut, a pause and

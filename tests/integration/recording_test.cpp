@@ -12,6 +12,7 @@
 #include "db/database.hpp"
 #include "db/statement.hpp"
 #include "live_server.hpp"
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 using namespace std::chrono_literals;
@@ -48,8 +49,7 @@ json status_where(WsClient& viewer, const std::function<bool(const json&)>& want
 }
 
 std::string fresh_db(const std::string& tag) {
-    const auto path = std::filesystem::temp_directory_path() /
-                      ("swarmpilot-rec-" + tag + "-" + std::to_string(::getpid()) + ".db");
+    const auto path = testing_support::scratch_dir() / ("rec-" + tag + ".db");
     for (const char* suffix : {"", "-wal", "-shm"})
         std::filesystem::remove(path.string() + suffix);
     return path.string();

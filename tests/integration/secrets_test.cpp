@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "live_server.hpp"
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 using namespace std::chrono_literals;
@@ -75,8 +76,7 @@ TEST(Secrets, TheTokenNeverReachesTheOutputTheDatabaseOrMetrics) {
 }
 
 TEST(Secrets, AGeneratedTokenIsPrintedOnceForTheOperatorAndWorks) {
-    const auto db = std::filesystem::temp_directory_path() /
-                    ("swarmpilot-secret-" + std::to_string(::getpid()) + ".db");
+    const auto db = testing_support::scratch_dir() / "secret.db";
     ServerProcess server({"--db", db.string()});
     const std::string output = server.output();
     const auto at = output.find("?token=");

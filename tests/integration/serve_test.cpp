@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 using testing_support::http_get;
@@ -14,9 +15,7 @@ using testing_support::ServerProcess;
 namespace {
 
 std::string temp_db() {
-    return (std::filesystem::temp_directory_path() /
-            ("swarmpilot-serve-" + std::to_string(::getpid()) + ".db"))
-        .string();
+    return (testing_support::scratch_dir() / "serve.db").string();
 }
 
 }  // namespace

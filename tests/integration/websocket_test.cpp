@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "live_server.hpp"
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 using namespace std::chrono_literals;
@@ -348,8 +349,7 @@ TEST(WebSocket, MissionsAreCreatedOverTheApiWithTheToken) {
 }
 
 TEST(WebSocket, TraversalAttemptsGet404) {
-    const auto web =
-        std::filesystem::temp_directory_path() / ("swarmpilot-web-" + std::to_string(::getpid()));
+    const auto web = testing_support::scratch_dir() / "web";
     std::filesystem::remove_all(web);
     std::filesystem::create_directories(web);
     std::ofstream(web / "index.html") << "<title>swarmpilot console</title>";

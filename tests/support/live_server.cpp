@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scratch.hpp"
 #include "server_process.hpp"
 
 namespace testing_support {
@@ -18,10 +19,7 @@ using namespace std::chrono_literals;
 const std::string kTestToken = "test-operator-token-0123456789";
 
 std::vector<std::string> server_args(std::vector<std::string> extra) {
-    static int counter = 0;
-    const auto db =
-        std::filesystem::temp_directory_path() /
-        ("swarmpilot-ws-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".db");
+    const auto db = testing_support::scratch_path("ws", ".db");
     std::vector<std::string> args = {"--db", db.string(), "--operator-token", kTestToken};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
@@ -81,8 +79,7 @@ std::string temp_scenario(const std::string& tag, int robots) {
     scenario["name"] = tag;
     scenario["swarm"]["count"] = robots;
     scenario["swarm"]["spawn"]["box"] = {2, 2, 58, 58};
-    const auto path = std::filesystem::temp_directory_path() /
-                      ("swarmpilot-" + tag + "-" + std::to_string(::getpid()) + ".json");
+    const auto path = testing_support::scratch_dir() / (tag + ".json");
     std::ofstream(path) << scenario.dump();
     return path.string();
 }

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include "scratch.hpp"
 
 extern char** environ;
 
@@ -172,11 +173,7 @@ CommandResult run_swarmpilot(const std::string& args) {
 }
 
 std::string fresh_temp_dir(const std::string& tag) {
-    static int counter = 0;
-    const auto dir =
-        std::filesystem::temp_directory_path() /
-        ("swarmpilot-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
-    std::filesystem::remove_all(dir);
+    const auto dir = scratch_path(tag);
     std::filesystem::create_directories(dir);
     return dir.string();
 }

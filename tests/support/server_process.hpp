@@ -61,7 +61,7 @@ struct CommandResult {
 // Runs `swarmpilot <args>` through the shell (args are passed as written) and waits for it.
 CommandResult run_swarmpilot(const std::string& args);
 
-// A fresh empty folder under the temporary directory, named after `tag`.
+// A fresh empty folder in this process's scratch folder (scratch.hpp), named after `tag`.
 std::string fresh_temp_dir(const std::string& tag);
 
 // The whole file as a string ("" when it cannot be read).

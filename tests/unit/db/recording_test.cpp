@@ -1,7 +1,6 @@
 // Recording a run and replaying it with the cursor: every hash matches, seeking anywhere gives
 // the state that playing through gives, and a tampered recording is caught at its tick.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -13,13 +12,13 @@
 #include "db/schema.hpp"
 #include "db/session_store.hpp"
 #include "db/statement.hpp"
+#include "scratch.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
 
 std::filesystem::path fresh_db(const std::string& name) {
-    auto path = std::filesystem::temp_directory_path() /
-                ("swarmpilot-" + name + "-" + std::to_string(::getpid()) + ".db");
+    auto path = testing_support::scratch_dir() / (name + ".db");
     for (const char* suffix : {"", "-wal", "-shm"})
         std::filesystem::remove(path.string() + suffix);
     db::Database database(path.string());

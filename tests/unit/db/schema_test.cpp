@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include "scratch.hpp"
 
 namespace {
 
 std::filesystem::path temp_db(const char* name) {
-    auto path = std::filesystem::temp_directory_path() /
-                (std::string("swarmpilot-") + name + "-" + std::to_string(::getpid()) + ".db");
+    auto path = testing_support::scratch_dir() / (std::string(name) + ".db");
     std::filesystem::remove(path);
     return path;
 }

@@ -4,12 +4,14 @@
 
 #include <fstream>
 
+#include "scratch.hpp"
+
 namespace fs = std::filesystem;
 
 class StaticFiles : public ::testing::Test {
 protected:
     void SetUp() override {
-        base_ = fs::temp_directory_path() / ("swarmpilot-static-" + std::to_string(::getpid()));
+        base_ = testing_support::scratch_dir() / "static";
         fs::remove_all(base_);
         fs::create_directories(base_ / "web" / "js");
         std::ofstream(base_ / "web" / "index.html") << "<html>";
