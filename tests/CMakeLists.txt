@@ -12,7 +12,7 @@ endfunction()
 swarm_unit_test(sim swarm_sim)
 swarm_unit_test(proto swarm_proto)
 swarm_unit_test(db swarm_db)
-swarm_unit_test(server swarm_server)
+swarm_unit_test(server swarm_live)
 target_link_libraries(proto_tests PRIVATE nlohmann_json::nlohmann_json proto_vectors)
 target_compile_definitions(proto_tests PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(sim_tests PRIVATE nlohmann_json::nlohmann_json)
@@ -30,10 +30,10 @@ target_link_libraries(proto_vectors_tool PRIVATE proto_vectors)
 add_library(test_support STATIC support/server_process.cpp support/scratch.cpp)
 target_include_directories(test_support PUBLIC support)
 
-# A WebSocket client for the server tests and the load tool; Beast comes compiled with swarm_server.
+# A WebSocket client for the server tests and the load tool; Beast comes compiled with swarm_live.
 add_library(ws_test_support STATIC support/ws_client.cpp support/live_server.cpp)
 target_include_directories(ws_test_support PUBLIC support)
-target_link_libraries(ws_test_support PUBLIC swarm_server test_support nlohmann_json::nlohmann_json)
+target_link_libraries(ws_test_support PUBLIC swarm_live test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(ws_test_support PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB integration_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
@@ -78,6 +78,12 @@ add_test(NAME layering.module_boundaries
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.module_boundaries PROPERTIES LABELS unit)
+# ... and the check itself catches what it must: a tree that breaks the server's two new boundaries.
+add_test(NAME layering.violations_are_caught
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/violations -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
+set_tests_properties(layering.violations_are_caught PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/|uses_cli.cpp.*server/live must not use cli/.*uses_beast.cpp.*server/review must not use boost/")
 
 # Browser end-to-end tests: node's test runner driving Debian's Chromium with playwright-core.
 find_program(NODE_EXECUTABLE node REQUIRED)

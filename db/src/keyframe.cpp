@@ -1,8 +1,6 @@
 #include "db/keyframe.hpp"
 
-#include <algorithm>
-#include <bit>
-#include <cstring>
+#include "proto/little_endian.hpp"
 
 namespace db {
 namespace {
@@ -15,21 +13,14 @@ constexpr std::size_t kRobotBytes = 5 * 8 + 1;
 template <class T>
 void put(std::string& out, T value) {
     char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    if constexpr (std::endian::native == std::endian::big)
-        std::reverse(bytes, bytes + sizeof(T));
+    proto::store_le<T>(bytes, value);
     out.append(bytes, sizeof(T));
 }
 
 template <class T>
 T get(std::string_view in, std::size_t& at) {
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, in.data() + at, sizeof(T));
-    if constexpr (std::endian::native == std::endian::big)
-        std::reverse(bytes, bytes + sizeof(T));
+    const T value = proto::load_le<T>(in.data() + at);
     at += sizeof(T);
-    T value;
-    std::memcpy(&value, bytes, sizeof(T));
     return value;
 }
 

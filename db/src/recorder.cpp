@@ -10,6 +10,11 @@
 namespace db {
 namespace {
 
+template <class... Handlers>
+struct Overloaded : Handlers... {
+    using Handlers::operator()...;
+};
+
 std::string utc_now() {
     const std::time_t now = std::time(nullptr);
     std::tm parts{};
@@ -63,34 +68,31 @@ std::int64_t Recorder::begin_session(const SessionStart& start) {
         std::lock_guard lock(mutex_);
         id = next_session_++;
     }
-    Row row{Row::begin, id};
-    row.start = start;
-    row.text = utc_now();
-    enqueue(std::move(row));
+    enqueue({id, Begin{start, utc_now()}});
     return id;
 }
 
 void Recorder::command(std::int64_t session, std::uint64_t tick, std::int64_t seq,
                        const std::string& client, const sim::ManualCommand& c) {
-    Row row{Row::command, session, tick, seq};
-    row.values[0] = c.d_speed;
-    row.values[1] = c.d_zones;
-    row.values[2] = c.d_angle_deg;
-    row.text = client;
-    enqueue(std::move(row));
+    enqueue({session, Command{tick, seq, client, c}});
+}
+
+void Recorder::link_change(std::int64_t session, std::uint64_t tick, LinkChange change) {
+    enqueue({session, Links{tick, std::move(change)}});
+}
+
+void Recorder::mission_action(std::int64_t session, std::uint64_t tick, MissionAction action,
+                              std::int64_t by) {
+    enqueue({session, Action{tick, action, by}});
 }
 
 void Recorder::event(std::int64_t session, std::uint64_t tick, const std::string& kind,
-                     const std::string& payload_json) {
-    Row row{Row::event, session, tick};
-    row.text = kind;
-    row.text2 = payload_json;
-    enqueue(std::move(row));
+                     std::string payload_json) {
+    enqueue({session, Event{tick, kind, std::move(payload_json)}});
 }
 
 void Recorder::hash(std::int64_t session, std::uint64_t tick, std::uint64_t state_hash) {
-    // SQLite integers are signed: the hash is stored as the same 64 bits.
-    enqueue(Row{Row::hash, session, tick, static_cast<std::int64_t>(state_hash)});
+    enqueue({session, Hash{tick, state_hash}});
 }
 
 bool Recorder::keyframe(std::int64_t session, std::uint64_t tick, std::string state) {
@@ -100,18 +102,18 @@ bool Recorder::keyframe(std::int64_t session, std::uint64_t tick, std::string st
         return false;
     }
     queued_keyframe_bytes_ += state.size();
-    Row row{Row::keyframe, session, tick};
-    row.text2 = std::move(state);
-    queue_.push_back(std::move(row));
+    queue_.push_back({session, Keyframe{tick, std::move(state)}});
     ++enqueued_;
     return true;
 }
 
 void Recorder::end_session(std::int64_t session, const std::string& reason) {
-    Row row{Row::end, session};
-    row.text = reason;
-    row.text2 = utc_now();
-    enqueue(std::move(row));
+    enqueue({session, End{reason, utc_now()}});
+}
+
+std::size_t Recorder::keyframe_bytes(const Row& row) {
+    const auto* keyframe = std::get_if<Keyframe>(&row.what);
+    return keyframe ? keyframe->state.size() : 0;
 }
 
 void Recorder::flush() {
@@ -155,8 +157,8 @@ void Recorder::writer_loop() {
             lock.lock();
         }
         for (const Row& r : rows) {
-            if (r.kind == Row::keyframe) {
-                queued_keyframe_bytes_ -= r.text2.size();
+            if (std::holds_alternative<Keyframe>(r.what)) {
+                queued_keyframe_bytes_ -= keyframe_bytes(r);
                 ++stats_.keyframes_written;
             }
         }
@@ -185,45 +187,55 @@ void Recorder::write_batch(Database& database, const std::vector<Row>& rows) {
         "UPDATE sessions SET ended_at = ?, end_reason = ? WHERE id = ? AND ended_at IS NULL");
     Statement last(database, "UPDATE sessions SET last_tick = ? WHERE id = ? AND last_tick < ?");
     std::map<std::int64_t, std::uint64_t> last_hashed;
+    auto as_int = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+    auto write_event = [&](std::int64_t session, std::uint64_t tick, const std::string& kind,
+                           const std::string& payload) {
+        event.bind(1, session).bind(2, as_int(tick)).bind(3, kind).bind(4, payload).run();
+    };
     for (const Row& r : rows) {
-        const auto tick = static_cast<std::int64_t>(r.tick);
-        switch (r.kind) {
-            case Row::begin:
-                begin.bind(1, r.session)
-                    .bind(2, r.start.mission_name)
-                    .bind(3, r.start.scenario_json)
-                    .bind(4, static_cast<std::int64_t>(r.start.seed))
-                    .bind(5, r.start.build_id)
-                    .bind(6, r.start.tick_hz)
-                    .bind(7, r.text)
-                    .bind(8, static_cast<std::int64_t>(r.start.robots))
-                    .bind(9, static_cast<std::int64_t>(sim::kModelVersion))
-                    .run();
-                break;
-            case Row::command:
-                command.bind(1, r.session)
-                    .bind(2, tick)
-                    .bind(3, r.integer)
-                    .bind(4, r.text)
-                    .bind(5, r.values[0])
-                    .bind(6, r.values[1])
-                    .bind(7, r.values[2])
-                    .run();
-                break;
-            case Row::event:
-                event.bind(1, r.session).bind(2, tick).bind(3, r.text).bind(4, r.text2).run();
-                break;
-            case Row::hash:
-                hash.bind(1, r.session).bind(2, tick).bind(3, r.integer).run();
-                last_hashed[r.session] = std::max(last_hashed[r.session], r.tick);
-                break;
-            case Row::keyframe:
-                keyframe.bind(1, r.session).bind(2, tick).bind_blob(3, r.text2).run();
-                break;
-            case Row::end:
-                end.bind(1, r.text2).bind(2, r.text).bind(3, r.session).run();
-                break;
-        }
+        const std::int64_t id = r.session;
+        std::visit(
+            Overloaded{
+                [&](const Begin& b) {
+                    begin.bind(1, id)
+                        .bind(2, b.start.mission_name)
+                        .bind(3, b.start.scenario_json)
+                        .bind(4, as_int(b.start.seed))
+                        .bind(5, b.start.build_id)
+                        .bind(6, b.start.tick_hz)
+                        .bind(7, b.started_at)
+                        .bind(8, static_cast<std::int64_t>(b.start.robots))
+                        .bind(9, static_cast<std::int64_t>(sim::kModelVersion))
+                        .run();
+                },
+                [&](const Command& c) {
+                    command.bind(1, id)
+                        .bind(2, as_int(c.tick))
+                        .bind(3, c.seq)
+                        .bind(4, c.client)
+                        .bind(5, c.command.d_speed)
+                        .bind(6, c.command.d_zones)
+                        .bind(7, c.command.d_angle_deg)
+                        .run();
+                },
+                [&](const Links& l) {
+                    write_event(id, l.tick, "links", link_change_payload(l.change));
+                },
+                [&](const Action& a) {
+                    write_event(id, a.tick, event_kind(a.action), mission_action_payload(a.by));
+                },
+                [&](const Event& e) { write_event(id, e.tick, e.kind, e.payload); },
+                [&](const Hash& h) {
+                    // SQLite integers are signed: the hash is stored as the same 64 bits.
+                    hash.bind(1, id).bind(2, as_int(h.tick)).bind(3, as_int(h.hash)).run();
+                    last_hashed[id] = std::max(last_hashed[id], h.tick);
+                },
+                [&](const Keyframe& k) {
+                    keyframe.bind(1, id).bind(2, as_int(k.tick)).bind_blob(3, k.state).run();
+                },
+                [&](const End& e) { end.bind(1, e.ended_at).bind(2, e.reason).bind(3, id).run(); },
+            },
+            r.what);
     }
     for (const auto& [session, tick] : last_hashed) {
         const auto t = static_cast<std::int64_t>(tick);

@@ -1,7 +1,6 @@
 #include "db/replay_cursor.hpp"
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
 
 #include "db/keyframe.hpp"
 
@@ -25,8 +24,23 @@ ReplayCursor::ReplayCursor(SessionLog log, KeyframeLoader load_keyframe,
             "recorded scenario: the session has " + std::to_string(log_.session.robots) +
             " robots, its scenario text " + std::to_string(scenario_.swarm.count));
     }
+    check_link_changes();
     simulation_ = std::make_unique<sim::Simulation>(scenario_, options_);
     check_hash();
+}
+
+void ReplayCursor::check_link_changes() const {
+    const auto count = static_cast<std::int64_t>(scenario_.swarm.count);
+    for (const auto& [tick, change] : log_.link_changes) {
+        for (const auto robot : change.robots) {
+            if (robot >= count) {
+                throw RecordingError("session " + std::to_string(log_.session.id) +
+                                     ", event at tick " + std::to_string(tick) +
+                                     ": links: no robot " + std::to_string(robot) +
+                                     " (the session has " + std::to_string(count) + ")");
+            }
+        }
+    }
 }
 
 void ReplayCursor::seek(std::uint64_t target) {
@@ -45,7 +59,7 @@ void ReplayCursor::seek(std::uint64_t target) {
 bool ReplayCursor::step() {
     if (tick() >= last_tick())
         return false;
-    apply_link_events(tick());
+    apply_link_changes(tick());
     simulation_->step(command_for(tick() + 1));
     check_hash();
     return true;
@@ -73,21 +87,13 @@ void ReplayCursor::restart_before(std::uint64_t target) {
     check_hash();
 }
 
-void ReplayCursor::apply_link_events(std::uint64_t tick) {
+void ReplayCursor::apply_link_changes(std::uint64_t tick) {
     const auto first =
-        std::lower_bound(log_.events.begin(), log_.events.end(), tick,
-                         [](const RecordedEvent& e, std::uint64_t t) { return e.tick < t; });
-    for (auto it = first; it != log_.events.end() && it->tick == tick; ++it) {
-        if (it->kind != "links")
-            continue;
-        const auto payload = nlohmann::json::parse(it->payload, nullptr, false);
-        if (!payload.is_object() || !payload["robots"].is_array())
-            continue;
-        const bool up = payload.value("up", true);
-        for (const auto& robot : payload["robots"]) {
-            if (robot.is_number_integer())
-                simulation_->set_link(robot.get<int>(), up);
-        }
+        std::lower_bound(log_.link_changes.begin(), log_.link_changes.end(), tick,
+                         [](const RecordedLinkChange& c, std::uint64_t t) { return c.tick < t; });
+    for (auto it = first; it != log_.link_changes.end() && it->tick == tick; ++it) {
+        for (const auto robot : it->change.robots)
+            simulation_->set_link(static_cast<int>(robot), it->change.up);
     }
 }
 

@@ -57,6 +57,19 @@ std::optional<SessionRecord> SessionStore::find(std::int64_t id) {
     return read_session(q);
 }
 
+namespace {
+
+LinkChange link_change_of(std::int64_t session, const RecordedEvent& e) {
+    try {
+        return parse_link_change(e.payload);
+    } catch (const RecordingError& error) {
+        throw RecordingError("session " + std::to_string(session) + ", event at tick " +
+                             std::to_string(e.tick) + ": " + error.what());
+    }
+}
+
+}  // namespace
+
 std::optional<SessionLog> SessionStore::load(std::int64_t id) {
     auto session = find(id);
     if (!session)
@@ -78,8 +91,11 @@ std::optional<SessionLog> SessionStore::load(std::int64_t id) {
                      "ORDER BY tick, rowid");
     events.bind(1, id);
     while (events.step()) {
-        log.events.push_back(
-            {static_cast<std::uint64_t>(events.int64(0)), events.text(1), events.text(2)});
+        RecordedEvent e{static_cast<std::uint64_t>(events.int64(0)), events.text(1),
+                        events.text(2)};
+        if (e.kind == "links")
+            log.link_changes.push_back({e.tick, link_change_of(id, e)});
+        log.events.push_back(std::move(e));
     }
     Statement hashes(database_, "SELECT tick, hash FROM hashes WHERE session_id = ? ORDER BY tick");
     hashes.bind(1, id);

@@ -4,24 +4,16 @@
 
 namespace proto {
 
-std::string_view error_code_name(ErrorCode code) {
-    switch (code) {
-        case ErrorCode::bad_json:
-            return "bad_json";
-        case ErrorCode::unknown_type:
-            return "unknown_type";
-        case ErrorCode::bad_value:
-            return "bad_value";
-        case ErrorCode::forbidden:
-            return "forbidden";
-        case ErrorCode::rate_limited:
-            return "rate_limited";
-        case ErrorCode::too_large:
-            return "too_large";
-        case ErrorCode::not_found:
-            return "not_found";
-    }
-    return "bad_value";
+NLOHMANN_JSON_SERIALIZE_ENUM(ErrorCode, {{ErrorCode::bad_json, "bad_json"},
+                                         {ErrorCode::unknown_type, "unknown_type"},
+                                         {ErrorCode::bad_value, "bad_value"},
+                                         {ErrorCode::forbidden, "forbidden"},
+                                         {ErrorCode::rate_limited, "rate_limited"},
+                                         {ErrorCode::too_large, "too_large"},
+                                         {ErrorCode::not_found, "not_found"}})
+
+std::string error_code_name(ErrorCode code) {
+    return nlohmann::json(code).get<std::string>();
 }
 
 std::string make_error_message(ErrorCode code, std::string_view message,

@@ -1,10 +1,10 @@
 #include "proto/frame.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstring>
 #include <numbers>
+
+#include "proto/little_endian.hpp"
 
 namespace proto {
 namespace {
@@ -13,22 +13,12 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 template <class T>
 void put(std::string& out, std::size_t at, T value) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    if constexpr (std::endian::native == std::endian::big)
-        std::reverse(bytes, bytes + sizeof(T));
-    std::memcpy(out.data() + at, bytes, sizeof(T));
+    store_le<T>(out.data() + at, value);
 }
 
 template <class T>
 T get(std::string_view in, std::size_t at) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, in.data() + at, sizeof(T));
-    if constexpr (std::endian::native == std::endian::big)
-        std::reverse(bytes, bytes + sizeof(T));
-    T value;
-    std::memcpy(&value, bytes, sizeof(T));
-    return value;
+    return load_le<T>(in.data() + at);
 }
 
 // Nearest step, clamped to [0, 65535]; truncating x + 0.5 rounds half up for x >= 0 without a

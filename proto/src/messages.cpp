@@ -2,9 +2,27 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <set>
+
+#include "sim/json_fields.hpp"
 
 namespace proto {
+
+NLOHMANN_JSON_SERIALIZE_ENUM(Role, {{Role::observer, "observer"},
+                                    {Role::operator_, "operator"},
+                                    {Role::replay, "replay"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(MissionVerb, {{MissionVerb::pause, "pause"},
+                                           {MissionVerb::resume, "resume"},
+                                           {MissionVerb::reset, "reset"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ReplayVerb, {{ReplayVerb::play, "play"},
+                                          {ReplayVerb::pause, "pause"},
+                                          {ReplayVerb::seek, "seek"},
+                                          {ReplayVerb::speed, "speed"},
+                                          {ReplayVerb::step, "step"}})
+
+std::string role_name(Role role) {
+    return nlohmann::json(role).get<std::string>();
+}
+
 namespace {
 
 using nlohmann::json;
@@ -44,84 +62,31 @@ int nesting_depth(std::string_view text) {
     return deepest;
 }
 
-// The fields of one message, read with their type checks; anything left unread is an error.
-class Fields {
+// One message's fields: the strict reader with the protocol's words ("unknown field"), the
+// choices among the enums' wire names, and the seq of a command once read (an error about a
+// command carries it).
+class Fields : public sim::JsonFields {
 public:
-    Fields(const json& j, std::string type) : j_(j), type_(std::move(type)) {
-        used_.insert("type");
-    }
+    Fields(const json& j, const std::string& type) : JsonFields(j, type, "field") { get("type"); }
 
-    std::string path(const char* key) const { return type_ + "." + key; }
-    bool has(const char* key) const { return j_.contains(key); }
     // Required; true (and read) when it is JSON null.
-    bool is_null(const char* key) { return get(key).is_null(); }
+    bool is_null(const std::string& key) { return get(key).is_null(); }
 
-    const json& get(const char* key) {
-        if (!j_.contains(key))
-            fail(ErrorCode::bad_value, path(key) + ": is required", ref_seq);
-        used_.insert(key);
-        return j_.at(key);
-    }
-
-    double number(const char* key) {
-        const json& v = get(key);
-        if (!v.is_number())
-            fail(ErrorCode::bad_value, path(key) + ": must be a number", ref_seq);
-        const double x = v.get<double>();
-        if (!std::isfinite(x))
-            fail(ErrorCode::bad_value, path(key) + ": must be finite", ref_seq);
-        return x;
-    }
-
-    std::int64_t integer(const char* key, std::int64_t min) {
-        const json& v = get(key);
-        if (!v.is_number_integer() || std::abs(v.get<double>()) > kMaxSafeInteger) {
-            fail(ErrorCode::bad_value, path(key) + ": must be an integer", ref_seq);
-        }
-        const auto x = v.get<std::int64_t>();
-        if (x < min) {
-            fail(ErrorCode::bad_value, path(key) + ": must be >= " + std::to_string(min), ref_seq);
-        }
-        return x;
-    }
-
-    std::string string(const char* key, std::size_t max_bytes) {
-        const json& v = get(key);
-        if (!v.is_string())
-            fail(ErrorCode::bad_value, path(key) + ": must be a string", ref_seq);
-        auto s = v.get<std::string>();
-        if (s.size() > max_bytes) {
-            fail(ErrorCode::bad_value,
-                 path(key) + ": longer than " + std::to_string(max_bytes) + " bytes", ref_seq);
-        }
-        return s;
-    }
-
-    std::string choice(const char* key, std::initializer_list<const char*> options) {
+    // One of `options`, by its name on the wire (NLOHMANN_JSON_SERIALIZE_ENUM above).
+    template <class Enum>
+    Enum choice(const std::string& key, std::initializer_list<Enum> options) {
         const std::string s = string(key, 32);
         std::string list;
-        for (const char* o : options) {
-            if (s == o)
-                return s;
-            list += std::string(list.empty() ? "" : ", ") + o;
+        for (const Enum option : options) {
+            const std::string name = json(option).get<std::string>();
+            if (s == name)
+                return option;
+            list += (list.empty() ? "" : ", ") + name;
         }
-        fail(ErrorCode::bad_value, path(key) + ": must be one of " + list, ref_seq);
-    }
-
-    void finish() const {
-        for (const auto& item : j_.items()) {
-            if (!used_.count(item.key())) {
-                fail(ErrorCode::bad_value, path(item.key().c_str()) + ": unknown field", ref_seq);
-            }
-        }
+        JsonFields::fail(key, "must be one of " + list);
     }
 
     std::optional<std::int64_t> ref_seq;
-
-private:
-    const json& j_;
-    std::string type_;
-    std::set<std::string> used_;
 };
 
 Hello parse_hello(Fields& f) {
@@ -130,12 +95,12 @@ Hello parse_hello(Fields& f) {
         h.name = f.string("name", kMaxNameBytes);
     if (f.has("replay")) {
         h.replay = f.integer("replay", 1);
+        h.role = Role::replay;
         f.finish();
         return h;
     }
     if (f.has("role"))
-        h.role = f.choice("role", {"observer", "operator"}) == "operator" ? Role::operator_
-                                                                          : Role::observer;
+        h.role = f.choice("role", {Role::observer, Role::operator_});
     if (f.has("token"))
         h.token = f.string("token", kMaxTokenBytes);
     if (f.has("mission"))
@@ -190,24 +155,17 @@ SetLinks parse_set_links(Fields& f) {
 
 ReplayControl parse_replay(Fields& f) {
     ReplayControl r;
-    const std::string action = f.choice("action", {"play", "pause", "seek", "speed", "step"});
-    if (action == "play")
-        r.action = ReplayVerb::play;
-    if (action == "pause")
-        r.action = ReplayVerb::pause;
-    if (action == "seek") {
-        r.action = ReplayVerb::seek;
+    r.action = f.choice("action", {ReplayVerb::play, ReplayVerb::pause, ReplayVerb::seek,
+                                   ReplayVerb::speed, ReplayVerb::step});
+    if (r.action == ReplayVerb::seek)
         r.tick = f.integer("tick", 0);
-    }
-    if (action == "speed") {
-        r.action = ReplayVerb::speed;
+    if (r.action == ReplayVerb::speed) {
         r.speed = f.number("speed");
         if (*r.speed < 0.25 || *r.speed > 16) {
             fail(ErrorCode::bad_value, "replay.speed: must be within [0.25, 16]");
         }
     }
-    if (action == "step") {
-        r.action = ReplayVerb::step;
+    if (r.action == ReplayVerb::step) {
         r.ticks = f.has("ticks") ? f.integer("ticks", -kMaxReplayStep) : 1;
         if (*r.ticks > kMaxReplayStep || *r.ticks == 0) {
             fail(ErrorCode::bad_value, "replay.ticks: must be a non-zero integer within [-" +
@@ -227,13 +185,7 @@ Focus parse_focus(Fields& f) {
     return focus;
 }
 
-ClientMessage parse_object(const json& j) {
-    if (!j.contains("type"))
-        fail(ErrorCode::unknown_type, "type: is required");
-    if (!j["type"].is_string())
-        fail(ErrorCode::unknown_type, "type: must be a string");
-    const std::string type = j["type"].get<std::string>();
-    Fields f(j, type);
+ClientMessage parse_fields(Fields& f, const std::string& type) {
     if (type == "hello")
         return parse_hello(f);
     if (type == "command")
@@ -247,11 +199,10 @@ ClientMessage parse_object(const json& j) {
     if (type == "set_links")
         return parse_set_links(f);
     if (type == "mission") {
-        const std::string a = f.choice("action", {"pause", "resume", "reset"});
+        const auto verb =
+            f.choice("action", {MissionVerb::pause, MissionVerb::resume, MissionVerb::reset});
         f.finish();
-        return MissionAction{a == "pause"    ? MissionVerb::pause
-                             : a == "resume" ? MissionVerb::resume
-                                             : MissionVerb::reset};
+        return MissionAction{verb};
     }
     if (type == "replay")
         return parse_replay(f);
@@ -263,6 +214,20 @@ ClientMessage parse_object(const json& j) {
     if (type == "focus")
         return parse_focus(f);
     fail(ErrorCode::unknown_type, "unknown type \"" + type.substr(0, 32) + "\"");
+}
+
+ClientMessage parse_object(const json& j) {
+    if (!j.contains("type"))
+        fail(ErrorCode::unknown_type, "type: is required");
+    if (!j["type"].is_string())
+        fail(ErrorCode::unknown_type, "type: must be a string");
+    const std::string type = j["type"].get<std::string>();
+    Fields f(j, type);
+    try {
+        return parse_fields(f, type);
+    } catch (const sim::JsonFieldError& e) {
+        fail(ErrorCode::bad_value, e.text(), f.ref_seq);
+    }
 }
 
 // Integral values as JSON integers, so that C++ and JavaScript write the same text.
@@ -315,7 +280,7 @@ std::string encode_client_message(const ClientMessage& message) {
                 if (m.replay) {
                     j["replay"] = *m.replay;
                 } else {
-                    j["role"] = m.role == Role::operator_ ? "operator" : "observer";
+                    j["role"] = m.role;
                     if (m.token)
                         j["token"] = *m.token;
                     if (m.mission)
@@ -334,13 +299,9 @@ std::string encode_client_message(const ClientMessage& message) {
             } else if constexpr (std::is_same_v<T, SetLinks>) {
                 j = {{"type", "set_links"}, {"robots", m.robots}, {"up", m.up}};
             } else if constexpr (std::is_same_v<T, MissionAction>) {
-                j = {{"type", "mission"},
-                     {"action", m.action == MissionVerb::pause    ? "pause"
-                                : m.action == MissionVerb::resume ? "resume"
-                                                                  : "reset"}};
+                j = {{"type", "mission"}, {"action", m.action}};
             } else if constexpr (std::is_same_v<T, ReplayControl>) {
-                static constexpr const char* kVerbs[] = {"play", "pause", "seek", "speed", "step"};
-                j = {{"type", "replay"}, {"action", kVerbs[static_cast<int>(m.action)]}};
+                j = {{"type", "replay"}, {"action", m.action}};
                 if (m.tick)
                     j["tick"] = *m.tick;
                 if (m.speed)
@@ -357,8 +318,8 @@ std::string encode_client_message(const ClientMessage& message) {
     return dump(j);
 }
 
-std::string make_welcome(std::int64_t client_id, const std::string& role,
-                         const MissionInfo& mission, std::optional<std::int64_t> pilot) {
+std::string make_welcome(std::int64_t client_id, Role role, const MissionInfo& mission,
+                         std::optional<std::int64_t> pilot) {
     return dump({{"type", "welcome"},
                  {"protocol", kProtocolVersion},
                  {"client_id", client_id},
@@ -384,10 +345,8 @@ std::string make_presence(const std::vector<ClientInfo>& clients,
         {{"type", "presence"}, {"clients", list}, {"pilot", pilot ? json(*pilot) : json(nullptr)}});
 }
 
-std::string make_event(const std::string& kind, std::uint64_t tick, const std::string& extra_json) {
-    json j = json::parse(extra_json, nullptr, false);
-    if (!j.is_object())
-        j = json::object();
+std::string make_event(const std::string& kind, std::uint64_t tick, const json& fields) {
+    json j = fields.is_object() ? fields : json::object();
     j["type"] = "event";
     j["kind"] = kind;
     j["tick"] = tick;

@@ -55,9 +55,7 @@ ManoeuvreRun run_manoeuvre(Scenario scenario, std::uint64_t seed, int failed_lin
                            std::uint64_t max_ticks, int sample_every,
                            const std::vector<Box>& rooms) {
     scenario.seed = seed;
-    for (int robot : pick_robots(seed, scenario.swarm.count, failed_links)) {
-        scenario.control.failed_links.push_back(robot);
-    }
+    fail_links_from_seed(scenario, failed_links);
     Simulation simulation(scenario);
     RoutePilot pilot(scenario.route, scenario.dt);
     CoverageMap coverage(scenario.world.bounds);
@@ -140,10 +138,24 @@ Fig7Result fig7_obstacle(std::uint64_t seed) {
     return result;
 }
 
-std::string collective_state(double p, double m) {
+CollectiveState collective_state(double p, double m) {
     if (p < 0.5)
-        return m > 0.5 ? "torus" : "swarm";
-    return p > 0.9 ? "highly parallel" : "dynamic parallel";
+        return m > 0.5 ? CollectiveState::torus : CollectiveState::swarm;
+    return p > 0.9 ? CollectiveState::highly_parallel : CollectiveState::dynamic_parallel;
+}
+
+const char* collective_state_name(CollectiveState state) {
+    switch (state) {
+        case CollectiveState::swarm:
+            return "swarm";
+        case CollectiveState::torus:
+            return "torus";
+        case CollectiveState::dynamic_parallel:
+            return "dynamic parallel";
+        case CollectiveState::highly_parallel:
+            return "highly parallel";
+    }
+    return "";
 }
 
 CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
@@ -155,7 +167,7 @@ CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
       "fuzzy": {"mu_max": 0}, "sim": {"dt": 0.1}})");
     s.swarm.zones = {1.0, 1.0 + d_ro, 1.0 + d_ro + d_ra};
     s.swarm.combine = combination;
-    CouzinCell cell{d_ro, d_ra, 0, 0, ""};
+    CouzinCell cell{d_ro, d_ra, 0, 0, CollectiveState::swarm};
     for (int k = 0; k < seeds; ++k) {
         s.seed = first_seed + static_cast<std::uint64_t>(k);
         Simulation simulation(s);

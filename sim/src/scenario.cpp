@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "sim/json_fields.hpp"
+
 namespace sim {
 namespace {
 
@@ -22,79 +24,6 @@ std::string number_text(double v) {
     out << v;
     return out.str();
 }
-
-// A JSON object being read: remembers which keys were read so that any other key is an error.
-class Node {
-public:
-    Node(const json& j, std::string path) : j_(j), path_(std::move(path)) {
-        if (!j_.is_object())
-            fail(path_, "must be an object");
-    }
-
-    std::string path_of(const std::string& key) const {
-        return path_.empty() ? key : path_ + "." + key;
-    }
-
-    bool has(const std::string& key) const { return j_.contains(key); }
-
-    const json& get(const std::string& key) {
-        if (!j_.contains(key))
-            fail(path_of(key), "is required");
-        used_.insert(key);
-        return j_.at(key);
-    }
-
-    Node object(const std::string& key) { return Node(get(key), path_of(key)); }
-
-    double number(const std::string& key, double lo, double hi) {
-        const json& v = get(key);
-        if (!v.is_number())
-            fail(path_of(key), "must be a number");
-        const double x = v.get<double>();
-        if (!std::isfinite(x) || x < lo || x > hi) {
-            fail(path_of(key), "must be in [" + number_text(lo) + ", " + number_text(hi) +
-                                   "], got " + number_text(x));
-        }
-        return x;
-    }
-
-    double number_or(const std::string& key, double fallback, double lo, double hi) {
-        return has(key) ? number(key, lo, hi) : fallback;
-    }
-
-    std::string string(const std::string& key) {
-        const json& v = get(key);
-        if (!v.is_string())
-            fail(path_of(key), "must be a string");
-        return v.get<std::string>();
-    }
-
-    const json& array(const std::string& key) {
-        const json& v = get(key);
-        if (!v.is_array())
-            fail(path_of(key), "must be an array");
-        return v;
-    }
-
-    std::vector<std::string> keys() const {
-        std::vector<std::string> out;
-        for (const auto& item : j_.items())
-            out.push_back(item.key());
-        return out;
-    }
-
-    void finish() const {
-        for (const auto& item : j_.items()) {
-            if (!used_.count(item.key()))
-                fail(path_of(item.key()), "unknown key");
-        }
-    }
-
-private:
-    const json& j_;
-    std::string path_;
-    std::set<std::string> used_;
-};
 
 std::string index_path(const std::string& path, std::size_t i) {
     return path + "[" + std::to_string(i) + "]";
@@ -126,7 +55,7 @@ bool box_inside(const Box& inner, const Box& outer) {
            inner.y1 <= outer.y1;
 }
 
-WorldDef read_world(Node world) {
+WorldDef read_world(JsonFields world) {
     WorldDef def;
     def.bounds = read_box(world.get("bounds"), world.path_of("bounds"));
     if (world.has("walls")) {
@@ -144,7 +73,7 @@ WorldDef read_world(Node world) {
         const json& obstacles = world.array("obstacles");
         for (std::size_t i = 0; i < obstacles.size(); ++i) {
             const auto path = index_path("world.obstacles", i);
-            Node obstacle(obstacles[i], path);
+            JsonFields obstacle(obstacles[i], path);
             Polygon polygon;
             if (obstacle.has("box") == obstacle.has("polygon")) {
                 fail(path, "must have exactly one of \"box\" or \"polygon\"");
@@ -175,13 +104,13 @@ WorldDef read_world(Node world) {
     return def;
 }
 
-SwarmDef read_swarm(Node swarm, const Box& bounds) {
+SwarmDef read_swarm(JsonFields swarm, const Box& bounds) {
     SwarmDef def;
     const double count = swarm.number("count", 1, 1'000'000);
     if (count != std::floor(count))
         fail("swarm.count", "must be a whole number");
     def.count = static_cast<int>(count);
-    Node spawn = swarm.object("spawn");
+    JsonFields spawn = swarm.object("spawn");
     def.spawn = read_box(spawn.get("box"), "swarm.spawn.box");
     if (!box_inside(def.spawn, bounds))
         fail("swarm.spawn.box", "must lie inside world.bounds");
@@ -204,7 +133,7 @@ SwarmDef read_swarm(Node swarm, const Box& bounds) {
     }
     def.robot_radius = swarm.number_or("robot_radius", def.robot_radius, 1e-3, 10);
     if (swarm.has("zones")) {
-        Node zones = swarm.object("zones");
+        JsonFields zones = swarm.object("zones");
         def.zones.zor = zones.number("zor", 1e-3, 1000);
         def.zones.zoo = zones.number("zoo", 1e-3, 1000);
         def.zones.zoa = zones.number("zoa", 1e-3, 1000);
@@ -254,7 +183,7 @@ int term_index(const std::vector<FuzzyTerm>& terms, const json& name, const std:
     fail(path, "no term named \"" + name.get<std::string>() + "\"");
 }
 
-std::vector<FuzzyTerm> read_terms(Node node) {
+std::vector<FuzzyTerm> read_terms(JsonFields node) {
     std::vector<FuzzyTerm> terms;
     // A json object iterates in key order, so term order does not depend on the file's layout.
     for (const auto& key : node.keys()) {
@@ -264,7 +193,7 @@ std::vector<FuzzyTerm> read_terms(Node node) {
     return terms;
 }
 
-FuzzyDef read_fuzzy(Node fuzzy) {
+FuzzyDef read_fuzzy(JsonFields fuzzy) {
     FuzzyDef def = default_fuzzy();
     if (fuzzy.has("distance"))
         def.distance = read_terms(fuzzy.object("distance"));
@@ -277,8 +206,8 @@ FuzzyDef read_fuzzy(Node fuzzy) {
         const json& rules = fuzzy.array("rules");
         for (std::size_t r = 0; r < rules.size(); ++r) {
             const auto path = index_path("fuzzy.rules", r);
-            Node rule(rules[r], path);
-            Node condition = rule.object("if");
+            JsonFields rule(rules[r], path);
+            JsonFields condition = rule.object("if");
             FuzzyRule out;
             if (condition.has("distance")) {
                 out.distance =
@@ -301,7 +230,7 @@ FuzzyDef read_fuzzy(Node fuzzy) {
     return def;
 }
 
-ControlDef read_control(Node control, int robot_count) {
+ControlDef read_control(JsonFields control, int robot_count) {
     ControlDef def;
     if (control.has("lost_channels")) {
         const json& channels = control.array("lost_channels");
@@ -371,7 +300,7 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
             throw ScenarioError(std::string("not valid JSON: ") + e.what());
         }
         Scenario s;
-        Node top(root, "");
+        JsonFields top(root, "");
         s.name = top.string("name");
         if (s.name.empty() || s.name.size() > 64)
             fail("name", "must be 1 to 64 characters");
@@ -381,7 +310,7 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
         s.control =
             top.has("control") ? read_control(top.object("control"), s.swarm.count) : ControlDef{};
         if (top.has("sim")) {
-            Node simulation = top.object("sim");
+            JsonFields simulation = top.object("sim");
             s.dt = simulation.number_or("dt", s.dt, 1e-4, 1.0);
             const double seed = simulation.number_or("seed", 1, 0, 9007199254740991.0);
             if (seed != std::floor(seed))
@@ -392,7 +321,7 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
         if (top.has("route"))
             s.route = read_route(top.get("route"), s);
         if (top.has("goal")) {
-            Node goal = top.object("goal");
+            JsonFields goal = top.object("goal");
             s.goal = read_box(goal.get("box"), "goal.box");
             if (!box_inside(*s.goal, s.world.bounds))
                 fail("goal.box", "must lie inside world.bounds");
@@ -405,6 +334,8 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
         return s;
     } catch (const ScenarioError& e) {
         throw ScenarioError(std::string(source) + ": " + e.what());
+    } catch (const JsonFieldError& e) {
+        throw ScenarioError(std::string(source) + ": " + e.text());
     } catch (const json::exception& e) {
         throw ScenarioError(std::string(source) + ": " + e.what());
     }

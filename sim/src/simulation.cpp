@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "sim/random.hpp"
@@ -77,6 +78,18 @@ std::vector<int> pick_robots(std::uint64_t seed, int count, int k) {
         picked.push_back(order[i].second);
     std::sort(picked.begin(), picked.end());
     return picked;
+}
+
+void fail_links_from_seed(Scenario& scenario, int k) {
+    if (k < 0 || k > scenario.swarm.count) {
+        throw std::invalid_argument("cannot cut " + std::to_string(k) + " links: the swarm has " +
+                                    std::to_string(scenario.swarm.count) + " robots");
+    }
+    auto& failed = scenario.control.failed_links;
+    for (int robot : pick_robots(scenario.seed, scenario.swarm.count, k)) {
+        if (std::find(failed.begin(), failed.end(), robot) == failed.end())
+            failed.push_back(robot);
+    }
 }
 
 Simulation::Simulation(Scenario scenario, SimulationOptions options)

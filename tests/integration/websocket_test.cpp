@@ -313,58 +313,6 @@ TEST(WebSocket, MoreMessagesThanTheRateAllowsAreRateLimited) {
     EXPECT_EQ(pongs + limited, 40);
 }
 
-TEST(WebSocket, MissionsAreCreatedOverTheApiWithTheToken) {
-    ServerProcess server(server_args());
-    const std::string body = R"({"scenario":"open_field","name":"drill","seed":7})";
-    auto post = [&](const std::string& auth, const std::string& b) {
-        return http_raw(server.port(), "POST /api/missions HTTP/1.1\r\nHost: x\r\n" + auth +
-                                           "Content-Length: " + std::to_string(b.size()) +
-                                           "\r\nConnection: close\r\n\r\n" + b);
-    };
-    EXPECT_EQ(post("", body).status, 401);
-    EXPECT_EQ(post("Authorization: Bearer wrong-wrong-wrong-wrong\r\n", body).status, 401);
-    const std::string auth = "Authorization: Bearer " + kTestToken + "\r\n";
-    const auto bad = post(auth, R"({"scenario":"../../etc/passwd"})");
-    EXPECT_EQ(bad.status, 400);
-    EXPECT_EQ(post(auth, R"({"scenario":{"name":"x","swarm":{"count":"many"}}})").status, 400);
-    const auto created = post(auth, body);
-    ASSERT_EQ(created.status, 201) << created.body;
-    EXPECT_EQ(json::parse(created.body)["id"], 2);
-    const json list = json::parse(http_get(server.port(), "/api/missions").body);
-    ASSERT_EQ(list.size(), 2u);
-    EXPECT_EQ(list[1]["name"], "drill");
-    EXPECT_EQ(list[1]["robots"], 30);
-    EXPECT_EQ(list[1]["seed"], 7);
-    const json detail = json::parse(http_get(server.port(), "/api/missions/2").body);
-    EXPECT_TRUE(detail["scenario_json"]["world"].is_object());
-    EXPECT_EQ(http_get(server.port(), "/api/missions/9").status, 404);
-
-    WsClient client(server.port());
-    client.send_text(R"({"type":"hello","mission":2})");
-    const json welcome = client.read_type("welcome");
-    EXPECT_EQ(welcome["mission"]["name"], "drill");
-    EXPECT_EQ(decode(client.read_frame()).robots.size(), 30u);
-    const auto later = decode(client.read_frame());  // a tick of mission 2's own loop
-    EXPECT_GE(metric(server.port(), "swarmpilot_ticks_total{mission=\"2\"}"), later.tick);
-}
-
-TEST(WebSocket, TraversalAttemptsGet404) {
-    const auto web = testing_support::scratch_dir() / "web";
-    std::filesystem::remove_all(web);
-    std::filesystem::create_directories(web);
-    std::ofstream(web / "index.html") << "<title>swarmpilot console</title>";
-    std::filesystem::create_symlink("/etc/hostname", web / "outside.txt");
-    ServerProcess server(server_args({"--web", web.string()}));
-    for (const std::string target :
-         {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/%2E%2E%2FCMakeLists.txt",
-          "/..%2fCMakeLists.txt", "/.%2e/.%2e/etc/passwd", "//etc/passwd", "/outside.txt",
-          "/%00index.html", "/index.html%00", "/..\\CMakeLists.txt"}) {
-        EXPECT_EQ(http_get(server.port(), target).status, 404) << target;
-    }
-    EXPECT_EQ(http_get(server.port(), "/index.html").status, 200);
-    std::filesystem::remove_all(web);
-}
-
 TEST(WebSocket, SigtermClosesClientsWithGoingAwayAndExitsZero) {
     ServerProcess server(server_args());
     WsClient client(server.port());

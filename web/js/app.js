@@ -7,8 +7,8 @@
 import { HomeView } from './home_view.js';
 import { LiveView } from './live_view.js';
 import { ReviewView } from './review_view.js';
+import { $ } from './dom.js';
 
-const $ = (id) => document.getElementById(id);
 
 function takeToken() {
   const url = new URL(location.href);

@@ -1,7 +1,8 @@
 // Home: the running missions and the recorded sessions (newest first, 20 a page), refreshed every
 // few seconds, each a link to its live view or its review.
 
-const $ = (id) => document.getElementById(id);
+import { $ } from './dom.js';
+
 const PAGE = 20;
 const REFRESH_MS = 3000;
 

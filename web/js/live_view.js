@@ -5,8 +5,8 @@
 import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinks, buildTakeControl, FLAG_LINK_DOWN } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
+import { $ } from './dom.js';
 
-const $ = (id) => document.getElementById(id);
 const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
 
 export class LiveView extends MissionView {

@@ -1,6 +1,6 @@
 // The swarm map on a 2D canvas: walls, obstacles, goal and route, the robots as triangles pointing
 // along their heading and coloured by mu, failed links ringed, the zones of the selected robot and
-// trails. World coordinates are metres with y up; the camera maps them to CSS pixels.
+// trails. World coordinates are metres with y up; the camera (camera.js) maps them to CSS pixels.
 //
 // Drawing 10,000 robots: software rasterising (headless or GPU-less browsers) fills thousands of
 // tiny paths slowly (about 100 ms a frame for 10,000 triangles here), so robots smaller than
@@ -8,6 +8,8 @@
 // and composited in one drawImage; larger ones are triangles, one Path2D per colour bucket (8
 // fills in all). Robots outside the view are skipped. Trails are pixels too.
 
+import { Camera } from './camera.js';
+import { bindGestures } from './pointer.js';
 import { FLAG_LINK_DOWN } from './proto.js';
 import { TrailBuffer } from './trails.js';
 
@@ -29,21 +31,22 @@ export class MapView {
     this.ctx = canvas.getContext('2d');
     this.world = null;
     this.frame = null;
-    this.scale = 10; // CSS px per metre
-    this.centre = [0, 0]; // the world point at the canvas centre
+    this.camera = new Camera(() => this.cssSize());
     this.showTrails = false;
     this.showZones = true;
     this.selected = null; // robot index
     this.telemetry = null; // the selected robot's last `robot` message
     this.trails = new TrailBuffer();
     this.dirty = true;
-    this.userMovedCamera = false;
-    this.bindPointer();
+    bindGestures(canvas, {
+      pan: (dx, dy) => { this.camera.panBy(dx, dy); this.dirty = true; },
+      zoom: (px, py, factor) => { this.camera.zoomAt(px, py, factor); this.dirty = true; },
+      click: (px, py) => this.onClick?.(px, py),
+    });
   }
 
   setWorld(world) {
     this.world = world;
-    this.userMovedCamera = false;
     this.fitMap();
   }
 
@@ -61,18 +64,12 @@ export class MapView {
 
   // --- camera ------------------------------------------------------------------------------
 
-  fitBox(x0, y0, x1, y1, marginPx = 24) {
-    const { width, height } = this.cssSize();
-    const w = Math.max(x1 - x0, 1e-3);
-    const h = Math.max(y1 - y0, 1e-3);
-    this.scale = Math.max(0.05, Math.min((width - 2 * marginPx) / w, (height - 2 * marginPx) / h));
-    this.centre = [(x0 + x1) / 2, (y0 + y1) / 2];
-    this.dirty = true;
-  }
-
+  // The whole map; the camera follows resizes again until the user moves it.
   fitMap() {
     const b = this.world?.bounds ?? this.frame?.bounds;
-    if (b) this.fitBox(b[0], b[1], b[2], b[3]);
+    if (b) this.camera.fitBox(b[0], b[1], b[2], b[3]);
+    this.camera.userMoved = false;
+    this.dirty = true;
   }
 
   fitSwarm() {
@@ -84,8 +81,9 @@ export class MapView {
       y0 = Math.min(y0, f.robots.y[i]); y1 = Math.max(y1, f.robots.y[i]);
     }
     const pad = (this.world?.zones.zoa ?? 2) / 2;
-    this.fitBox(x0 - pad, y0 - pad, x1 + pad, y1 + pad);
-    this.userMovedCamera = true;
+    this.camera.fitBox(x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+    this.camera.userMoved = true;
+    this.dirty = true;
   }
 
   cssSize() {
@@ -93,22 +91,7 @@ export class MapView {
   }
 
   toScreen(x, y) {
-    const { width, height } = this.cssSize();
-    return [width / 2 + (x - this.centre[0]) * this.scale, height / 2 - (y - this.centre[1]) * this.scale];
-  }
-
-  toWorld(px, py) {
-    const { width, height } = this.cssSize();
-    return [this.centre[0] + (px - width / 2) / this.scale, this.centre[1] - (py - height / 2) / this.scale];
-  }
-
-  zoomAt(px, py, factor) {
-    const [wx, wy] = this.toWorld(px, py);
-    this.scale = Math.min(5000, Math.max(0.05, this.scale * factor));
-    const [ax, ay] = this.toWorld(px, py);
-    this.centre = [this.centre[0] + wx - ax, this.centre[1] + wy - ay];
-    this.userMovedCamera = true;
-    this.dirty = true;
+    return this.camera.toScreen(x, y);
   }
 
   // The robot nearest to a point on the canvas (CSS px), within a few pixels; null when none.
@@ -125,59 +108,6 @@ export class MapView {
     return best;
   }
 
-  // Drag pans, the wheel zooms at the pointer, two fingers pinch; a click without movement is
-  // reported to onClick(px, py).
-  bindPointer() {
-    const pointers = new Map();
-    let moved = false;
-    let pinch = null;
-    const local = (e) => {
-      const r = this.canvas.getBoundingClientRect();
-      return [e.clientX - r.left, e.clientY - r.top];
-    };
-    this.canvas.addEventListener('pointerdown', (e) => {
-      this.canvas.setPointerCapture(e.pointerId);
-      pointers.set(e.pointerId, local(e));
-      moved = false;
-      pinch = null;
-    });
-    this.canvas.addEventListener('pointermove', (e) => {
-      const last = pointers.get(e.pointerId);
-      if (!last) return;
-      const now = local(e);
-      pointers.set(e.pointerId, now);
-      if (pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        const span = Math.hypot(a[0] - b[0], a[1] - b[1]);
-        if (pinch) this.zoomAt((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, span / pinch);
-        pinch = span;
-        moved = true;
-        return;
-      }
-      const dx = now[0] - last[0];
-      const dy = now[1] - last[1];
-      if (Math.abs(dx) + Math.abs(dy) > 0) {
-        if (!moved && Math.hypot(dx, dy) < 2) return;
-        moved = true;
-        this.centre = [this.centre[0] - dx / this.scale, this.centre[1] + dy / this.scale];
-        this.userMovedCamera = true;
-        this.dirty = true;
-      }
-    });
-    const end = (e) => {
-      const at = pointers.get(e.pointerId);
-      pointers.delete(e.pointerId);
-      if (e.type === 'pointerup' && at && !moved && pointers.size === 0) this.onClick?.(at[0], at[1]);
-    };
-    this.canvas.addEventListener('pointerup', end);
-    this.canvas.addEventListener('pointercancel', end);
-    this.canvas.addEventListener('wheel', (e) => {
-      e.preventDefault();
-      const [px, py] = local(e);
-      this.zoomAt(px, py, Math.exp(-e.deltaY * 0.0015));
-    }, { passive: false });
-  }
-
   // --- drawing -----------------------------------------------------------------------------
 
   // Redraws when something changed; returns true when it drew.
@@ -189,7 +119,7 @@ export class MapView {
     if (this.canvas.width !== w || this.canvas.height !== h) {
       this.canvas.width = w;
       this.canvas.height = h;
-      if (!this.userMovedCamera) this.fitMap();
+      if (!this.camera.userMoved) this.fitMap();
       this.dirty = true;
     }
     if (!this.dirty) return false;
@@ -215,7 +145,7 @@ export class MapView {
   }
 
   robotSizePx() {
-    return Math.max(MIN_ROBOT_PX, (this.world?.robotRadius ?? 0.15) * this.scale * 1.4);
+    return Math.max(MIN_ROBOT_PX, (this.world?.robotRadius ?? 0.15) * this.camera.scale * 1.4);
   }
 
   // An ImageData of the canvas's device-pixel size, cleared, with a 32-bit view; reused.
@@ -235,10 +165,7 @@ export class MapView {
   drawRobotPixels({ data, w, h }, dpr) {
     const { x, y, heading, mu, flags } = this.frame.robots;
     const muScale = this.frame.muMax > 0 ? (MU_BUCKETS - 1) / this.frame.muMax : 0;
-    const { width, height } = this.cssSize();
-    const s = this.scale * dpr;
-    const ox = (width / 2) * dpr - this.centre[0] * s;
-    const oy = (height / 2) * dpr + this.centre[1] * s;
+    const { s, ox, oy } = this.camera.transform(dpr);
     const nose = 2.5 * Math.max(1, dpr);
     for (let i = 0; i < this.frame.count; i += 1) {
       const px = Math.round(ox + x[i] * s);
@@ -259,10 +186,7 @@ export class MapView {
   }
 
   drawTrailPixels({ data, w, h }, dpr) {
-    const { width, height } = this.cssSize();
-    const s = this.scale * dpr;
-    const ox = (width / 2) * dpr - this.centre[0] * s;
-    const oy = (height / 2) * dpr + this.centre[1] * s;
+    const { s, ox, oy } = this.camera.transform(dpr);
     this.trails.forEachTrail((points, length) => {
       for (let k = 0; k < length; k += 1) {
         const px = Math.round(ox + points[2 * k] * s);
@@ -329,13 +253,10 @@ export class MapView {
     const paths = Array.from({ length: MU_BUCKETS }, () => new Path2D());
     const cut = new Path2D();
     const muScale = f.muMax > 0 ? (MU_BUCKETS - 1) / f.muMax : 0;
-    const half = width / 2;
-    const halfH = height / 2;
-    const [cx, cy] = this.centre;
-    const s = this.scale;
+    const { s, ox, oy } = this.camera.transform();
     for (let i = 0; i < f.count; i += 1) {
-      const sx = half + (x[i] - cx) * s;
-      const sy = halfH - (y[i] - cy) * s;
+      const sx = ox + x[i] * s;
+      const sy = oy - y[i] * s;
       if (sx < -size || sy < -size || sx > width + size || sy > height + size) continue;
       const c = Math.cos(heading[i]);
       const n = -Math.sin(heading[i]); // screen y points down
@@ -370,14 +291,14 @@ export class MapView {
         if (!zones?.[key]) continue;
         ctx.strokeStyle = colour;
         ctx.beginPath();
-        ctx.arc(sx, sy, zones[key] * this.scale, 0, 2 * Math.PI);
+        ctx.arc(sx, sy, zones[key] * this.camera.scale, 0, 2 * Math.PI);
         ctx.stroke();
       }
     }
     ctx.strokeStyle = '#ffffff';
     ctx.lineWidth = 2;
     ctx.beginPath();
-    ctx.arc(sx, sy, Math.max(8, (this.world?.robotRadius ?? 0.15) * this.scale * 2.5), 0, 2 * Math.PI);
+    ctx.arc(sx, sy, Math.max(8, (this.world?.robotRadius ?? 0.15) * this.camera.scale * 2.5), 0, 2 * Math.PI);
     ctx.stroke();
   }
 }

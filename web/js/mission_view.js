@@ -8,8 +8,8 @@ import { SwarmSocket } from './socket.js';
 import { worldFromScenario } from './world.js';
 import { largestGroupFraction } from './group.js';
 import { robotPlot, swarmPlot } from './plots.js';
+import { $ } from './dom.js';
 
-const $ = (id) => document.getElementById(id);
 const SWARM_SAMPLE_EVERY_MS = 200;
 const ROBOT_SAMPLE_EVERY_TICKS = 3;
 const DRAW_SAMPLES_KEPT = 600;
@@ -43,7 +43,7 @@ export class MissionView {
     this.swarmPlot = swarmPlot($('swarm-plot'), 600);
     this.robotPlot = robotPlot($('robot-plot'), 600);
     this.map.onClick = (px, py) => this.clicked(this.map.robotAt(px, py));
-    $('fit-map').onclick = () => { this.map.fitMap(); this.map.userMovedCamera = false; };
+    $('fit-map').onclick = () => this.map.fitMap();
     $('fit-swarm').onclick = () => this.map.fitSwarm();
     $('show-trails').onchange = (e) => { this.map.showTrails = e.target.checked; this.map.dirty = true; };
     $('show-zones').onchange = (e) => { this.map.showZones = e.target.checked; this.map.dirty = true; };

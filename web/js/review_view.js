@@ -5,8 +5,8 @@
 import { buildHello, buildReplay } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { Timeline } from './timeline.js';
+import { $ } from './dom.js';
 
-const $ = (id) => document.getElementById(id);
 
 export class ReviewView extends MissionView {
   constructor({ sessionId, name }) {

@@ -12,8 +12,10 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
+#include "db/recorded_inputs.hpp"
 #include "sim/manual_command.hpp"
 
 namespace db {
@@ -38,8 +40,8 @@ struct RecorderStats {
     std::uint64_t batches = 0;
     std::uint64_t rows = 0;
     std::uint64_t keyframes_written = 0;
-    std::uint64_t keyframes_deferred = 0;
-    std::uint64_t queued_rows = 0;  // waiting for the writer now
+    std::uint64_t keyframes_deferred = 0;  // keyframes refused while the writer was behind
+    std::uint64_t queued_rows = 0;         // waiting for the writer now
     double last_commit_s = 0, max_commit_s = 0;
     int sessions_marked_crashed = 0;  // at open: sessions a crash had left open
 };
@@ -54,12 +56,17 @@ public:
     Recorder(const Recorder&) = delete;
     Recorder& operator=(const Recorder&) = delete;
 
-    // All thread-safe and quick.
+    // All thread-safe and quick. `tick` is the mission's tick: for a command the tick it acts on
+    // (the step that produces it), for the others the tick when it happened.
     std::int64_t begin_session(const SessionStart& start);  // the new session's id, at once
     void command(std::int64_t session, std::uint64_t tick, std::int64_t seq,
                  const std::string& client, const sim::ManualCommand& command);
+    void link_change(std::int64_t session, std::uint64_t tick, LinkChange change);
+    void mission_action(std::int64_t session, std::uint64_t tick, MissionAction action,
+                        std::int64_t by);
+    // What changes nothing in the simulation (joins, hand-overs): `payload_json` an object.
     void event(std::int64_t session, std::uint64_t tick, const std::string& kind,
-               const std::string& payload_json);
+               std::string payload_json);
     void hash(std::int64_t session, std::uint64_t tick, std::uint64_t state_hash);
     // False (nothing queued, counted as deferred) while the writer is behind.
     bool keyframe(std::int64_t session, std::uint64_t tick, std::string state);
@@ -70,22 +77,49 @@ public:
     RecorderStats stats() const;
 
 private:
-    struct Row {
-        enum Kind { begin, command, event, hash, keyframe, end };
-        Row(Kind k, std::int64_t s, std::uint64_t t = 0, std::int64_t i = 0)
-            : kind(k), session(s), tick(t), integer(i) {}
-        Kind kind;
-        std::int64_t session = 0;
-        std::uint64_t tick = 0;
-        std::int64_t integer = 0;  // command seq, hash
-        double values[3] = {0, 0, 0};
-        std::string text, text2;  // client / kind / reason / name, payload / scenario / state
+    // One queued write, by what it is.
+    struct Begin {
         SessionStart start;
+        std::string started_at;
+    };
+    struct Command {
+        std::uint64_t tick;
+        std::int64_t seq;
+        std::string client;
+        sim::ManualCommand command;
+    };
+    struct Links {
+        std::uint64_t tick;
+        LinkChange change;
+    };
+    struct Action {
+        std::uint64_t tick;
+        MissionAction action;
+        std::int64_t by;
+    };
+    struct Event {
+        std::uint64_t tick;
+        std::string kind, payload;
+    };
+    struct Hash {
+        std::uint64_t tick, hash;
+    };
+    struct Keyframe {
+        std::uint64_t tick;
+        std::string state;
+    };
+    struct End {
+        std::string reason, ended_at;
+    };
+    struct Row {
+        std::int64_t session;
+        std::variant<Begin, Command, Links, Action, Event, Hash, Keyframe, End> what;
     };
 
     void enqueue(Row row);
     void writer_loop();
     void write_batch(Database& database, const std::vector<Row>& rows);
+    static std::size_t keyframe_bytes(const Row& row);
 
     const std::string path_;
     const RecorderOptions options_;

@@ -26,7 +26,8 @@ using KeyframeLoader = std::function<std::string(std::uint64_t tick)>;
 class ReplayCursor {
 public:
     // Starts at tick 0. Throws sim::ScenarioError when the recorded scenario does not load or was
-    // recorded under another simulation model (sim::kModelVersion).
+    // recorded under another simulation model (sim::kModelVersion), RecordingError when a link
+    // change names a robot the session does not have.
     ReplayCursor(SessionLog log, KeyframeLoader load_keyframe, sim::SimulationOptions options = {});
     ReplayCursor(const ReplayCursor&) = delete;
     ReplayCursor& operator=(const ReplayCursor&) = delete;
@@ -46,7 +47,8 @@ public:
 
 private:
     void restart_before(std::uint64_t tick);
-    void apply_link_events(std::uint64_t tick);
+    void check_link_changes() const;
+    void apply_link_changes(std::uint64_t tick);
     sim::ManualCommand command_for(std::uint64_t tick) const;
     void check_hash();
 

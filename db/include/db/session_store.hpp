@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "db/database.hpp"
+#include "db/recorded_inputs.hpp"
 #include "sim/manual_command.hpp"
 
 namespace db {
@@ -33,6 +34,7 @@ struct RecordedCommand {
     sim::ManualCommand command;
 };
 
+// Every event row as stored, for the review and the replay's viewers (recorded_inputs.hpp).
 struct RecordedEvent {
     std::uint64_t tick = 0;  // the mission's tick when it happened (before the next step)
     std::string kind;
@@ -43,6 +45,7 @@ struct SessionLog {
     SessionRecord session;
     std::vector<RecordedCommand> commands;                        // by tick, then arrival
     std::vector<RecordedEvent> events;                            // by tick, then arrival
+    std::vector<RecordedLinkChange> link_changes;                 // the "links" events, typed
     std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;  // (tick, hash) by tick
     std::vector<std::uint64_t> keyframe_ticks;                    // ascending
 };
@@ -56,7 +59,8 @@ public:
     // Newest first.
     std::vector<SessionRecord> list(std::int64_t offset, std::int64_t limit);
     std::optional<SessionRecord> find(std::int64_t id);
-    // nullopt when there is no such session.
+    // nullopt when there is no such session. Throws RecordingError naming the row when a
+    // state-changing event (recorded_inputs.hpp) does not read back.
     std::optional<SessionLog> load(std::int64_t id);
     // The keyframe's bytes, "" when there is none at that tick.
     std::string keyframe(std::int64_t id, std::uint64_t tick);

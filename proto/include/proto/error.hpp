@@ -1,6 +1,7 @@
 #pragma once
 // Error replies of the wire protocol (ARCHITECTURE.md section 4; proto/PROTOCOL.md is the
 // reference).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,9 +20,13 @@ enum class ErrorCode {
     rate_limited,  // too many messages in the window
     too_large,     // the message exceeds its size limit
     not_found,     // a mission or session that does not exist
+    count          // not a code: how many there are (new codes go above it)
 };
 
-std::string_view error_code_name(ErrorCode code);
+inline constexpr std::size_t kErrorCodeCount = static_cast<std::size_t>(ErrorCode::count);
+
+// The code's name on the wire ("bad_json", ...).
+std::string error_code_name(ErrorCode code);
 
 // The `error` message: {"type":"error","code":...,"message":...,"ref_seq":...}.
 // `ref_seq` is the `seq` of the command the error answers, when there is one.

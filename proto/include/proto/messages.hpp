@@ -3,6 +3,7 @@
 // server messages built. Nothing here throws on bad input: a parse gives a message or an error
 // whose text names the field.
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,14 +22,16 @@ inline constexpr std::size_t kMaxTokenBytes = 128;
 inline constexpr std::size_t kMaxLinkRobots = 10000;
 inline constexpr std::int64_t kMaxReplayStep = 100000;  // ticks one replay step may move
 
-enum class Role { observer, operator_ };
+// A connection's role; on the wire "observer", "operator", "replay".
+enum class Role { observer, operator_, replay };
+std::string role_name(Role role);
 
 struct Hello {
-    Role role = Role::observer;
+    Role role = Role::observer;  // Role::replay exactly when `replay` is set
     std::optional<std::string> token;
     std::optional<std::string> name;
     std::optional<std::int64_t> mission;
-    std::optional<std::int64_t> replay;  // set: a replay viewer (role is ignored)
+    std::optional<std::int64_t> replay;  // set: a replay viewer
 };
 struct Command {
     std::int64_t seq = 0;
@@ -87,16 +90,16 @@ struct MissionInfo {
 struct ClientInfo {
     std::int64_t id = 0;
     std::string name;
-    std::string role;  // observer, operator, replay
+    Role role = Role::observer;
 };
 
-std::string make_welcome(std::int64_t client_id, const std::string& role,
-                         const MissionInfo& mission, std::optional<std::int64_t> pilot);
+std::string make_welcome(std::int64_t client_id, Role role, const MissionInfo& mission,
+                         std::optional<std::int64_t> pilot);
 std::string make_ack(std::int64_t seq, std::uint64_t tick);
 std::string make_presence(const std::vector<ClientInfo>& clients,
                           std::optional<std::int64_t> pilot);
-std::string make_event(const std::string& kind, std::uint64_t tick,
-                       const std::string& extra_json = "{}");
+// `fields`: a JSON object whose members go into the event beside type, kind and tick.
+std::string make_event(const std::string& kind, std::uint64_t tick, const nlohmann::json& fields);
 std::string make_pong(double t, double server_time);
 
 // Where a replay viewer's cursor is (sent after every replay action and at the end).

@@ -51,11 +51,14 @@ Fig7Result fig7_obstacle(std::uint64_t seed);
 // noise 0.05 rad, dt 0.1 s; zoo = r_r + d_ro, zoa = zoo + d_ra; orientation and attraction
 // combined by `combination`: Couzin's printed form by default, the unit-terms reading or the
 // paper's eq. 4 for comparison.
+// Couzin's four collective states, told apart by polarization p and angular momentum m.
+enum class CollectiveState { swarm, torus, dynamic_parallel, highly_parallel };
+
 struct CouzinCell {
     double d_ro = 0, d_ra = 0;
     double polarization = 0;  // mean over the seeds of the mean after the transient
     double angular_momentum = 0;
-    std::string state;  // swarm, torus, dynamic parallel, highly parallel
+    CollectiveState state = CollectiveState::swarm;
 };
 
 // Seeds first_seed .. first_seed + seeds - 1.
@@ -63,7 +66,9 @@ CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
                        Combination combination = Combination::couzin_sums,
                        std::uint64_t first_seed = 1);
 
-// Couzin's four collective states from p and m.
-std::string collective_state(double polarization, double angular_momentum);
+// p < 0.5: torus when m > 0.5, else swarm; p > 0.9: highly parallel; otherwise dynamic parallel.
+CollectiveState collective_state(double polarization, double angular_momentum);
+// "swarm", "torus", "dynamic parallel", "highly parallel".
+const char* collective_state_name(CollectiveState state);
 
 }  // namespace sim

@@ -9,8 +9,6 @@ struct ManualCommand {
     double d_speed = 0.0;      // fraction: 0.02 speeds up by 2 %; |d_speed| < 1
     double d_zones = 0.0;      // fraction applied to all three radii; |d_zones| < 1
     double d_angle_deg = 0.0;  // degrees, counter-clockwise positive; |d_angle_deg| <= 45
-
-    bool is_zero() const { return d_speed == 0.0 && d_zones == 0.0 && d_angle_deg == 0.0; }
 };
 
 inline constexpr double kMaxCommandAngleDeg = 45.0;

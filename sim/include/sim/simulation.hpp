@@ -75,6 +75,11 @@ inline constexpr int kModelVersion = 2;
 // the K of a larger K among them), in ascending order. 0 <= k <= count.
 std::vector<int> pick_robots(std::uint64_t seed, int count, int k);
 
+// Cuts the links of k robots chosen by pick_robots from scenario.seed, beside any that the
+// scenario's control.failed_links already names. Throws std::invalid_argument when k is not in
+// [0, swarm.count].
+void fail_links_from_seed(Scenario& scenario, int k);
+
 class Simulation {
 public:
     // Places the swarm: uniformly in the spawn box, clear of walls and of each other, from the

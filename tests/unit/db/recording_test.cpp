@@ -54,8 +54,7 @@ RecordedRun record_run(db::Recorder& recorder, int ticks) {
             const bool up = t == 260;
             for (int robot : {2, 5, 7})
                 simulation.set_link(robot, up);
-            recorder.event(run.session, simulation.tick(), "links",
-                           nlohmann::json{{"robots", {2, 5, 7}}, {"up", up}}.dump());
+            recorder.link_change(run.session, simulation.tick(), {{2, 5, 7}, up, 1});
         }
         sim::ManualCommand merged;
         if (t % 7 == 0) {
@@ -87,6 +86,66 @@ db::ReplayCursor cursor_for(db::SessionStore& store, std::int64_t id) {
 }
 
 }  // namespace
+
+TEST(Recording, LinkChangesAndMissionActionsAreStoredAsTheirEvents) {
+    const auto path = fresh_db("typed_rows");
+    {
+        db::Recorder recorder(path.string());
+        const auto id = recorder.begin_session({"drill", "{}", 1, "test", 30.0, 30});
+        recorder.link_change(id, 12, {{4, 9}, false, 3});
+        recorder.mission_action(id, 15, db::MissionAction::pause, 3);
+        recorder.mission_action(id, 15, db::MissionAction::resume, 3);
+        recorder.event(id, 16, "leave", R"({"client":3})");
+        recorder.flush();
+    }
+    db::SessionStore store(path.string());
+    const auto log = store.load(1);
+    ASSERT_TRUE(log);
+    ASSERT_EQ(log->events.size(), 4u);
+    EXPECT_EQ(log->events[0].kind, "links");
+    EXPECT_EQ(log->events[0].payload, R"({"by":3,"robots":[4,9],"up":false})");
+    EXPECT_EQ(log->events[1].kind, "pause");
+    EXPECT_EQ(log->events[1].payload, R"({"by":3})");
+    EXPECT_EQ(log->events[2].kind, "resume");
+    EXPECT_EQ(log->events[3].kind, "leave");
+    ASSERT_EQ(log->link_changes.size(), 1u);
+    EXPECT_EQ(log->link_changes[0].tick, 12u);
+    EXPECT_EQ(log->link_changes[0].change.robots, (std::vector<std::int64_t>{4, 9}));
+    EXPECT_FALSE(log->link_changes[0].change.up);
+    EXPECT_EQ(log->link_changes[0].change.by, 3);
+}
+
+TEST(Recording, AStateChangingRowThatDoesNotReadBackStopsTheReplayNamingIt) {
+    const auto [path, run] = recorded_store("unreadable", 300);
+    auto set_payload = [&, path = path](const std::string& payload) {
+        db::Database database(path.string());
+        db::Statement update(database,
+                             "UPDATE events SET payload = ? WHERE kind = 'links' AND tick = 120");
+        update.bind(1, payload).run();
+    };
+    auto load_error = [&, path = path]() -> std::string {
+        db::SessionStore store(path.string());
+        try {
+            const auto log = store.load(run.session);
+            db::ReplayCursor cursor(
+                *log, [&](std::uint64_t tick) { return store.keyframe(run.session, tick); });
+        } catch (const db::RecordingError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_EQ(load_error(), "");
+    set_payload(R"({"by":1,"robots":[2,5,7]})");  // no "up": once taken as a restore, silently
+    EXPECT_EQ(load_error(), "session 1, event at tick 120: links.up: missing or not a boolean");
+    set_payload(R"({"by":1,"robots":[2,"5"],"up":false})");
+    EXPECT_EQ(load_error(), "session 1, event at tick 120: links.robots[1]: not a robot index");
+    set_payload("not json");
+    EXPECT_EQ(load_error(),
+              "session 1, event at tick 120: links: the payload is not a JSON object");
+    set_payload(R"({"by":1,"robots":[2,30],"up":false})");
+    EXPECT_EQ(load_error(),
+              "session 1, event at tick 120: links: no robot 30 (the session has 30)");
+}
 
 TEST(Keyframe, RoundTripsTheWholeState) {
     sim::Simulation simulation(sim::load_scenario("zigzag"));

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
+#include <string>
 
 TEST(ErrorMessage, CarriesCodeMessageAndReference) {
     const auto j = nlohmann::json::parse(
@@ -25,4 +27,12 @@ TEST(ErrorMessage, InvalidUtf8InTheMessageIsReplacedNotThrown) {
     std::string text;
     ASSERT_NO_THROW(text = proto::make_error_message(proto::ErrorCode::bad_value, bad));
     EXPECT_TRUE(nlohmann::json::accept(text));
+}
+
+TEST(ErrorCodes, EveryCodeHasANameOfItsOwnAsPROTOCOLmdListsIt) {
+    std::set<std::string> names;
+    for (std::size_t code = 0; code < proto::kErrorCodeCount; ++code)
+        names.insert(proto::error_code_name(static_cast<proto::ErrorCode>(code)));
+    EXPECT_EQ(names, (std::set<std::string>{"bad_json", "unknown_type", "bad_value", "forbidden",
+                                            "rate_limited", "too_large", "not_found"}));
 }

@@ -29,7 +29,7 @@ TEST(Messages, EveryClientMessageRoundTrips) {
     const std::vector<proto::ClientMessage> messages = {
         proto::Hello{proto::Role::observer, std::nullopt, "Ana", std::nullopt, std::nullopt},
         proto::Hello{proto::Role::operator_, "tok", std::nullopt, 2, std::nullopt},
-        proto::Hello{proto::Role::observer, std::nullopt, std::nullopt, std::nullopt, 9},
+        proto::Hello{proto::Role::replay, std::nullopt, std::nullopt, std::nullopt, 9},
         proto::Command{7, {0.02, -0.05, -3.5}},
         proto::TakeControl{},
         proto::ReleaseControl{},
@@ -48,6 +48,8 @@ TEST(Messages, EveryClientMessageRoundTrips) {
         EXPECT_EQ(back.index(), m.index()) << text;
         EXPECT_EQ(proto::encode_client_message(back), text);
     }
+    EXPECT_EQ(std::get<proto::Hello>(ok(R"({"type":"hello","replay":7})")).role,
+              proto::Role::replay);
     const auto c = std::get<proto::Command>(ok(R"({"type":"command","seq":3,"d_angle_deg":-7})"));
     EXPECT_EQ(c.seq, 3);
     EXPECT_EQ(c.command.d_angle_deg, -7);
@@ -162,19 +164,23 @@ TEST(Messages, CommandErrorsCarryTheirSeq) {
 
 TEST(Messages, ServerMessagesHaveTheirFields) {
     using nlohmann::json;
-    const auto w =
-        json::parse(proto::make_welcome(4, "observer", {1, "default", "zigzag", 30}, std::nullopt));
+    const auto w = json::parse(
+        proto::make_welcome(4, proto::Role::observer, {1, "default", "zigzag", 30}, std::nullopt));
     EXPECT_EQ(w["type"], "welcome");
     EXPECT_EQ(w["protocol"], proto::kProtocolVersion);
     EXPECT_EQ(w["client_id"], 4);
     EXPECT_EQ(w["mission"]["scenario"], "zigzag");
     EXPECT_TRUE(w["pilot"].is_null());
     EXPECT_EQ(json::parse(proto::make_ack(9, 1234))["tick"], 1234);
-    const auto p =
-        json::parse(proto::make_presence({{1, "Ana", "operator"}, {2, "", "observer"}}, 1));
+    const auto p = json::parse(proto::make_presence(
+        {{1, "Ana", proto::Role::operator_}, {2, "", proto::Role::observer}}, 1));
     EXPECT_EQ(p["clients"].size(), 2u);
     EXPECT_EQ(p["pilot"], 1);
-    const auto e = json::parse(proto::make_event("links", 50, R"({"robots":[1],"up":false})"));
+    EXPECT_EQ(p["clients"][0]["role"], "operator");
+    EXPECT_EQ(p["clients"][1]["role"], "observer");
+    EXPECT_EQ(w["role"], "observer");
+    EXPECT_EQ(proto::role_name(proto::Role::replay), "replay");
+    const auto e = json::parse(proto::make_event("links", 50, {{"robots", {1}}, {"up", false}}));
     EXPECT_EQ(e["kind"], "links");
     EXPECT_EQ(e["robots"][0], 1);
     EXPECT_EQ(json::parse(proto::make_pong(5.5, 1.7e9))["t"], 5.5);

@@ -1,9 +1,10 @@
-#include "static_files.hpp"
+#include "live/static_files.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "live/request_target.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -47,9 +48,24 @@ TEST_F(StaticFiles, ContentTypes) {
     EXPECT_EQ(server::content_type_for("a.bin"), "application/octet-stream");
 }
 
-TEST(PercentDecode, DecodesAndRejects) {
-    EXPECT_EQ(server::percent_decode("/a%20b"), "/a b");
-    EXPECT_FALSE(server::percent_decode("/a%2"));
-    EXPECT_FALSE(server::percent_decode("/a%g0"));
-    EXPECT_FALSE(server::percent_decode("/a%00"));
+TEST(RequestTarget, DecodesThePathAndRejectsWhatIsNotATarget) {
+    EXPECT_EQ(server::RequestTarget::parse("/a%20b")->path(), "/a b");
+    EXPECT_EQ(server::RequestTarget::parse("/a?x=1")->path(), "/a");
+    EXPECT_FALSE(server::RequestTarget::parse("/a%2"));
+    EXPECT_FALSE(server::RequestTarget::parse("/a%g0"));
+    EXPECT_FALSE(server::RequestTarget::parse("/a%00"));
+    EXPECT_FALSE(server::RequestTarget::parse("a/b"));
+    EXPECT_FALSE(server::RequestTarget::parse("/a b"));
+    EXPECT_FALSE(server::RequestTarget::parse("http://host/a"));
+    EXPECT_EQ(server::path_of("/api/sessions?limit=5"), "/api/sessions");
+    EXPECT_EQ(server::path_of("/bad%zz"), "");
+}
+
+TEST(RequestTarget, QueryValuesAreDecodedAndTheFirstOneCounts) {
+    const auto target = server::RequestTarget::parse("/x?every=30&name=a%20b&every=7&flag");
+    EXPECT_EQ(target->query_value("every"), "30");
+    EXPECT_EQ(target->query_value("name"), "a b");
+    EXPECT_FALSE(target->query_value("flag"));
+    EXPECT_FALSE(target->query_value("missing"));
+    EXPECT_FALSE(server::RequestTarget::parse("/x")->query_value("every"));
 }

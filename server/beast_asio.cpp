@@ -1,4 +1,0 @@
-// The one translation unit that compiles Boost.Beast and Boost.Asio (separate compilation): every
-// other server file includes only their declarations, which keeps a 2-core build tolerable.
-#include <boost/asio/impl/src.hpp>
-#include <boost/beast/src.hpp>

@@ -1,0 +1,493 @@
+#include "cli/lab_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/run_output.hpp"
+#include "cli/svg_plot.hpp"
+#include "sim/experiments.hpp"
+
+namespace server {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LabArgs {
+    std::string experiment;
+    int seeds = 10;
+    int first_seed = 1;  // the seeds are first_seed .. first_seed + seeds - 1
+    double couzin_step = 3.0;
+    std::string out = "lab-out";
+};
+
+// "101-130": the seeds a run of the lab uses, for its tables.
+std::string seed_range(const LabArgs& args) {
+    return std::to_string(args.first_seed) + "-" + std::to_string(args.first_seed + args.seeds - 1);
+}
+
+constexpr std::uint64_t kMaxTicks = 12000;  // 400 s at dt 1/30: a run that is not there gave up
+constexpr double kPx = 9;                   // pixels per metre in the maps
+
+std::string fmt(double v, int digits = 2) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+    return buffer;
+}
+
+void progress(const std::string& what, int done, int total) {
+    std::cerr << "swarmpilot lab: " << what << " " << done << "/" << total << "\n";
+}
+
+std::string html_table(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows) {
+    std::string out = "<table><tr>";
+    for (const auto& h : header)
+        out += "<th>" + h + "</th>";
+    out += "</tr>";
+    for (const auto& row : rows) {
+        out += "<tr>";
+        for (const auto& cell : row)
+            out += "<td>" + cell + "</td>";
+        out += "</tr>";
+    }
+    return out + "</table>";
+}
+
+void print_table(const std::string& title, const std::vector<std::string>& header,
+                 const std::vector<std::vector<std::string>>& rows) {
+    std::cout << "\n" << title << "\n";
+    for (const auto& h : header)
+        std::printf("%-18s", h.c_str());
+    std::printf("\n");
+    for (const auto& row : rows) {
+        for (const auto& cell : row)
+            std::printf("%-18s", cell.c_str());
+        std::printf("\n");
+    }
+}
+
+// A map panel of `world` with the robots' paths, optionally the route, at (0, top).
+void draw_map(Svg& svg, double top, const sim::Scenario& scenario,
+              const std::vector<std::vector<sim::Vec2>>& paths, bool route_only,
+              const std::string& title) {
+    const sim::Box& b = scenario.world.bounds;
+    const PlotArea f{b.x0, b.x1, b.y0, b.y1, 60, top + 24, b.width() * kPx, b.height() * kPx};
+    svg.text(f.left + f.width / 2, top + 16, title, 13, "middle", "font-weight=\"bold\"");
+    svg.world(f, scenario.world);
+    if (scenario.goal) {
+        const sim::Box& g = *scenario.goal;
+        svg.rect(f.px(g.x0), f.py(g.y1), g.width() * kPx, g.height() * kPx, "#2ca02c", "none",
+                 0.12);
+    }
+    std::vector<sim::Vec2> route;
+    for (const auto& w : scenario.route)
+        route.push_back(w.position);
+    if (route_only) {
+        svg.polyline(f, route, "#d62728", 2.5);
+        svg.arrow_head(f, route, "#d62728");
+    } else {
+        svg.polyline(f, route, "#999", 1, "5 4");
+        for (std::size_t i = 0; i < paths.size(); ++i) {
+            svg.polyline(f, paths[i], palette(i), 1.2);
+            svg.arrow_head(f, paths[i], palette(i));
+        }
+    }
+    svg.axes(f, "x (m)", "y (m)", 4);
+    if (route_only) {
+        svg.legend(f.left + f.width + 8 - 150, f.top + 16, {{"#d62728", "desired path"}});
+    } else {
+        svg.legend(f.left + 8, f.top + 16,
+                   {{"#999", "route (dashed)"},
+                    {"#2ca02c", "goal (shaded)"},
+                    {palette(0), "one colour a robot, arrow: last heading"}});
+    }
+}
+
+void write_paths_csv(const fs::path& path, const std::vector<sim::ManoeuvreRun>& runs, double dt,
+                     int sample_every) {
+    std::ostringstream csv;
+    csv << "failed_links,seed,robot,t_s,x,y\n";
+    for (const auto& run : runs) {
+        for (std::size_t i = 0; i < run.paths.size(); ++i) {
+            for (std::size_t k = 0; k < run.paths[i].size(); ++k) {
+                csv << run.failed_links << "," << run.seed << "," << i << ","
+                    << fmt(static_cast<double>(k) * sample_every * dt, 3) << ","
+                    << fmt(run.paths[i][k].x(), 3) << "," << fmt(run.paths[i][k].y(), 3) << "\n";
+            }
+        }
+    }
+    write_text_file(path, csv.str());
+}
+
+// Fig. 5: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
+std::string fig5(const LabArgs& args, const fs::path& out) {
+    const sim::Scenario scenario = sim::load_scenario("zigzag");
+    const std::vector<sim::Box> rooms = {{0, 0, 40, 20}, {0, 40, 40, 60}};
+    std::vector<sim::ManoeuvreRun> runs;
+    std::ostringstream csv;
+    csv << "seed,success,time_to_goal_s,wall_contacts,robot_contacts,rooms_covered_m2\n";
+    int successes = 0;
+    double time_sum = 0, contacts = 0, robot_contacts = 0, covered = 0;
+    for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
+        progress("fig5 seed", seed - args.first_seed + 1, args.seeds);
+        auto run =
+            sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), 0, kMaxTicks, 10, rooms);
+        successes += run.report.goal_reached;
+        time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
+        contacts += static_cast<double>(run.report.wall_contacts);
+        robot_contacts += static_cast<double>(run.report.robot_contacts);
+        covered += run.rooms_covered_m2;
+        csv << seed << "," << run.report.goal_reached << "," << fmt(run.time_to_goal_s, 1) << ","
+            << run.report.wall_contacts << "," << run.report.robot_contacts << ","
+            << fmt(run.rooms_covered_m2, 1) << "\n";
+        runs.push_back(std::move(run));
+    }
+    write_text_file(out / "fig5.csv", csv.str());
+    write_paths_csv(out / "fig5_trajectories.csv", {runs.front()}, scenario.dt, 10);
+    Svg svg(40 * kPx + 100, 60 * kPx + 70);
+    draw_map(svg, 0, scenario, runs.front().paths, false,
+             "Fig. 5: 10 robots through the zigzag corridor (seed " +
+                 std::to_string(args.first_seed) + ")");
+    write_text_file(out / "fig5.svg", svg.str());
+
+    const std::vector<std::string> header = {"seeds",
+                                             "success",
+                                             "mean time (s)",
+                                             "wall contacts/run",
+                                             "robot contacts/run (pairs)",
+                                             "rooms covered (m2)"};
+    const std::vector<std::vector<std::string>> rows = {
+        {seed_range(args), std::to_string(successes) + "/" + std::to_string(args.seeds),
+         successes ? fmt(time_sum / successes, 1) : "-", fmt(contacts / args.seeds, 1),
+         fmt(robot_contacts / args.seeds, 1), fmt(covered / args.seeds, 1)}};
+    print_table("fig5 (zigzag, route pilot)", header, rows);
+    return {"<h2>Fig. 5: manoeuvring through a narrow corridor</h2><img src=\"fig5.svg\">" +
+            html_table(header, rows) + "<p>Data: fig5.csv, fig5_trajectories.csv</p>"};
+}
+
+// Fig. 6: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
+std::string fig6(const LabArgs& args, const fs::path& out) {
+    const sim::Scenario scenario = sim::load_scenario("two_obstacles");
+    std::ostringstream csv;
+    csv << "failed_links,seed,success,time_to_goal_s,path_deviation_m,wall_contacts,"
+           "robot_contacts\n";
+    std::vector<std::vector<std::string>> rows;
+    std::vector<sim::ManoeuvreRun> first_runs;
+    const std::vector<int> failures = {0, 5, 8, 9};
+    for (int failed : failures) {
+        int successes = 0;
+        double deviation = 0, time_sum = 0, wall_contacts = 0, robot_contacts = 0;
+        for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
+            progress("fig6 failed links " + std::to_string(failed) + ", seed",
+                     seed - args.first_seed + 1, args.seeds);
+            auto run = sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), failed,
+                                          kMaxTicks, 10);
+            successes += run.report.goal_reached;
+            deviation += run.report.path_deviation_m / args.seeds;
+            time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
+            wall_contacts += static_cast<double>(run.report.wall_contacts) / args.seeds;
+            robot_contacts += static_cast<double>(run.report.robot_contacts) / args.seeds;
+            csv << failed << "," << seed << "," << run.report.goal_reached << ","
+                << fmt(run.time_to_goal_s, 1) << "," << fmt(run.report.path_deviation_m, 3) << ","
+                << run.report.wall_contacts << "," << run.report.robot_contacts << "\n";
+            if (seed == args.first_seed)
+                first_runs.push_back(std::move(run));
+        }
+        rows.push_back({std::to_string(failed) + "/10",
+                        std::to_string(successes) + "/" + std::to_string(args.seeds),
+                        fmt(deviation, 2), successes ? fmt(time_sum / successes, 1) : "-",
+                        fmt(wall_contacts, 1), fmt(robot_contacts, 1)});
+    }
+    write_text_file(out / "fig6.csv", csv.str());
+    write_paths_csv(out / "fig6_trajectories.csv", first_runs, scenario.dt, 10);
+    const double panel = 40 * kPx + 70;
+    Svg svg(40 * kPx + 100, panel * 5);
+    draw_map(svg, 0, scenario, {}, true, "Desired manoeuvre");
+    for (std::size_t k = 0; k < first_runs.size(); ++k) {
+        draw_map(svg, panel * static_cast<double>(k + 1), scenario, first_runs[k].paths, false,
+                 std::to_string(failures[k]) + " of 10 links failed (seed " +
+                     std::to_string(args.first_seed) + ")");
+    }
+    write_text_file(out / "fig6.svg", svg.str());
+    const std::vector<std::string> header = {"links failed",       "success",
+                                             "path deviation (m)", "mean time (s)",
+                                             "wall contacts/run",  "robot contacts/run (pairs)"};
+    print_table("fig6 (two_obstacles, route pilot, seeds " + seed_range(args) + ")", header, rows);
+    return {"<h2>Fig. 6: robustness to communication failures</h2><img src=\"fig6.svg\">" +
+            html_table(header, rows) + "<p>Data: fig6.csv, fig6_trajectories.csv</p>"};
+}
+
+// One Fig. 7 panel: mu (left axis) and a distance (right axis) over time, forced times shaded.
+void draw_trace(Svg& svg, double top, const sim::Fig7Result& r, bool obstacle,
+                const std::string& title) {
+    const double t_end = r.trace.back().t;
+    double d_max = 0;
+    for (const auto& p : r.trace)
+        d_max = std::max(d_max, obstacle ? p.d_o : p.d_n);
+    const PlotArea f{0, t_end, 0, 1.0, 70, top + 30, 620, 200};
+    const PlotArea fd{0, t_end, 0, std::ceil(d_max), 70, top + 30, 620, 200};
+    svg.text(f.left + f.width / 2, top + 18, title, 13, "middle", "font-weight=\"bold\"");
+    for (std::size_t k = 0; k < r.trace.size(); ++k) {
+        if (r.trace[k].forced) {
+            const double dt = k + 1 < r.trace.size() ? r.trace[k + 1].t - r.trace[k].t : 0;
+            svg.rect(f.px(r.trace[k].t), f.top, dt / t_end * f.width + 0.5, f.height, "#ffd27f",
+                     "none", 0.5);
+        }
+    }
+    std::vector<sim::Vec2> mu, d;
+    for (const auto& p : r.trace) {
+        mu.emplace_back(p.t, p.mu);
+        d.emplace_back(p.t, obstacle ? p.d_o : p.d_n);
+    }
+    svg.polyline(fd, d, "#1f77b4", 1.5);
+    svg.polyline(f, mu, "#d62728", 1.8);
+    svg.axes(f, "time (s)", "mu", 5);
+    svg.right_axis(
+        fd, obstacle ? "d_O, distance to obstacle (m)" : "d_N, mean distance to 4 nearest (m)");
+    svg.legend(
+        f.left + 10, f.top + 14,
+        {{"#d62728", "mu (fuzzy weight of the operator's angle)"},
+         {"#1f77b4", obstacle ? "d_O (m)" : "d_N (m)"},
+         {"#ffd27f", obstacle ? "driven toward the obstacle" : "driven away from the swarm"}});
+}
+
+void write_trace_csv(const fs::path& path, const sim::Fig7Result& r) {
+    std::ostringstream csv;
+    csv << "t_s,mu,d_n_m,d_o_m,forced\n";
+    for (const auto& p : r.trace) {
+        csv << fmt(p.t, 3) << "," << fmt(p.mu, 5) << "," << fmt(p.d_n, 4) << "," << fmt(p.d_o, 4)
+            << "," << p.forced << "\n";
+    }
+    write_text_file(path, csv.str());
+}
+
+// Fig. 7: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
+std::string fig7(const LabArgs&, const fs::path& out) {
+    progress("fig7 run", 1, 2);
+    const auto a = sim::fig7_separation(1);
+    progress("fig7 run", 2, 2);
+    const auto b = sim::fig7_obstacle(1);
+    write_trace_csv(out / "fig7a.csv", a);
+    write_trace_csv(out / "fig7b.csv", b);
+    Svg svg(800, 560);
+    draw_trace(svg, 0, a, false, "Fig. 7a: a robot separated from the swarm twice");
+    draw_trace(svg, 280, b, true, "Fig. 7b: a robot driven toward an obstacle");
+    write_text_file(out / "fig7.svg", svg.str());
+    const std::vector<std::string> header = {"case", "mean mu before", "mean mu during"};
+    const std::vector<std::vector<std::string>> rows = {
+        {"(a) separated", fmt(a.mu_before, 3), fmt(a.mu_during, 3)},
+        {"(b) near obstacle", fmt(b.mu_before, 3), fmt(b.mu_during, 3)}};
+    print_table(
+        "fig7 (seed 1; before: 5 s before; during: the farthest half of each separation, "
+        "or within 1 m of the obstacle)",
+        header, rows);
+    return {"<h2>Fig. 7: the fuzzy controller's response</h2><img src=\"fig7.svg\">" +
+            html_table(header, rows) + "<p>Data: fig7a.csv, fig7b.csv</p>"};
+}
+
+// Couzin's phase diagram at four points, under each reading of the combination: which one
+// reproduces the states that Couzin et al. (2002) report there.
+using sim::CollectiveState;
+struct CouzinProbe {
+    double d_ro, d_ra;
+    const char* expected;             // as Couzin et al. name it there
+    CollectiveState state, or_state;  // the states that count as it
+};
+constexpr CouzinProbe kCouzinProbes[] = {
+    {0, 14, "swarm", CollectiveState::swarm, CollectiveState::swarm},
+    {2, 14, "torus", CollectiveState::torus, CollectiveState::torus},
+    {10, 10, "parallel", CollectiveState::dynamic_parallel, CollectiveState::highly_parallel},
+    {15, 3, "highly parallel", CollectiveState::highly_parallel, CollectiveState::highly_parallel}};
+
+bool as_couzin(CollectiveState state, const CouzinProbe& probe) {
+    return state == probe.state || state == probe.or_state;
+}
+
+// The heat map's label of a cell.
+const char* abbreviation(CollectiveState state) {
+    switch (state) {
+        case CollectiveState::swarm:
+            return "S";
+        case CollectiveState::torus:
+            return "T";
+        case CollectiveState::dynamic_parallel:
+            return "DP";
+        case CollectiveState::highly_parallel:
+            return "HP";
+    }
+    return "";
+}
+
+struct CouzinReading {
+    sim::Combination combination;
+    const char* name;  // the scenario's swarm.combine
+};
+constexpr CouzinReading kCouzinReadings[] = {
+    {sim::Combination::couzin_sums, "couzin_sums"},
+    {sim::Combination::couzin_unit_terms, "couzin_unit_terms"},
+    {sim::Combination::paper, "paper"}};
+
+std::string couzin_readings(const LabArgs& args, const fs::path& out) {
+    constexpr int kSeeds = 4;
+    std::ostringstream csv;
+    csv << "reading,d_ro_m,d_ra_m,expected,polarization,angular_momentum,state\n";
+    std::vector<std::vector<std::string>> rows;
+    int done = 0;
+    for (const auto& reading : kCouzinReadings) {
+        int matches = 0;
+        for (const auto& probe : kCouzinProbes) {
+            progress("couzin reading", ++done, 12);
+            const auto c =
+                sim::couzin_cell(probe.d_ro, probe.d_ra, kSeeds, 2000, reading.combination,
+                                 static_cast<std::uint64_t>(args.first_seed));
+            const bool match = as_couzin(c.state, probe);
+            matches += match;
+            csv << reading.name << "," << probe.d_ro << "," << probe.d_ra << "," << probe.expected
+                << "," << fmt(c.polarization, 4) << "," << fmt(c.angular_momentum, 4) << ","
+                << sim::collective_state_name(c.state) << "\n";
+            rows.push_back(
+                {reading.name, fmt(probe.d_ro, 0) + ", " + fmt(probe.d_ra, 0), probe.expected,
+                 fmt(c.polarization, 3), fmt(c.angular_momentum, 3),
+                 std::string(sim::collective_state_name(c.state)) + (match ? " (as Couzin)" : "")});
+        }
+        rows.push_back({reading.name, "", "", "", "", std::to_string(matches) + " of 4 as Couzin"});
+    }
+    write_text_file(out / "couzin_readings.csv", csv.str());
+    const std::vector<std::string> header = {"reading", "d_ro, d_ra (m)", "Couzin 2002", "p",
+                                             "m",       "state here"};
+    const std::string title = "couzin readings (N = 100, seeds " + std::to_string(args.first_seed) +
+                              "-" + std::to_string(args.first_seed + kSeeds - 1) + ")";
+    print_table(title, header, rows);
+    return "<h3>Which reading of Couzin et al. (2002) reproduces its phases</h3>" +
+           html_table(header, rows) + "<p>Data: couzin_readings.csv</p>";
+}
+
+// Couzin: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
+std::string couzin(const LabArgs& args, const fs::path& out) {
+    std::vector<double> steps;
+    for (double d = 0; d <= 15.0 + 1e-9; d += args.couzin_step)
+        steps.push_back(d);
+    const int seeds = std::max(1, (args.seeds + 4) / 5);
+    std::vector<sim::CouzinCell> cells;
+    std::ostringstream csv;
+    csv << "d_ro_m,d_ra_m,polarization,angular_momentum,state\n";
+    int done = 0;
+    for (double d_ro : steps) {
+        for (double d_ra : steps) {
+            progress("couzin cell", ++done, static_cast<int>(steps.size() * steps.size()));
+            cells.push_back(sim::couzin_cell(d_ro, d_ra, seeds, 2000, sim::Combination::couzin_sums,
+                                             static_cast<std::uint64_t>(args.first_seed)));
+            const auto& c = cells.back();
+            csv << d_ro << "," << d_ra << "," << fmt(c.polarization, 4) << ","
+                << fmt(c.angular_momentum, 4) << "," << sim::collective_state_name(c.state) << "\n";
+        }
+    }
+    write_text_file(out / "couzin.csv", csv.str());
+    const double cell_px = 52;
+    const double side = cell_px * static_cast<double>(steps.size());
+    Svg svg(2 * side + 220, side + 110);
+    for (int panel = 0; panel < 2; ++panel) {
+        const double left = 70 + panel * (side + 90);
+        svg.text(left + side / 2, 20, panel == 0 ? "polarization p" : "angular momentum m", 13,
+                 "middle", "font-weight=\"bold\"");
+        for (std::size_t k = 0; k < cells.size(); ++k) {
+            const auto& c = cells[k];
+            const double x = left + cell_px * static_cast<double>(k % steps.size());
+            const double y = 30 + side - cell_px * static_cast<double>(k / steps.size() + 1);
+            const double v = panel == 0 ? c.polarization : c.angular_momentum;
+            svg.rect(x, y, cell_px, cell_px, heat(v), "white");
+            svg.text(x + cell_px / 2, y + cell_px / 2 - 2, fmt(v, 2), 11);
+            svg.text(x + cell_px / 2, y + cell_px / 2 + 12, abbreviation(c.state), 10);
+        }
+        const double half = args.couzin_step / 2;
+        const PlotArea f{-half, 15 + half, -half, 15 + half, left, 30, side, side};
+        svg.axes(f, "delta r_a (m)", "delta r_o (m)", 6);
+    }
+    write_text_file(out / "couzin.svg", svg.str());
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& c : cells) {
+        rows.push_back({fmt(c.d_ro, 0), fmt(c.d_ra, 0), fmt(c.polarization, 3),
+                        fmt(c.angular_momentum, 3), sim::collective_state_name(c.state)});
+    }
+    const std::vector<std::string> header = {"d_ro (m)", "d_ra (m)", "p", "m", "state"};
+    print_table(
+        "couzin (N = 100, seeds 1-" + std::to_string(seeds) + ", mean over the last 50 s of 200 s)",
+        header, rows);
+    return {
+        "<h2>Couzin et al. (2002): collective states</h2><img src=\"couzin.svg\"><p>S swarm, "
+        "T torus, DP dynamic parallel, HP highly parallel (p &lt; 0.5: torus when m &gt; 0.5, "
+        "else swarm; p &gt; 0.9: highly parallel; otherwise dynamic parallel). The sweep uses "
+        "scenario <code>\"combine\": \"couzin\"</code>, which is Couzin's printed form "
+        "(couzin_sums): d_o sums the unit headings in the zone of orientation with the robot's "
+        "own, d_a the unit offsets in the zone of attraction, d = (d_o + d_a) / 2 unnormalised, "
+        "and neighbours in the zone of repulsion are seen all round. This is a 2-D version of a "
+        "3-D model: a disc of perception instead of a sphere, a blind sector of 90 degrees "
+        "instead of a cone, turns in the plane, so densities and the torus's shape differ "
+        "from the paper's.</p>" +
+        html_table(header, rows) + "<p>Data: couzin.csv</p>" + couzin_readings(args, out)};
+}
+
+int run_lab(const LabArgs& args) {
+    try {
+        const fs::path out(args.out);
+        fs::create_directories(out);
+        std::vector<std::string> sections;
+        const bool all = args.experiment == "all";
+        if (all || args.experiment == "fig5")
+            sections.push_back(fig5(args, out));
+        if (all || args.experiment == "fig6")
+            sections.push_back(fig6(args, out));
+        if (all || args.experiment == "fig7")
+            sections.push_back(fig7(args, out));
+        if (all || args.experiment == "couzin")
+            sections.push_back(couzin(args, out));
+        std::string html =
+            "<!doctype html><html><head><meta charset=\"utf-8\"><title>swarmpilot lab</title>"
+            "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}"
+            "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
+            "padding:4px 8px}img{max-width:100%}</style></head><body><h1>swarmpilot lab</h1>"
+            "<p>Seeds " +
+            seed_range(args) + ". Rerun: <code>swarmpilot lab " + args.experiment +
+            " --first-seed " + std::to_string(args.first_seed) + " --seeds " +
+            std::to_string(args.seeds) + "</code></p>";
+        for (const auto& s : sections)
+            html += s;
+        write_text_file(out / "index.html", html + "</body></html>\n");
+        std::cerr << "swarmpilot lab: wrote " << (out / "index.html").string() << "\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot lab: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace
+
+void add_lab_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<LabArgs>();
+    auto* cmd =
+        app.add_subcommand("lab", "Rerun the paper's experiments into CSV, SVG and index.html");
+    cmd->add_option("experiment", args->experiment, "fig5, fig6, fig7, couzin or all")
+        ->required()
+        ->check(CLI::IsMember({"fig5", "fig6", "fig7", "couzin", "all"}));
+    cmd->add_option("--seeds", args->seeds,
+                    "Seeds per condition (couzin uses one seed per 5 of these)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--first-seed", args->first_seed,
+                    "The first seed: tune on 1-20, report on held-out seeds such as 101-130")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--couzin-step", args->couzin_step,
+                    "Grid step of the Couzin sweep over d_ro and d_ra, 0-15 m")
+        ->check(CLI::Range(1.0, 15.0))
+        ->capture_default_str();
+    cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+    cmd->callback([&run, args] { run = [args] { return run_lab(*args); }; });
+}
+
+}  // namespace server

@@ -1,0 +1,159 @@
+#include "cli/serve_command.hpp"
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "db/database.hpp"
+#include "db/schema.hpp"
+#include "live/http_server.hpp"
+#include "live/operator_token.hpp"
+#include "live/origin_policy.hpp"
+#include "sim/scenario.hpp"
+
+namespace server {
+namespace {
+
+std::filesystem::path default_web_dir() {
+    if (const char* env = std::getenv("SWARMPILOT_WEB"))
+        return env;
+    return SWARM_DEFAULT_WEB_DIR;
+}
+
+struct ChosenToken {
+    std::string token;   // "" when the given one is unusable
+    std::string source;  // "--operator-token", "SWARMPILOT_OPERATOR_TOKEN", or "" when generated
+};
+
+// --operator-token, else $SWARMPILOT_OPERATOR_TOKEN, else a new random one.
+ChosenToken choose_token(const std::string& given) {
+    ChosenToken chosen{given, "--operator-token"};
+    if (chosen.token.empty()) {
+        if (const char* env = std::getenv("SWARMPILOT_OPERATOR_TOKEN"); env && *env)
+            chosen = {env, "SWARMPILOT_OPERATOR_TOKEN"};
+    }
+    if (chosen.token.empty())
+        return {generate_operator_token(), ""};
+    if (const auto problem = operator_token_problem(chosen.token)) {
+        std::cerr << "swarmpilot serve: " << chosen.source << ": " << *problem << "\n";
+        return {"", chosen.source};
+    }
+    return chosen;
+}
+
+// The operator URL. A token the server made up is printed, once, here: there is no other way to
+// learn it. One the operator gave is not, so that it stays out of logs and terminals.
+std::string operator_url(const std::string& url, const ChosenToken& chosen) {
+    if (chosen.source.empty())
+        return url + "?token=" + chosen.token +
+               "  (a new token each start; set "
+               "SWARMPILOT_OPERATOR_TOKEN to keep one)";
+    return url + "?token=<the token from " + chosen.source + ">";
+}
+
+int serve(ServerOptions options) {
+    if (!std::filesystem::is_regular_file(options.web_dir / "index.html")) {
+        std::cerr << "swarmpilot serve: no index.html in --web " << options.web_dir << "\n";
+        return 2;
+    }
+    const ChosenToken chosen = choose_token(options.operator_token);
+    if (chosen.token.empty())
+        return 2;
+    options.operator_token = chosen.token;
+    try {
+        {
+            db::Database store(options.db_path);
+            db::migrate(store);
+        }
+        HttpServer http(options);
+        const std::string url =
+            "http://" + host_for_url(options.host) + ":" + std::to_string(http.port()) + "/";
+        std::cout << "swarmpilot serving " << options.web_dir.string() << ", sessions in "
+                  << options.db_path << "\n";
+        if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
+            std::cout << crashed << " session(s) left open by an earlier crash marked crashed\n";
+        }
+        std::cout << "mission 1: " << options.scenario << "\n";
+        if (!is_loopback_host(options.host)) {
+            std::cout << "note: listening beyond loopback; browsers that reach this server by a "
+                         "name other than "
+                      << options.host << " need --allow-origin http://NAME:" << http.port() << "\n";
+        }
+        std::cout << "console: " << url << "\n"
+                  << "operator: " << operator_url(url, chosen) << "\n"
+                  << std::flush;
+        http.run();
+        std::cout << "swarmpilot: stopped\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot serve: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, std::function<int()>& run) {
+    auto options = std::make_shared<ServerOptions>();
+    ServerOptions& o = *options;
+    o.web_dir = default_web_dir();
+    auto* cmd = app.add_subcommand("serve", "Run the real-time server and the browser console");
+    cmd->add_option("--host", o.host, "Address to bind (loopback by default)")
+        ->capture_default_str();
+    cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
+    cmd->add_option("--db", o.db_path, "SQLite session store")->capture_default_str();
+    cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
+        ->capture_default_str();
+    cmd->add_option("--operator-token", o.operator_token,
+                    "Operator token, 16-128 of [A-Za-z0-9-._~] (default: "
+                    "$SWARMPILOT_OPERATOR_TOKEN, else a new random one)");
+    cmd->add_option("--allow-origin", o.allowed_origins,
+                    "A further web origin allowed to connect, e.g. http://console.example:8080 "
+                    "(loopback and the server's own origin always are)");
+    cmd->add_option("--web", o.web_dir, "Folder with the console's files")->capture_default_str();
+    cmd->add_option("--io-threads", o.io_threads, "Threads for sockets and mission ticks")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--sim-threads", o.sim_threads, "Threads for each mission's simulation step")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--work-threads", o.work_threads,
+                    "Threads for replays, session series and exports")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--max-clients", o.max_clients, "WebSocket connections; more get close 1013")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--send-buffer", o.send_buffer_bytes,
+                    "Kernel send buffer per connection, bytes")
+        ->check(CLI::Range(4096, 64 * 1024 * 1024))
+        ->capture_default_str();
+    cmd->add_option("--max-missions", o.max_missions, "Missions running at once")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--max-robots", o.max_robots, "Robots in a mission created over the API")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--stall-timeout", o.stall_timeout_s,
+                    "Seconds a write may stay unfinished before the client is dropped")
+        ->check(CLI::Range(0.1, 3600.0))
+        ->capture_default_str();
+    cmd->add_option("--request-timeout", o.request_timeout_s,
+                    "Seconds an HTTP request (headers and body) may take to arrive whole")
+        ->check(CLI::Range(1, 300))
+        ->capture_default_str();
+    cmd->add_option("--idle-timeout", o.idle_timeout_s,
+                    "Seconds without any data from a client (pings included) before it is closed")
+        ->check(CLI::Range(2, 86400))
+        ->capture_default_str();
+    cmd->add_option("--message-rate", o.message_rate,
+                    "Client messages a second allowed per connection (bursts of twice that)")
+        ->check(CLI::Range(1.0, 10000.0))
+        ->capture_default_str();
+    cmd->callback([&run, options] {
+        options->message_burst = 2 * options->message_rate;
+        run = [options] { return serve(*options); };
+    });
+}
+
+}  // namespace server

@@ -1,0 +1,166 @@
+#include "cli/sessions_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "db/schema.hpp"
+#include "db/session_store.hpp"
+#include "review/session_review.hpp"
+
+namespace server {
+namespace {
+
+struct SessionsArgs {
+    std::string db_path = "swarmpilot.db";
+    std::int64_t id = 0;
+    int limit = 20;
+    int every = 1;
+    std::string format = "csv";
+    std::string out;
+};
+
+// Opens an existing store, migrated; nullptr (with the reason on stderr) when it cannot be.
+std::unique_ptr<db::SessionStore> open_store(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path)) {
+        std::cerr << "swarmpilot sessions: no session store at " << path << " (see --db)\n";
+        return nullptr;
+    }
+    try {
+        auto store = std::make_unique<db::SessionStore>(path);
+        db::migrate(store->database());
+        return store;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot sessions: " << e.what() << "\n";
+        return nullptr;
+    }
+}
+
+int no_session(std::int64_t id) {
+    std::cerr << "swarmpilot sessions: no recorded session " << id << "\n";
+    return 2;
+}
+
+int list(db::SessionStore& store, int limit) {
+    std::printf("%6s  %-20s  %-14s  %8s  %6s  %10s  %s\n", "id", "started (UTC)", "mission",
+                "duration", "robots", "ended", "build");
+    for (const auto& s : store.list(0, limit)) {
+        std::printf("%6lld  %-20s  %-14s  %7.1fs  %6d  %10s  %s\n", static_cast<long long>(s.id),
+                    s.started_at.c_str(), s.mission_name.c_str(),
+                    static_cast<double>(s.last_tick) / s.tick_hz, s.robots,
+                    s.end_reason.value_or("recording").c_str(), s.build_id.c_str());
+    }
+    std::printf("%lld session(s) in all\n", static_cast<long long>(store.count()));
+    return 0;
+}
+
+int show(db::SessionStore& store, std::int64_t id) {
+    auto log = store.load(id);
+    if (!log)
+        return no_session(id);
+    auto j = session_json(log->session);
+    j["commands"] = log->commands.size();
+    j["events"] = log->events.size();
+    j["keyframes"] = log->keyframe_ticks.size();
+    j["hashes"] = log->hashes.size();
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
+Progress progress_on_stderr(const char* what) {
+    return [what](std::uint64_t done, std::uint64_t total) {
+        std::fprintf(stderr, "\r%s: tick %llu of %llu", what, static_cast<unsigned long long>(done),
+                     static_cast<unsigned long long>(total));
+    };
+}
+
+int export_csv(db::SessionStore& store, const SessionsArgs& a) {
+    const std::string out = a.out.empty() ? "session-" + std::to_string(a.id) + ".csv" : a.out;
+    try {
+        if (!export_session_csv(store, a.id, a.every, out, progress_on_stderr("export")))
+            return no_session(a.id);
+    } catch (const std::exception& e) {
+        std::cerr << "\nswarmpilot sessions export: " << e.what() << "\n";
+        return 1;
+    }
+    std::cerr << "\n";
+    std::cout << "wrote " << out << "\n";
+    return 0;
+}
+
+int verify(db::SessionStore& store, std::int64_t id) {
+    std::optional<VerifyReport> report;
+    try {
+        report = verify_session(store, id, progress_on_stderr("verify"));
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot sessions verify: " << e.what() << "\n";
+        return 1;
+    }
+    if (!report)
+        return no_session(id);
+    std::cerr << "\n";
+    if (report->divergence) {
+        std::printf(
+            "session %lld: MISMATCH at tick %llu (stored %016llx, replayed %016llx); "
+            "%llu hashes checked up to tick %llu\n",
+            static_cast<long long>(id), static_cast<unsigned long long>(report->divergence->tick),
+            static_cast<unsigned long long>(report->divergence->expected),
+            static_cast<unsigned long long>(report->divergence->actual),
+            static_cast<unsigned long long>(report->hashes_checked),
+            static_cast<unsigned long long>(report->last_tick));
+        return 1;
+    }
+    std::printf("session %lld: ok, %llu hashes match, ticks 0 to %llu\n",
+                static_cast<long long>(id), static_cast<unsigned long long>(report->hashes_checked),
+                static_cast<unsigned long long>(report->last_tick));
+    return 0;
+}
+
+}  // namespace
+
+void add_sessions_command(CLI::App& app, std::function<int()>& run) {
+    auto a = std::make_shared<SessionsArgs>();
+    auto* cmd = app.add_subcommand("sessions", "The recorded sessions: list, show, export, verify");
+    cmd->add_option("--db", a->db_path, "SQLite session store")->capture_default_str();
+    cmd->require_subcommand(1);
+    auto* list_cmd = cmd->add_subcommand("list", "Sessions, newest first");
+    list_cmd->add_option("--limit", a->limit, "How many")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    auto* show_cmd = cmd->add_subcommand("show", "One session as JSON");
+    show_cmd->add_option("id", a->id, "Session id")->required();
+    auto* export_cmd = cmd->add_subcommand("export", "Trajectories of a session, re-simulated");
+    export_cmd->add_option("id", a->id, "Session id")->required();
+    export_cmd->add_option("--format", a->format, "Output format")
+        ->check(CLI::IsMember({"csv"}))
+        ->capture_default_str();
+    export_cmd->add_option("--every", a->every, "Write every Nth tick")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    export_cmd->add_option("--out", a->out, "Output file (default session-ID.csv)");
+    auto* verify_cmd = cmd->add_subcommand(
+        "verify", "Re-simulate and check every stored hash (exit 1 on a mismatch)");
+    verify_cmd->add_option("id", a->id, "Session id")->required();
+
+    auto with_store = [a](auto body) {
+        return [a, body] {
+            auto store = open_store(a->db_path);
+            return store ? body(*store) : 2;
+        };
+    };
+    list_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return list(s, a->limit); });
+    });
+    show_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return show(s, a->id); });
+    });
+    export_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return export_csv(s, *a); });
+    });
+    verify_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return verify(s, a->id); });
+    });
+}
+
+}  // namespace server

@@ -1,0 +1,20 @@
+# swarm_live: HTTP + WebSocket (Boost.Beast/Asio), missions, replay viewers. Beast, Asio and
+# Boost.URL are compiled once, in boost_sources.cpp (separate compilation), and stay out of every
+# header that other modules include.
+file(GLOB LIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The build id (live/build_id.hpp) is written at every build, not at configure time.
+set(BUILD_ID_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
+add_custom_target(swarm_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${BUILD_ID_CPP}
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_id.cmake
+  BYPRODUCTS ${BUILD_ID_CPP}
+  COMMENT "swarmpilot build id")
+add_library(swarm_live STATIC ${LIVE_SOURCES} ${BUILD_ID_CPP})
+add_dependencies(swarm_live swarm_build_id)
+target_include_directories(swarm_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(swarm_live PUBLIC swarm_review swarm_proto Boost::headers Threads::Threads
+                                 PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
+                                             BOOST_ASIO_SEPARATE_COMPILATION
+                                             BOOST_ASIO_NO_DEPRECATED)

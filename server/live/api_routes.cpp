@@ -1,0 +1,276 @@
+#include "live/api_routes.hpp"
+
+#include <unistd.h>
+#include <charconv>
+
+#include <algorithm>
+#include <atomic>
+#include <nlohmann/json.hpp>
+
+#include "db/session_store.hpp"
+#include "live/operator_token.hpp"
+#include "live/request_target.hpp"
+#include "review/session_review.hpp"
+
+namespace server {
+namespace {
+
+using json = nlohmann::json;
+
+ApiReply plain_reply(int status, std::string content_type, std::string body) {
+    ApiReply reply;
+    reply.status = status;
+    reply.content_type = std::move(content_type);
+    reply.body = std::move(body);
+    return reply;
+}
+
+ApiReply json_reply(int status, const json& body) {
+    return plain_reply(status, "application/json", body.dump() + "\n");
+}
+
+ApiReply error_reply(int status, const std::string& message) {
+    return json_reply(status, {{"error", message}});
+}
+
+ApiReply method_not_allowed(const std::string& allow) {
+    ApiReply reply = error_reply(405, "method not allowed; use " + allow);
+    reply.allow = allow;
+    return reply;
+}
+
+json status_json(const MissionStatus& s) {
+    return {{"id", s.info.id},
+            {"name", s.info.name},
+            {"scenario", s.info.scenario},
+            {"tick_hz", s.info.tick_hz},
+            {"seed", s.seed},
+            {"tick", s.tick},
+            {"time", s.time},
+            {"paused", s.paused},
+            {"robots", s.robots},
+            {"clients", s.clients},
+            {"pilot", s.pilot ? json(*s.pilot) : json(nullptr)}};
+}
+
+// The whole of `text` as a decimal integer; nullopt for anything else (signs other than '-',
+// spaces, trailing characters, out of range).
+std::optional<std::int64_t> integer_of(std::string_view text) {
+    std::int64_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size())
+        return std::nullopt;
+    return value;
+}
+
+// The integer value of `key` in the target's query, or `fallback` when absent or malformed.
+std::int64_t query_integer(const std::string& target, std::string_view key, std::int64_t fallback) {
+    const auto parsed = RequestTarget::parse(target);
+    const auto text = parsed ? parsed->query_value(key) : std::nullopt;
+    const auto value = text ? integer_of(*text) : std::nullopt;
+    return value.value_or(fallback);
+}
+
+std::optional<std::int64_t> parse_id(const std::string& text) {
+    const auto id = integer_of(text);
+    return id && *id > 0 ? id : std::nullopt;
+}
+
+bool is_operator(const ApiRequest& request, const Hub& hub) {
+    static constexpr std::string_view kBearer = "Bearer ";
+    if (!request.authorization.starts_with(kBearer))
+        return false;
+    return tokens_equal(std::string_view(request.authorization).substr(kBearer.size()),
+                        hub.options().operator_token);
+}
+
+// POST /api/missions {"scenario": "zigzag" | {...}, "name"?: "...", "seed"?: N}
+ApiReply create_mission(const ApiRequest& request, Hub& hub) {
+    if (!hub.allows_origin(request.origin))
+        return error_reply(403, "origin " + request.origin + " is not allowed");
+    if (!is_operator(request, hub))
+        return error_reply(401, "needs the operator token: Authorization: Bearer TOKEN");
+    const json body = json::parse(request.body, nullptr, false);
+    if (!body.is_object())
+        return error_reply(400, "body: must be a JSON object");
+    for (const auto& [key, value] : body.items()) {
+        if (key != "scenario" && key != "name" && key != "seed")
+            return error_reply(400, "body." + key + ": unknown field");
+    }
+    if (!body.contains("scenario"))
+        return error_reply(400, "body.scenario: is required (a shipped name or a scenario object)");
+    const json& scenario_field = body["scenario"];
+    if (body.contains("name") &&
+        (!body["name"].is_string() || body["name"].get<std::string>().size() > 64))
+        return error_reply(400, "body.name: must be a string of at most 64 bytes");
+    if (body.contains("seed") && !body["seed"].is_number_unsigned())
+        return error_reply(400, "body.seed: must be an integer >= 0");
+    try {
+        sim::Scenario scenario;
+        if (scenario_field.is_string()) {
+            scenario = sim::load_shipped_scenario(scenario_field.get<std::string>());
+        } else if (scenario_field.is_object()) {
+            scenario = sim::parse_scenario(scenario_field.dump(), "body.scenario");
+        } else {
+            return error_reply(400, "body.scenario: must be a name or a scenario object");
+        }
+        if (body.contains("seed"))
+            scenario.seed = body["seed"].get<std::uint64_t>();
+        auto mission =
+            hub.missions().create(std::move(scenario), body.value("name", std::string()));
+        return json_reply(201, status_json(mission->status()));
+    } catch (const sim::ScenarioError& e) {
+        return error_reply(400, e.what());
+    } catch (const MissionRefused& e) {
+        return error_reply(e.status, e.what());
+    }
+}
+
+ApiReply mission_detail(const std::string& id_text, Hub& hub) {
+    const auto id = parse_id(id_text);
+    const auto mission = id ? hub.missions().find(*id) : nullptr;
+    if (!mission)
+        return error_reply(404, "no mission " + id_text);
+    json reply = status_json(mission->status());
+    reply["scenario_json"] = json::parse(mission->scenario().source_json, nullptr, false);
+    return json_reply(200, reply);
+}
+
+ApiReply list_sessions(const std::string& target, db::SessionStore& store) {
+    const auto offset = std::max<std::int64_t>(0, query_integer(target, "offset", 0));
+    const auto limit = std::clamp<std::int64_t>(query_integer(target, "limit", 50), 1, 500);
+    json sessions = json::array();
+    for (const auto& s : store.list(offset, limit))
+        sessions.push_back(session_json(s));
+    return json_reply(
+        200,
+        {{"total", store.count()}, {"offset", offset}, {"limit", limit}, {"sessions", sessions}});
+}
+
+ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
+    auto log = store.load(id);
+    if (!log)
+        return error_reply(404, "no recorded session " + std::to_string(id));
+    json reply = session_json(log->session);
+    json events = json::array();
+    for (const auto& e : log->events) {
+        json payload = json::parse(e.payload, nullptr, false);
+        events.push_back({{"tick", e.tick}, {"kind", e.kind}, {"payload", payload}});
+    }
+    json commands = json::array();
+    for (const auto& c : log->commands) {
+        commands.push_back({{"tick", c.tick},
+                            {"seq", c.seq},
+                            {"client", c.client},
+                            {"d_speed", c.command.d_speed},
+                            {"d_zones", c.command.d_zones},
+                            {"d_angle_deg", c.command.d_angle_deg}});
+    }
+    reply["events"] = events;
+    reply["commands"] = commands;
+    reply["keyframes"] = log->keyframe_ticks.size();
+    reply["hashes"] = log->hashes.size();
+    reply["scenario_json"] = json::parse(log->session.scenario_json, nullptr, false);
+    return json_reply(200, reply);
+}
+
+ApiReply session_export(std::int64_t id, const std::string& target, db::SessionStore& store) {
+    const auto every = std::clamp<std::int64_t>(query_integer(target, "every", 30), 1, 1000000);
+    static std::atomic<int> counter{0};
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("swarmpilot-export-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(counter++) + ".csv");
+    if (!export_session_csv(store, id, static_cast<int>(every), file))
+        return error_reply(404, "no recorded session " + std::to_string(id));
+    ApiReply reply = plain_reply(200, "text/csv; charset=utf-8", "");
+    reply.file = file;
+    reply.download_name = "session-" + std::to_string(id) + ".csv";
+    return reply;
+}
+
+// /api/sessions/ID[/series|/export.csv] against the store.
+ApiReply session_route(const std::string& path, const std::string& target,
+                       db::SessionStore& store) {
+    static constexpr std::string_view kPrefix = "/api/sessions/";
+    const std::string rest = path.substr(kPrefix.size());
+    const auto slash = rest.find('/');
+    const auto id = parse_id(rest.substr(0, slash));
+    const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
+    if (!id)
+        return error_reply(404, "no recorded session " + rest.substr(0, slash));
+    if (tail.empty())
+        return session_detail(*id, store);
+    if (tail == "/series") {
+        auto series = session_series(store, *id);
+        if (!series)
+            return error_reply(404, "no recorded session " + std::to_string(*id));
+        return plain_reply(200, "application/json", *series + "\n");
+    }
+    if (tail == "/export.csv")
+        return session_export(*id, target, store);
+    return error_reply(404, "no API route " + path);
+}
+
+}  // namespace
+
+std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
+    const std::string path = path_of(request.target);
+    if (path != "/api/sessions" && !path.starts_with("/api/sessions/"))
+        return std::nullopt;
+    if (request.method != "GET" && request.method != "HEAD")
+        return [] { return method_not_allowed("GET, HEAD"); };
+    return [path, target = request.target, db_path = hub.options().db_path] {
+        try {
+            db::SessionStore store(db_path);
+            if (path == "/api/sessions")
+                return list_sessions(target, store);
+            return session_route(path, target, store);
+        } catch (const std::exception& e) {
+            return error_reply(500, std::string("session store: ") + e.what());
+        }
+    };
+}
+
+std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
+    const std::string path = path_of(request.target);
+    const bool get = request.method == "GET" || request.method == "HEAD";
+    if (path == "/healthz") {
+        if (!get)
+            return method_not_allowed("GET, HEAD");
+        return plain_reply(200, "text/plain; charset=utf-8", "ok\n");
+    }
+    if (path == "/metrics") {
+        if (!get)
+            return method_not_allowed("GET, HEAD");
+        std::vector<MissionMetrics> missions;
+        for (const auto& m : hub.missions().all())
+            missions.push_back(m->metrics());
+        const auto r = hub.recorder_stats();
+        const RecorderMetrics recorder{
+            r.batches,     r.rows, r.queued_rows, r.keyframes_written, r.keyframes_deferred,
+            r.max_commit_s};
+        return plain_reply(200, "text/plain; version=0.0.4; charset=utf-8",
+                           render_metrics(hub.metrics(), missions, recorder));
+    }
+    if (path == "/api/missions") {
+        if (request.method == "POST")
+            return create_mission(request, hub);
+        if (!get)
+            return method_not_allowed("GET, HEAD, POST");
+        json list = json::array();
+        for (const auto& m : hub.missions().all())
+            list.push_back(status_json(m->status()));
+        return json_reply(200, list);
+    }
+    static constexpr std::string_view kMissionPrefix = "/api/missions/";
+    if (path.starts_with(kMissionPrefix)) {
+        if (!get)
+            return method_not_allowed("GET, HEAD");
+        return mission_detail(path.substr(kMissionPrefix.size()), hub);
+    }
+    if (path == "/api" || path.starts_with("/api/"))
+        return error_reply(404, "no API route " + path);
+    return std::nullopt;
+}
+
+}  // namespace server

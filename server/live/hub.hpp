@@ -1,0 +1,60 @@
+#pragma once
+// What the connections of one server share, and all that a connection may do with it: read the
+// options, count in the metrics, check an Origin, join and leave the set of live WebSockets, find
+// and create missions, hand slow work to the background jobs. One per server; the connections
+// hold it by shared_ptr, so it outlives the last of them. The owner (HttpServer) shuts it down.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string_view>
+
+#include "db/recorder.hpp"
+#include "live/background_jobs.hpp"
+#include "live/connection_set.hpp"
+#include "live/metrics.hpp"
+#include "live/mission_registry.hpp"
+#include "live/origin_policy.hpp"
+#include "live/server_options.hpp"
+
+namespace server {
+
+class Hub {
+public:
+    Hub(boost::asio::io_context& io, ServerOptions options, std::uint16_t bound_port);
+    Hub(const Hub&) = delete;
+    Hub& operator=(const Hub&) = delete;
+
+    // --- for connections (all thread-safe) ---
+    const ServerOptions& options() const { return options_; }
+    ServerMetrics& metrics() { return metrics_; }
+    bool allows_origin(std::string_view origin) const { return origins_.allows(origin); }
+    std::int64_t new_client_id() { return next_client_id_.fetch_add(1); }
+    // False when the server is full (--max-clients) or shutting down: the caller closes.
+    bool admit(std::int64_t client, std::weak_ptr<Closable> connection) {
+        return connections_.add(client, std::move(connection));
+    }
+    void forget(std::int64_t client) { connections_.remove(client); }
+    MissionRegistry& missions() { return missions_; }
+    BackgroundJobs& jobs() { return jobs_; }
+    db::RecorderStats recorder_stats() const { return recorder_.stats(); }
+
+    // --- for the owner ---
+    // Stops every mission and asks every WebSocket to close (1001); admits nobody after.
+    void begin_shutdown();
+    std::size_t open_connections() const { return connections_.size(); }
+    // Once the io threads have stopped: ends the background jobs and the recorded sessions.
+    void finish_shutdown();
+
+private:
+    const ServerOptions options_;
+    ServerMetrics metrics_;
+    OriginPolicy origins_;
+    db::Recorder recorder_;
+    MissionRegistry missions_;
+    ConnectionSet connections_;
+    BackgroundJobs jobs_;
+    std::atomic<std::int64_t> next_client_id_{1};
+};
+
+}  // namespace server

@@ -1,0 +1,158 @@
+#include "live/metrics.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace server {
+
+Histogram::Histogram(std::vector<double> upper_bounds)
+    : bounds_(std::move(upper_bounds)), counts_(bounds_.size() + 1) {}
+
+void Histogram::observe(double value) {
+    std::size_t bucket = 0;
+    while (bucket < bounds_.size() && value > bounds_[bucket])
+        ++bucket;
+    counts_[bucket].fetch_add(1, std::memory_order_relaxed);
+    const auto micros = static_cast<std::uint64_t>(std::llround(std::max(0.0, value) * 1e6));
+    sum_micros_.fetch_add(micros, std::memory_order_relaxed);
+}
+
+Histogram::Snapshot Histogram::snapshot() const {
+    Snapshot s;
+    s.upper_bounds = bounds_;
+    std::uint64_t running = 0;
+    for (const auto& count : counts_) {
+        running += count.load(std::memory_order_relaxed);
+        s.cumulative.push_back(running);
+    }
+    s.sum = static_cast<double>(sum_micros_.load(std::memory_order_relaxed)) / 1e6;
+    return s;
+}
+
+std::vector<double> tick_duration_buckets() {
+    return {0.00025, 0.0005, 0.001, 0.002, 0.003, 0.004, 0.005,
+            0.0075,  0.01,   0.015, 0.02,  0.033, 0.05,  0.1};
+}
+
+namespace {
+
+void family(std::ostringstream& out, const char* name, const char* type, const char* help) {
+    out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n';
+}
+
+template <class T>
+void sample(std::ostringstream& out, const std::string& name, const T& value) {
+    out << name << ' ' << value << '\n';
+}
+
+// A family of one sample without labels.
+template <class T>
+void single(std::ostringstream& out, const char* name, const char* type, const char* help,
+            const T& value) {
+    family(out, name, type, help);
+    sample(out, name, value);
+}
+
+void histogram(std::ostringstream& out, const std::string& labels, const Histogram::Snapshot& s) {
+    const char* name = "swarmpilot_tick_duration_seconds";
+    for (std::size_t i = 0; i < s.upper_bounds.size(); ++i) {
+        out << name << "_bucket{" << labels << ",le=\"" << s.upper_bounds[i] << "\"} "
+            << s.cumulative[i] << '\n';
+    }
+    out << name << "_bucket{" << labels << ",le=\"+Inf\"} " << s.cumulative.back() << '\n';
+    out << name << "_sum{" << labels << "} " << s.sum << '\n';
+    out << name << "_count{" << labels << "} " << s.cumulative.back() << '\n';
+}
+
+}  // namespace
+
+std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetrics>& missions,
+                           const RecorderMetrics& r) {
+    std::ostringstream out;
+    out.precision(9);
+    family(out, "swarmpilot_tick_duration_seconds", "histogram",
+           "Time one tick takes: step, frame encoding and hand-off to every client.");
+    for (const auto& mission : missions)
+        histogram(out, "mission=\"" + std::to_string(mission.id) + "\"", mission.tick_seconds);
+    family(out, "swarmpilot_ticks_total", "counter", "Ticks simulated.");
+    for (const auto& mission : missions)
+        out << "swarmpilot_ticks_total{mission=\"" << mission.id << "\"} " << mission.ticks << '\n';
+    family(out, "swarmpilot_ticks_late_total", "counter",
+           "Ticks that began more than one period after their scheduled time.");
+    for (const auto& mission : missions) {
+        out << "swarmpilot_ticks_late_total{mission=\"" << mission.id << "\"} "
+            << mission.ticks_late << '\n';
+    }
+    single(out, "swarmpilot_frames_sent_total", "counter", "State frames written to clients.",
+           m.frames_sent.load());
+    single(out, "swarmpilot_frames_dropped_total", "counter",
+           "State frames replaced by a newer one before a slow client could take them.",
+           m.frames_dropped.load());
+    family(out, "swarmpilot_clients", "gauge", "WebSocket clients by role.");
+    std::int64_t pilots = 0;
+    for (const auto& mission : missions)
+        pilots += mission.has_pilot ? 1 : 0;
+    out << "swarmpilot_clients{role=\"observer\"} " << m.observers.load() << '\n'
+        << "swarmpilot_clients{role=\"operator\"} " << m.operators.load() << '\n'
+        << "swarmpilot_clients{role=\"pilot\"} " << pilots << '\n'
+        << "swarmpilot_clients{role=\"replay\"} " << m.replay_viewers.load() << '\n'
+        << "swarmpilot_clients{role=\"none\"} " << m.unjoined.load() << '\n';
+    single(out, "swarmpilot_commands_accepted_total", "counter", "Pilot commands accepted.",
+           m.commands_accepted.load());
+    family(out, "swarmpilot_messages_rejected_total", "counter",
+           "Client messages answered with an error, by error code.");
+    for (std::size_t code = 0; code < proto::kErrorCodeCount; ++code) {
+        out << "swarmpilot_messages_rejected_total{reason=\""
+            << proto::error_code_name(static_cast<proto::ErrorCode>(code)) << "\"} "
+            << m.rejected[code].load() << '\n';
+    }
+    single(out, "swarmpilot_connections_total", "counter", "WebSocket connections accepted.",
+           m.connections_accepted.load());
+    single(out, "swarmpilot_accept_errors_total", "counter",
+           "Failed accepts (out of file descriptors, mostly); the server retries after 100 ms.",
+           m.accept_errors.load());
+    family(out, "swarmpilot_connections_refused_total", "counter",
+           "WebSocket upgrades refused, by reason.");
+    out << "swarmpilot_connections_refused_total{reason=\"origin\"} " << m.refused_origin.load()
+        << "\nswarmpilot_connections_refused_total{reason=\"full\"} " << m.refused_full.load()
+        << '\n';
+    family(out, "swarmpilot_connections_closed_total", "counter",
+           "WebSocket connections the server closed, by reason.");
+    out << "swarmpilot_connections_closed_total{reason=\"stalled\"} " << m.closed_stalled.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"too_big\"} " << m.closed_oversize.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"binary\"} " << m.closed_binary.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"flooding\"} " << m.closed_flooding.load()
+        << "\nswarmpilot_connections_closed_total{reason=\"idle\"} " << m.closed_idle.load()
+        << '\n';
+    single(out, "swarmpilot_outbound_queued_bytes", "gauge",
+           "Bytes waiting in the clients' send queues (frames and control messages).",
+           m.queued_bytes.load());
+    single(out, "swarmpilot_recorder_batches_total", "counter",
+           "Transactions the recorder committed.", r.batches);
+    single(out, "swarmpilot_recorder_rows_total", "counter", "Rows the recorder wrote.", r.rows);
+    single(out, "swarmpilot_recorder_queued_rows", "gauge", "Rows waiting for the recorder.",
+           r.queued_rows);
+    single(out, "swarmpilot_recorder_keyframes_written_total", "counter", "Keyframes recorded.",
+           r.keyframes_written);
+    single(out, "swarmpilot_recorder_keyframes_deferred_total", "counter",
+           "Keyframes put off because the disk was behind (offered again the next tick).",
+           r.keyframes_deferred);
+    single(out, "swarmpilot_recorder_commit_seconds_max", "gauge", "The longest commit so far.",
+           r.max_commit_s);
+    single(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.",
+           resident_memory_bytes());
+    return out.str();
+}
+
+std::uint64_t resident_memory_bytes() {
+    std::ifstream statm("/proc/self/statm");
+    std::uint64_t size = 0, resident = 0;
+    if (!(statm >> size >> resident))
+        return 0;
+    return resident * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+}  // namespace server

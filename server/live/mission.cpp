@@ -1,0 +1,500 @@
+#include "live/mission.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "db/keyframe.hpp"
+#include "db/recorder.hpp"
+#include "live/build_id.hpp"
+#include "live/pilot_seat.hpp"
+#include "live/wall_clock.hpp"
+#include "proto/frame.hpp"
+#include "sim/simulation.hpp"
+#include "sim/worker_pool.hpp"
+
+namespace server {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+namespace {
+
+json optional_id(std::optional<std::int64_t> id) {
+    return id ? json(*id) : json(nullptr);
+}
+
+}  // namespace
+
+struct Mission::Impl : std::enable_shared_from_this<Impl> {
+    Impl(asio::io_context& io, MissionConfig c, ServerMetrics& m)
+        : strand(asio::make_strand(io)),
+          timer(strand),
+          config(std::move(c)),
+          metrics(m),
+          period(std::chrono::duration_cast<Clock::duration>(
+              std::chrono::duration<double>(config.scenario.dt))),
+          tick_seconds(tick_duration_buckets()) {
+        // 1/dt to a millionth: dt = 0.0333333333333333 is meant as 30 Hz.
+        info = {config.id, config.name, config.scenario.name,
+                std::round(1e6 / config.scenario.dt) / 1e6};
+        if (config.sim_threads > 1)
+            pool = std::make_unique<sim::WorkerPool>(config.sim_threads);
+        make_simulation();
+        begin_session();
+        publish_frame();
+        update_status();
+    }
+
+    // --- recording ---------------------------------------------------------------------------
+
+    void begin_session() {
+        if (!config.recorder)
+            return;
+        session = config.recorder->begin_session({config.name, config.scenario.source_json,
+                                                  config.scenario.seed, std::string(build_id()),
+                                                  info.tick_hz, config.scenario.swarm.count});
+        session_open = true;
+        keyframe_due = true;
+        record_tick();
+    }
+
+    void end_session(const std::string& reason) {
+        if (!config.recorder || !session_open)
+            return;
+        config.recorder->end_session(session, reason);
+        session_open = false;
+    }
+
+    // The hash of every tick; a keyframe when one is due and the recorder is not behind (else it
+    // stays due and is offered again next tick).
+    void record_tick() {
+        if (!config.recorder)
+            return;
+        const auto tick = simulation->tick();
+        config.recorder->hash(session, tick, simulation->state_hash());
+        if (tick % static_cast<std::uint64_t>(config.keyframe_every_ticks) == 0)
+            keyframe_due = true;
+        if (keyframe_due)
+            keyframe_due =
+                !config.recorder->keyframe(session, tick, db::encode_keyframe(simulation->state()));
+    }
+
+    // What changes nothing in the simulation; the state-changing inputs have typed calls.
+    void record_event(const std::string& kind, const json& fields) {
+        if (config.recorder)
+            config.recorder->event(session, simulation->tick(), kind, fields.dump());
+    }
+
+    void record_action(db::MissionAction action, std::int64_t by) {
+        if (config.recorder)
+            config.recorder->mission_action(session, simulation->tick(), action, by);
+    }
+
+    // --- ticking -----------------------------------------------------------------------------
+
+    void make_simulation() {
+        sim::SimulationOptions options;
+        if (pool)
+            options.parallel_for = pool->parallel_for();
+        simulation = std::make_unique<sim::Simulation>(config.scenario, options);
+        pending = {};
+    }
+
+    // The next expiry is the previous one plus the period, never "now plus the period", so the
+    // rate does not drift with the time each tick takes.
+    void schedule() {
+        next_tick += period;
+        timer.expires_at(next_tick);
+        timer.async_wait([self = shared_from_this(), generation = generation](auto ec) {
+            if (ec || self->stopped || generation != self->generation)
+                return;
+            self->tick();
+        });
+    }
+
+    void restart_schedule() {
+        ++generation;  // a wait already due from before pause/resume must not tick twice
+        next_tick = Clock::now();
+        schedule();
+    }
+
+    void tick() {
+        const auto began = Clock::now();
+        if (began - next_tick > period)
+            ticks_late.fetch_add(1, std::memory_order_relaxed);
+        // Far behind (a suspended process, an overloaded machine): take up the schedule from now
+        // rather than run a burst of catch-up ticks.
+        if (began - next_tick > std::chrono::seconds(1))
+            next_tick = began;
+        simulation->step(pending);
+        pending = {};
+        record_tick();
+        ticks.fetch_add(1, std::memory_order_relaxed);
+        publish_frame();
+        broadcast_frame();
+        if (presence_dirty)
+            broadcast_presence();
+        update_status();
+        tick_seconds.observe(std::chrono::duration<double>(Clock::now() - began).count());
+        schedule();
+    }
+
+    // --- sending -----------------------------------------------------------------------------
+
+    void publish_frame() {
+        auto frame = proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused);
+        frame.sent_at = unix_now();
+        auto bytes = std::make_shared<std::string>();
+        proto::encode_frame(frame, *bytes);
+        last_frame = std::move(bytes);
+    }
+
+    template <class Send>
+    void for_each_client(Send&& send) {
+        for (const auto& member : members) {
+            if (auto client = member.client.lock())
+                send(*client);
+        }
+    }
+
+    void broadcast_frame() {
+        for_each_client([&](MissionClient& c) { c.send_frame(last_frame); });
+        for (const auto& member : members) {
+            if (member.focus)
+                send_telemetry(member);
+        }
+    }
+
+    void send_telemetry(const MissionMember& to) {
+        reply(to, proto::make_robot_telemetry(
+                      proto::robot_telemetry(*simulation, static_cast<std::size_t>(*to.focus))));
+    }
+
+    void broadcast_control(const std::string& text) {
+        const SharedBytes message = make_shared_bytes(text);
+        for_each_client([&](MissionClient& c) { c.send_control(message); });
+    }
+
+    void broadcast_presence() {
+        presence_dirty = false;
+        std::vector<proto::ClientInfo> clients;
+        clients.reserve(members.size());
+        for (const auto& m : members)
+            clients.push_back({m.id, m.name, m.role});
+        broadcast_control(proto::make_presence(clients, seat.pilot()));
+    }
+
+    // Presence goes out with the next tick, so that a crowd joining at once costs one message a
+    // tick rather than one per join; a paused mission has no ticks and sends it at once.
+    void presence_changed() {
+        presence_dirty = true;
+        if (paused)
+            broadcast_presence();
+    }
+
+    void announce(const std::string& kind, const json& fields) {
+        broadcast_control(proto::make_event(kind, simulation->tick(), fields));
+    }
+
+    void event(const std::string& kind, const json& fields) {
+        record_event(kind, fields);
+        announce(kind, fields);
+    }
+
+    MissionMember* find(std::int64_t id) {
+        for (auto& m : members) {
+            if (m.id == id)
+                return &m;
+        }
+        return nullptr;
+    }
+
+    void reply(const MissionMember& to, const std::string& text) {
+        if (auto client = to.client.lock())
+            client->send_control(make_shared_bytes(text));
+    }
+
+    void refuse(const MissionMember& to, proto::ErrorCode code, const std::string& message,
+                std::optional<std::int64_t> ref_seq = std::nullopt) {
+        metrics.count_rejection(code);
+        reply(to, proto::make_error_message(code, message, ref_seq));
+    }
+
+    void update_status() {
+        std::lock_guard lock(status_mutex);
+        status.info = info;
+        status.seed = config.scenario.seed;
+        status.session = session;
+        status.tick = simulation->tick();
+        status.time = simulation->time();
+        status.paused = paused;
+        status.robots = simulation->robots().size();
+        status.clients = members.size();
+        status.pilot = seat.pilot();
+    }
+
+    // --- members -----------------------------------------------------------------------------
+
+    void join(MissionMember member) {
+        members.push_back(member);
+        record_event("join", {{"client", member.id},
+                              {"name", member.name},
+                              {"role", proto::role_name(member.role)}});
+        reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
+        if (auto client = member.client.lock())
+            client->send_frame(last_frame);
+        presence_changed();
+        update_status();
+    }
+
+    void leave(std::int64_t id) {
+        std::erase_if(members, [id](const MissionMember& m) { return m.id == id; });
+        record_event("leave", {{"client", id}});
+        if (seat.leave(id)) {
+            event("release_control", {{"previous", id}, {"reason", "disconnected"}});
+        }
+        presence_changed();
+        update_status();
+    }
+
+    // --- what members ask --------------------------------------------------------------------
+
+    bool require_pilot(const MissionMember& m, const char* what,
+                       std::optional<std::int64_t> ref_seq = std::nullopt) {
+        if (seat.may_steer(m.id))
+            return true;
+        refuse(m, proto::ErrorCode::forbidden,
+               std::string(what) + ": only the pilot may do this; an operator sends take_control",
+               ref_seq);
+        return false;
+    }
+
+    void on(MissionMember& m, const proto::Command& c) {
+        if (!require_pilot(m, "command", c.seq))
+            return;
+        const sim::ManualCommand merged = sim::merge_commands(pending, c.command);
+        if (const auto problem = sim::validate_command(merged); !problem.empty()) {
+            refuse(m, proto::ErrorCode::bad_value,
+                   "command: together with the commands already taken for tick " +
+                       std::to_string(simulation->tick() + 1) + ", " + problem,
+                   c.seq);
+            return;
+        }
+        pending = merged;
+        if (config.recorder) {
+            config.recorder->command(session, simulation->tick() + 1, c.seq,
+                                     std::to_string(m.id) + " " + m.name, c.command);
+        }
+        metrics.commands_accepted.fetch_add(1, std::memory_order_relaxed);
+        reply(m, proto::make_ack(c.seq, simulation->tick() + 1));
+    }
+
+    void on(MissionMember& m, const proto::TakeControl&) {
+        const auto result = seat.take(m.id, m.role);
+        if (result.outcome == PilotSeat::Take::needs_operator) {
+            refuse(m, proto::ErrorCode::forbidden,
+                   "take_control: needs the operator role (hello with the operator token)");
+            return;
+        }
+        if (result.outcome == PilotSeat::Take::already_pilot)
+            return;
+        pending = {};  // the previous pilot's last commands do not act for the new one
+        event("take_control",
+              {{"pilot", m.id}, {"name", m.name}, {"previous", optional_id(result.previous)}});
+        broadcast_presence();
+        update_status();
+    }
+
+    void on(MissionMember& m, const proto::ReleaseControl&) {
+        if (!require_pilot(m, "release_control"))
+            return;
+        seat.release(m.id);
+        event("release_control", {{"previous", m.id}, {"reason", "released"}});
+        broadcast_presence();
+        update_status();
+    }
+
+    void on(MissionMember& m, const proto::SetLinks& links) {
+        if (!require_pilot(m, "set_links"))
+            return;
+        const auto count = static_cast<std::int64_t>(simulation->robots().size());
+        for (std::size_t k = 0; k < links.robots.size(); ++k) {
+            const auto robot = links.robots[k];
+            if (robot >= count) {
+                refuse(m, proto::ErrorCode::bad_value,
+                       "set_links.robots[" + std::to_string(k) + "]: no robot " +
+                           std::to_string(robot) + " (the mission has " + std::to_string(count) +
+                           ")");
+                return;
+            }
+        }
+        for (const auto robot : links.robots)
+            simulation->set_link(static_cast<int>(robot), links.up);
+        if (config.recorder)
+            config.recorder->link_change(session, simulation->tick(),
+                                         {links.robots, links.up, m.id});
+        announce("links", {{"robots", links.robots}, {"up", links.up}, {"by", m.id}});
+        if (paused)
+            show_now();
+    }
+
+    void on(MissionMember& m, const proto::MissionAction& a) {
+        if (!require_pilot(m, "mission"))
+            return;
+        switch (a.action) {
+            case proto::MissionVerb::pause:
+                if (paused)
+                    return;
+                paused = true;
+                ++generation;
+                timer.cancel();
+                record_action(db::MissionAction::pause, m.id);
+                announce("pause", {{"by", m.id}});
+                show_now();
+                return;
+            case proto::MissionVerb::resume:
+                if (!paused)
+                    return;
+                paused = false;
+                record_action(db::MissionAction::resume, m.id);
+                announce("resume", {{"by", m.id}});
+                restart_schedule();
+                update_status();
+                return;
+            case proto::MissionVerb::reset:
+                // A reset ends the recorded session; the fresh run is a session of its own.
+                record_action(db::MissionAction::reset, m.id);
+                end_session("reset");
+                make_simulation();
+                begin_session();
+                announce("reset", {{"by", m.id}});
+                show_now();
+                return;
+        }
+    }
+
+    // Anyone may watch one robot closely; it changes nothing in the mission.
+    void on(MissionMember& m, const proto::Focus& f) {
+        const auto count = static_cast<std::int64_t>(simulation->robots().size());
+        if (f.robot && *f.robot >= count) {
+            refuse(m, proto::ErrorCode::bad_value,
+                   "focus.robot: no robot " + std::to_string(*f.robot) + " (the mission has " +
+                       std::to_string(count) + ")");
+            return;
+        }
+        m.focus = f.robot;
+        if (m.focus)
+            send_telemetry(m);
+    }
+
+    template <class Other>
+    void on(MissionMember& m, const Other&) {
+        refuse(m, proto::ErrorCode::forbidden, "this message is not for a live mission");
+    }
+
+    // Outside the tick (paused, or a reset): a frame now, so that viewers see the change.
+    void show_now() {
+        publish_frame();
+        broadcast_frame();
+        if (presence_dirty)
+            broadcast_presence();
+        update_status();
+    }
+
+    asio::strand<asio::io_context::executor_type> strand;
+    asio::steady_timer timer;
+    MissionConfig config;
+    ServerMetrics& metrics;
+    const Clock::duration period;
+    proto::MissionInfo info;
+
+    std::unique_ptr<sim::WorkerPool> pool;
+    std::unique_ptr<sim::Simulation> simulation;
+    sim::ManualCommand pending;  // what the next tick applies
+    std::vector<MissionMember> members;
+    PilotSeat seat;
+    SharedBytes last_frame;
+    bool presence_dirty = false;
+    std::int64_t session = 0;
+    bool session_open = false;
+    bool keyframe_due = false;
+    bool paused = false;
+    bool stopped = false;
+    Clock::time_point next_tick;
+    std::uint64_t generation = 0;
+
+    Histogram tick_seconds;
+    std::atomic<std::uint64_t> ticks{0}, ticks_late{0};
+    mutable std::mutex status_mutex;
+    MissionStatus status;
+};
+
+Mission::Mission(asio::io_context& io, MissionConfig config, ServerMetrics& metrics)
+    : impl_(std::make_shared<Impl>(io, std::move(config), metrics)) {}
+
+Mission::~Mission() = default;
+
+void Mission::start() {
+    asio::post(impl_->strand, [impl = impl_] { impl->restart_schedule(); });
+}
+
+void Mission::stop() {
+    asio::post(impl_->strand, [impl = impl_] {
+        impl->stopped = true;
+        impl->timer.cancel();
+    });
+}
+
+void Mission::end_recording() {
+    impl_->end_session("shutdown");
+}
+
+const proto::MissionInfo& Mission::info() const {
+    return impl_->info;
+}
+
+const sim::Scenario& Mission::scenario() const {
+    return impl_->config.scenario;
+}
+
+MissionStatus Mission::status() const {
+    std::lock_guard lock(impl_->status_mutex);
+    return impl_->status;
+}
+
+MissionMetrics Mission::metrics() const {
+    MissionMetrics m;
+    m.id = impl_->info.id;
+    m.ticks = impl_->ticks.load();
+    m.ticks_late = impl_->ticks_late.load();
+    m.has_pilot = status().pilot.has_value();
+    m.tick_seconds = impl_->tick_seconds.snapshot();
+    return m;
+}
+
+void Mission::join(MissionMember member) {
+    asio::post(impl_->strand, [impl = impl_, member = std::move(member)] { impl->join(member); });
+}
+
+void Mission::leave(std::int64_t client_id) {
+    asio::post(impl_->strand, [impl = impl_, client_id] { impl->leave(client_id); });
+}
+
+void Mission::receive(std::int64_t client_id, proto::ClientMessage message) {
+    asio::post(impl_->strand, [impl = impl_, client_id, message = std::move(message)] {
+        MissionMember* member = impl->find(client_id);
+        if (!member)
+            return;  // left in the meantime
+        std::visit([&](const auto& m) { impl->on(*member, m); }, message);
+    });
+}
+
+}  // namespace server

@@ -1,0 +1,37 @@
+#pragma once
+// Which web pages may open the WebSocket or call the API: the defence against a page on another
+// site steering the swarm through a visitor's browser (cross-site WebSocket hijacking) and against
+// DNS rebinding (a foreign name that resolves to loopback still carries its foreign Origin).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace server {
+
+// The one loopback test of the server: "localhost", any 127.0.0.0/8 address and ::1, the IPv6
+// one with or without brackets ("::1" as --host takes it, "[::1]" as a URL writes it).
+bool is_loopback_host(std::string_view host);
+
+// `host` as the host part of a URL: an IPv6 address in brackets, anything else as it is.
+std::string host_for_url(const std::string& host);
+
+class OriginPolicy {
+public:
+    // Allowed: pages served from a loopback host (localhost, 127.0.0.0/8, [::1]) on any port,
+    // from `bound_host`:`port` (the server's own origin), and the origins listed in `extra`
+    // exactly as a browser sends them ("http://console.example:8080").
+    OriginPolicy(const std::string& bound_host, std::uint16_t port, std::vector<std::string> extra);
+
+    // `origin` is the request's Origin header, empty when it has none. Requests without one come
+    // from programs rather than browser pages (browsers always send it on a WebSocket upgrade),
+    // and are allowed: the token, not the Origin, guards them.
+    bool allows(std::string_view origin) const;
+
+private:
+    std::string own_origin_;
+    std::vector<std::string> extra_;
+};
+
+}  // namespace server

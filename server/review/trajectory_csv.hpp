@@ -1,0 +1,32 @@
+#pragma once
+// trajectories.csv, the one trajectory format of a headless run and of a recorded session's export.
+#include <cstdio>
+#include <filesystem>
+
+namespace sim {
+class Simulation;
+}
+
+namespace server {
+
+// Writes `tick,robot,x,y,heading,speed,mu,link` rows: metres, radians, m/s, link 1 = up.
+// Numbers are the shortest text that reads back to the same double, so equal runs give
+// byte-identical files.
+class TrajectoryWriter {
+public:
+    // Throws std::runtime_error naming the path when it cannot be created.
+    explicit TrajectoryWriter(const std::filesystem::path& path);
+    ~TrajectoryWriter();
+    TrajectoryWriter(const TrajectoryWriter&) = delete;
+    TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+
+    void write(const sim::Simulation& simulation);
+    // Flushes and closes; throws when the disk refused any of it.
+    void close();
+
+private:
+    std::FILE* file_ = nullptr;
+    std::filesystem::path path_;
+};
+
+}  // namespace server
