@@ -5,14 +5,6 @@
 
 namespace sim {
 
-int NeighborGrid::cell_x(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - bounds_.x0) / cell_)), 0, nx_ - 1);
-}
-
-int NeighborGrid::cell_y(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - bounds_.y0) / cell_)), 0, ny_ - 1);
-}
-
 void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m) {
     constexpr double kMaxCells = 4.0e6;
     bounds_ = bounds;

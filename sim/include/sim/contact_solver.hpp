@@ -5,6 +5,11 @@
 // positions), so the result depends neither on robot order nor on the number of threads. Robots
 // that a crowd still squeezes after kContactRounds rounds do not move this tick: they go back to
 // where they started it, where no two overlapped.
+//
+// Only the first round looks at every robot. A later round re-examines the robots whose result
+// can have changed: those that moved and those near where a moved robot was or is. Any other
+// robot had no push (else it would have moved), and its neighbourhood is as it was, so its
+// result is what the full pass would compute again: the outcome is the same, bit for bit.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -37,16 +42,27 @@ public:
     std::span<const std::uint8_t> moved() const { return moved_; }
 
 private:
-    // One pass over every robot from the same positions: the push that would end its overlaps,
-    // whether it overlaps beyond the slop, whether it touches, the contacts it began with
-    // higher-numbered robots. Returns whether any robot overlaps beyond the slop.
+    // Rebuilds the grid over `positions`, then for every robot (`all`) or for those that the
+    // last apply_pushes can have changed (list_affected), from the same positions: the push that
+    // would end its overlaps, whether it overlaps beyond the slop, whether it touches, the contacts
+    // it began with higher-numbered robots. Returns whether any robot overlaps beyond the slop.
     bool examine(double radius, std::span<const Vec2> before, std::span<const Vec2> positions,
-                 const ParallelFor& parallel_for);
+                 const ParallelFor& parallel_for, bool all);
+    void examine_robot(std::uint32_t i, double radius, std::span<const Vec2> before,
+                       std::span<const Vec2> positions);
+    // Moves every robot with a push; lists them in moved_now_ (their old places in moved_from_).
+    void apply_pushes(const World& world, double radius, std::span<Vec2> positions,
+                      const ParallelFor& parallel_for);
+    // robots_ := the robots that moved, and every robot within a cell of where one was or is.
+    void list_affected(std::span<const Vec2> positions);
 
     NeighborGrid grid_;
     std::vector<Vec2> push_;
     std::vector<std::uint8_t> overlapping_, touching_, moved_;
     std::vector<std::uint32_t> began_;
+    std::vector<std::uint32_t> moved_now_, robots_;
+    std::vector<Vec2> moved_from_;
+    std::vector<std::uint8_t> listed_;
 };
 
 }  // namespace sim

@@ -2,6 +2,7 @@
 // A uniform grid over robot positions, rebuilt every tick (counting sort, no allocation once
 // warm), so that finding the robots within r of one robot costs O(local density), not O(N).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -47,8 +48,13 @@ public:
     std::span<const std::uint32_t> items() const { return items_; }
 
 private:
-    int cell_x(double x) const;
-    int cell_y(double y) const;
+    // Inline: every candidate query asks both, and the call cost showed in profiles.
+    int cell_x(double x) const {
+        return std::clamp(static_cast<int>(std::floor((x - bounds_.x0) / cell_)), 0, nx_ - 1);
+    }
+    int cell_y(double y) const {
+        return std::clamp(static_cast<int>(std::floor((y - bounds_.y0) / cell_)), 0, ny_ - 1);
+    }
 
     Box bounds_;
     double cell_ = 1.0;

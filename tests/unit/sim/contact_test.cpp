@@ -150,3 +150,20 @@ TEST(Contacts, SpawningRefusesABoxWithoutRoomForSolidRobots) {
         EXPECT_NE(std::string(e.what()).find("swarm.spawn.box"), std::string::npos) << e.what();
     }
 }
+
+// Later rounds of the solver re-examine only the robots a push can have changed. The state hash
+// below was computed by the solver that re-examined every robot in every round (main at 7cbef62,
+// `swarmpilot run --ticks 300` of this scenario): the shortcut must not change a bit.
+TEST(Contacts, ReexaminingOnlyWhatAPushCanChangeGivesTheFullPassesResult) {
+    sim::Simulation simulation(sim::parse_scenario(R"({"name": "packed",
+        "world": {"bounds": [0, 0, 60, 60]},
+        "swarm": {"count": 400, "spawn": {"box": [20, 20, 29, 29]}, "heading_deg": "random",
+                  "speed": 1.0, "min_speed": 0.1, "max_speed": 3.0, "robot_radius": 0.15,
+                  "zones": {"zor": 0.5, "zoo": 1.0, "zoa": 3.0}, "zone_scale": [0.4, 2.5],
+                  "turn_rate_deg_s": 120, "fov_deg": 360, "noise_rad": 0.1},
+        "sim": {"dt": 0.0333333333333333, "seed": 1}})"));
+    for (int t = 0; t < 300; ++t)
+        simulation.step();
+    EXPECT_EQ(simulation.state().contacts.robot, 1756u);
+    EXPECT_EQ(simulation.state_hash(), 0x6e0c19311c750128u);
+}
