@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -96,7 +97,8 @@ TEST(Http, TheServerAcceptsAgainAfterRunningOutOfFileDescriptors) {
     const auto reply = http_get(server.port(), "/healthz");
     EXPECT_EQ(reply.status, 200);
     EXPECT_GE(metric(server.port(), "swarmpilot_accept_errors_total"), 1);
-    EXPECT_NE(server.stop(SIGTERM), -1);
+    const int status = server.stop(SIGTERM);  // also reads the rest of its output
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
     EXPECT_NE(server.output().find("accept failed (Too many open files)"), std::string::npos)
         << server.output();
     EXPECT_NE(server.output().find("accepting again after"), std::string::npos);
