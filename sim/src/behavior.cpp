@@ -1,6 +1,7 @@
 #include "sim/behavior.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace sim {
 
@@ -11,42 +12,51 @@ ZoneSums::ZoneSums(const Vec2& direction, const ZoneRadii& radii, double cos_hal
       zoa2_(radii.zoa * radii.zoa),
       cos_half_fov_(cos_half_fov),
       blind_in_zor_(blind_in_zor) {
+    sum_.fill(Vec2::Zero());
     nearest_.fill(radii.zoa);
 }
 
-void ZoneSums::add_perceived(const Vec2& offset, const Vec2& other_direction, double d2) {
-    const double d = std::sqrt(d2);
-    const Vec2 unit = offset / d;
-    if (cos_half_fov_ > -1.0 && (blind_in_zor_ || d >= radii_.zor) &&
-        unit.dot(direction_) < cos_half_fov_) {
-        return;  // in the blind angle behind
-    }
-    if (d < radii_.zor) {
-        sum_r_ += unit;
-        ++n_r_;
-    } else if (d < radii_.zoo) {
-        sum_o_ += other_direction;  // already unit length: v_j / |v_j|
-        ++n_o_;
-    } else {
-        sum_a_ += unit;
-        ++n_a_;
-    }
-    if (d < nearest_[3]) {
-        std::size_t k = 3;
-        for (; k > 0 && nearest_[k - 1] > d; --k)
-            nearest_[k] = nearest_[k - 1];
-        nearest_[k] = d;
+void ZoneSums::add_in_range(std::span<const Vec2> offsets, std::span<const Vec2> other_directions) {
+    // In chunks: first every distance and unit offset (independent of each other), then the sums
+    // in the given order, so each zone's sum is added up exactly as one add() after another.
+    constexpr std::size_t kChunk = 16;
+    std::array<double, kChunk> d;
+    std::array<Vec2, kChunk> unit;
+    for (std::size_t first = 0; first < offsets.size(); first += kChunk) {
+        const std::size_t n = std::min(kChunk, offsets.size() - first);
+        for (std::size_t k = 0; k < n; ++k) {
+            d[k] = std::sqrt(offsets[first + k].squaredNorm());
+            unit[k] = offsets[first + k] / d[k];
+        }
+        for (std::size_t k = 0; k < n; ++k)
+            add_one(other_directions[first + k], d[k], unit[k]);
     }
 }
 
+void ZoneSums::add_one(const Vec2& other_direction, double d, const Vec2& unit) {
+    const bool blind = cos_half_fov_ > -1.0 && (blind_in_zor_ || d >= radii_.zor) &&
+                       unit.dot(direction_) < cos_half_fov_;  // in the blind angle behind
+    const int zone = blind ? kUnseen : (d >= radii_.zor) + (d >= radii_.zoo);
+    // Orientation sums the neighbour's direction (already unit length: v_j / |v_j|), the other
+    // zones the unit offset.
+    sum_[zone] += zone == kOrientation ? other_direction : unit;
+    ++count_[zone];
+    // Insert d into the ascending four nearest (unchanged when d is not below the largest); the
+    // blind do not count.
+    const double seen = blind ? radii_.zoa : d;
+    const auto& n = nearest_;
+    nearest_ = {std::min(n[0], seen), std::min(n[1], std::max(n[0], seen)),
+                std::min(n[2], std::max(n[1], seen)), std::min(n[3], std::max(n[2], seen))};
+}
+
 Vec2 ZoneSums::repulsion() const {
-    return n_r_ == 0 ? direction_ : Vec2(-sum_r_ / n_r_);
+    return count_r() == 0 ? direction_ : Vec2(-sum_[kRepulsion] / count_r());
 }
 Vec2 ZoneSums::attraction() const {
-    return n_a_ == 0 ? direction_ : Vec2(sum_a_ / n_a_);
+    return count_a() == 0 ? direction_ : Vec2(sum_[kAttraction] / count_a());
 }
 Vec2 ZoneSums::orientation() const {
-    return n_o_ == 0 ? direction_ : Vec2(sum_o_ / n_o_);
+    return count_o() == 0 ? direction_ : Vec2(sum_[kOrientation] / count_o());
 }
 
 double ZoneSums::separation() const {

@@ -16,21 +16,23 @@ double contact_cell(std::span<const Vec2> positions, const Box& extent, double c
 
 }  // namespace
 
-void ContactSolver::examine_robot(std::uint32_t i, double radius, std::span<const Vec2> before,
-                                  std::span<const Vec2> positions) {
+void ContactSolver::examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_before,
+                                  double radius) {
     const double diameter = 2.0 * radius;
     const double contact = diameter + kTouchMargin_m;
     const double contact2 = contact * contact, diameter2 = diameter * diameter;
+    const auto items = grid_.items();
     Vec2 push = Vec2::Zero();
     bool overlapping = false, touching = false;
     std::uint32_t began = 0;
-    grid_.for_each_candidate(positions[i], [&](std::uint32_t j) {
-        const Vec2 offset = positions[i] - positions[j];
+    grid_.for_each_candidate_slot(p, [&](std::uint32_t k) {
+        const std::uint32_t j = items[k];
+        const Vec2 offset = p - slot_positions_[k];
         const double d2 = offset.squaredNorm();
         if (j == i || d2 >= contact2)
             return;
         touching = true;
-        if (j > i && (before[i] - before[j]).squaredNorm() >= contact2)
+        if (j > i && (p_before - slot_before_[k]).squaredNorm() >= contact2)
             ++began;
         if (d2 >= diameter2)
             return;
@@ -50,28 +52,69 @@ bool ContactSolver::examine(double radius, std::span<const Vec2> before,
                             std::span<const Vec2> positions, const ParallelFor& parallel_for,
                             bool all) {
     const std::size_t n = positions.size();
-    const double contact = 2.0 * radius + kTouchMargin_m;
-    Box extent = bounding_box(positions);
-    extent.x1 = std::max(extent.x1, extent.x0 + contact);
-    extent.y1 = std::max(extent.y1, extent.y0 + contact);
-    grid_.rebuild(positions, extent, contact_cell(positions, extent, contact));
+    if (all || !follow_pushes(positions))
+        index_positions(radius, before, positions);
+    const auto items = grid_.items();
     if (all) {
         push_.resize(n);
         overlapping_.resize(n);
         touching_.resize(n);
         began_.resize(n);
+        // In slot order too; each robot's result depends on the positions only.
         run_ranges(parallel_for, n, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i)
-                examine_robot(static_cast<std::uint32_t>(i), radius, before, positions);
+            for (std::size_t k = begin; k < end; ++k)
+                examine_robot(items[k], slot_positions_[k], slot_before_[k], radius);
         });
     } else {
         list_affected(positions);
         run_ranges(parallel_for, robots_.size(), [&](std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k < end; ++k)
-                examine_robot(robots_[k], radius, before, positions);
+            for (std::size_t k = begin; k < end; ++k) {
+                const std::uint32_t i = robots_[k];
+                examine_robot(i, positions[i], before[i], radius);
+            }
         });
     }
     return std::any_of(overlapping_.begin(), overlapping_.end(), [](std::uint8_t o) { return o; });
+}
+
+void ContactSolver::index_positions(double radius, std::span<const Vec2> before,
+                                    std::span<const Vec2> positions) {
+    const std::size_t n = positions.size();
+    const double contact = 2.0 * radius + kTouchMargin_m;
+    robots_box_ = bounding_box(positions);
+    Box extent = robots_box_;
+    extent.x1 = std::max(extent.x1, extent.x0 + contact);
+    extent.y1 = std::max(extent.y1, extent.y0 + contact);
+    grid_.rebuild(positions, extent, contact_cell(positions, extent, contact));
+    // Copies in slot order: a robot's candidates are then read from consecutive memory.
+    const auto items = grid_.items();
+    slot_positions_.resize(n);
+    slot_before_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        slot_positions_[k] = positions[items[k]];
+        slot_before_[k] = before[items[k]];
+    }
+}
+
+bool ContactSolver::follow_pushes(std::span<const Vec2> positions) {
+    // The bounding box, hence the grid's bounds and cell size, is unchanged unless a robot left
+    // it or one on its edge moved.
+    const Box& box = robots_box_;
+    for (std::size_t k = 0; k < moved_now_.size(); ++k) {
+        const Vec2& from = moved_from_[k];
+        const Vec2& to = positions[moved_now_[k]];
+        if (from.x() == box.x0 || from.x() == box.x1 || from.y() == box.y0 || from.y() == box.y1 ||
+            !box.contains(to)) {
+            return false;
+        }
+    }
+    for (const std::uint32_t i : moved_now_) {
+        const NeighborGrid::SlotMove move = grid_.relocate(i, positions[i]);
+        move_slot(slot_positions_, move);
+        move_slot(slot_before_, move);
+        slot_positions_[move.to] = positions[i];
+    }
+    return true;
 }
 
 void ContactSolver::apply_pushes(const World& world, double radius, std::span<Vec2> positions,

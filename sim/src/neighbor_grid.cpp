@@ -24,10 +24,40 @@ void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, d
     for (std::size_t c = 0; c < cells; ++c)
         start_[c + 1] += start_[c];
     items_.resize(positions.size());
+    slot_of_.resize(positions.size());
     next_.assign(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        items_[next_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+        const std::uint32_t slot = next_[cell_of_[i]]++;
+        items_[slot] = static_cast<std::uint32_t>(i);
+        slot_of_[i] = slot;
     }
+}
+
+NeighborGrid::SlotMove NeighborGrid::relocate(std::uint32_t i, const Vec2& p) {
+    const auto old_cell = cell_of_[i];
+    const auto new_cell = static_cast<std::uint32_t>(cell_y(p.y()) * nx_ + cell_x(p.x()));
+    const std::uint32_t from = slot_of_[i];
+    if (new_cell == old_cell)
+        return {from, from};
+    // A cell's robots stay in index order: i goes where it would sort among the new cell's.
+    const auto cell_begin = items_.begin() + start_[new_cell];
+    const auto cell_end = items_.begin() + start_[new_cell + 1];
+    auto to =
+        static_cast<std::uint32_t>(std::lower_bound(cell_begin, cell_end, i) - items_.begin());
+    if (new_cell > old_cell) {
+        --to;  // the slots after `from` shift down by one
+        for (std::uint32_t c = old_cell + 1; c <= new_cell; ++c)
+            --start_[c];
+    } else {
+        for (std::uint32_t c = new_cell + 1; c <= old_cell; ++c)
+            ++start_[c];
+    }
+    const SlotMove move{from, to};
+    move_slot(items_, move);
+    for (std::uint32_t k = std::min(from, to); k <= std::max(from, to); ++k)
+        slot_of_[items_[k]] = k;
+    cell_of_[i] = new_cell;
+    return move;
 }
 
 std::vector<std::uint32_t> NeighborGrid::neighbors_within(std::span<const Vec2> positions,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -156,30 +157,61 @@ void Simulation::refresh_directions() {
     }
 }
 
-// visit(p_j, v_j) for the candidate neighbours j of robot i, robot i itself included (its
-// offset is zero, which ZoneSums ignores).
-template <class Visit>
-void Simulation::for_each_candidate(std::size_t i, Visit&& visit) const {
-    if (options_.search == NeighborSearch::grid) {
-        grid_.for_each_candidate_slot(positions_[i], [&](std::uint32_t k) {
-            visit(slot_positions_[k], slot_directions_[k]);
-        });
-    } else {
-        for (std::uint32_t j = 0; j < positions_.size(); ++j)
-            visit(positions_[j], directions_[j]);
+void Simulation::Slots::gather(std::span<const RobotState> robots,
+                               std::span<const Vec2> robot_directions) {
+    const std::size_t n = robot.size();
+    positions.resize(n);
+    directions.resize(n);
+    zone_scale.resize(n);
+    link_up.resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+        const RobotState& r = robots[robot[q]];
+        positions[q] = r.position;
+        directions[q] = robot_directions[robot[q]];
+        zone_scale[q] = r.zone_scale;
+        link_up[q] = r.link_up;
     }
+}
+
+void Simulation::sense(std::size_t q, ZoneSums& sums, Perceived& perceived) const {
+    const Vec2& p = slots_.positions[q];
+    if (options_.search == NeighborSearch::all_pairs) {
+        for (std::uint32_t j = 0; j < positions_.size(); ++j)
+            sums.add(positions_[j] - p, directions_[j]);
+        return;
+    }
+    // The distance test over every candidate without a branch to mispredict (most candidates are
+    // out of range): each is written, and kept by advancing past it only when in range.
+    const double zoa2 = sums.zoa_squared();
+    std::size_t n = 0;
+    grid_.for_each_candidate_row(p, [&](std::uint32_t first, std::uint32_t last) {
+        perceived.offsets.resize(n + (last - first));
+        perceived.directions.resize(n + (last - first));
+        for (std::uint32_t k = first; k < last; ++k) {
+            const Vec2 offset = slots_.positions[k] - p;
+            const double d2 = offset.squaredNorm();
+            perceived.offsets[n] = offset;
+            perceived.directions[n] = slots_.directions[k];
+            n += (d2 < zoa2) & (d2 != 0.0);
+        }
+    });
+    sums.add_in_range({perceived.offsets.data(), n}, {perceived.directions.data(), n});
 }
 
 void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand& command) {
     const SwarmDef& swarm = scenario_.swarm;
     const double d_angle = deg_to_rad(command.d_angle_deg);
-    for (std::size_t i = begin; i < end; ++i) {
-        const RobotState& robot = state_.robots[i];
-        const Vec2& p = positions_[i];
-        const Vec2& dir = directions_[i];
-        const ZoneRadii radii = scaled(swarm.zones, robot.zone_scale);
+    Perceived perceived;
+    // In slot order, reading the slot copies, so that consecutive robots read the same
+    // neighbouring cells from cache; each robot's decision depends on the previous state only,
+    // so the order cannot change it.
+    for (std::size_t q = begin; q < end; ++q) {
+        const std::uint32_t i = slots_.robot[q];
+        const Vec2& p = slots_.positions[q];
+        const Vec2& dir = slots_.directions[q];
+        const ZoneRadii radii = scaled(swarm.zones, slots_.zone_scale[q]);
         ZoneSums sums(dir, radii, cos_half_fov_, blind_in_zor(swarm.combine));
-        for_each_candidate(i, [&](const Vec2& pj, const Vec2& vj) { sums.add(pj - p, vj); });
+        sense(q, sums, perceived);
         const auto wall = world_.nearest_wall_point(p, radii.zoa);
         const double obstacle_distance = wall ? (p - *wall).norm() : radii.zoa;
         std::optional<Vec2> away;
@@ -189,8 +221,7 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         const Combined combined = combine_directions(sums, dir, away, swarm.combine);
         double noise = 0.0;
         if (swarm.noise_rad > 0.0) {
-            const RandomKey key{scenario_.seed, state_.tick, static_cast<std::uint32_t>(i),
-                                RandomPurpose::turn_noise_u1};
+            const RandomKey key{scenario_.seed, state_.tick, i, RandomPurpose::turn_noise_u1};
             noise = swarm.noise_rad * random_normal(key, RandomPurpose::turn_noise_u2);
         }
         RobotDecision& decision = decisions_[i];
@@ -204,7 +235,7 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         // Eq. 10 weighs the operator's wish against the swarm's, so it acts only on a tick with
         // an angle command that reaches the robot; otherwise the swarm steers alone (eq. 5). The
         // turning rate bounds the result too: no command turns a robot faster than it can.
-        const bool hears_angle = robot.link_up && d_angle != 0.0;
+        const bool hears_angle = slots_.link_up[q] && d_angle != 0.0;
         decision.alpha = hears_angle
                              ? std::clamp(final_angle(decision.alpha_s, decision.mu, d_angle),
                                           -max_turn_, max_turn_)
@@ -264,13 +295,12 @@ void Simulation::step(const ManualCommand& command) {
         extent.y1 = std::max(extent.y1, extent.y0 + cell);
         grid_.rebuild(positions_, extent, cell);
         const auto items = grid_.items();
-        slot_positions_.resize(n);
-        slot_directions_.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            slot_positions_[k] = positions_[items[k]];
-            slot_directions_[k] = directions_[items[k]];
-        }
+        slots_.robot.assign(items.begin(), items.end());
+    } else {
+        slots_.robot.resize(n);
+        std::iota(slots_.robot.begin(), slots_.robot.end(), 0u);
     }
+    slots_.gather(state_.robots, directions_);
     const ParallelFor& parallel = options_.parallel_for;
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e, command); });

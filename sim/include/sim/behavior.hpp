@@ -5,6 +5,7 @@
 // angle that mixes in the operator's command through the fuzzy weight mu (eq. 10).
 #include <array>
 #include <optional>
+#include <span>
 
 #include "sim/geometry.hpp"
 
@@ -37,34 +38,42 @@ public:
     // `offset` = p_j - p_i; `other_direction`: robot j's unit direction of movement.
     // Inline: called for every candidate neighbour of every robot, and most are out of range.
     void add(const Vec2& offset, const Vec2& other_direction) {
-        const double d2 = offset.squaredNorm();
-        if (d2 < zoa2_ && d2 != 0.0)
-            add_perceived(offset, other_direction, d2);
+        if (const double d2 = offset.squaredNorm(); d2 < zoa2_ && d2 != 0.0)
+            add_in_range({&offset, 1}, {&other_direction, 1});
     }
+    // add() for each neighbour in turn (offsets[k], other_directions[k]), for neighbours already
+    // known to be in range (0 < |offset|^2 < zoa^2). Free of data-dependent branches, so that
+    // the square roots and divisions of a robot's neighbours overlap instead of waiting on
+    // mispredicted zone tests; the result is the same, bit for bit, as one add() after another.
+    void add_in_range(std::span<const Vec2> offsets, std::span<const Vec2> other_directions);
+    double zoa_squared() const { return zoa2_; }
 
-    int count_r() const { return n_r_; }
-    int count_o() const { return n_o_; }
-    int count_a() const { return n_a_; }
+    int count_r() const { return count_[kRepulsion]; }
+    int count_o() const { return count_[kOrientation]; }
+    int count_a() const { return count_[kAttraction]; }
     Vec2 repulsion() const;    // eq. 1: v_R
     Vec2 attraction() const;   // eq. 2: v_A
     Vec2 orientation() const;  // eq. 3: v_O
     // The unnormalised sums of unit vectors behind eq. 2 and 3 (zero when the zone is empty).
-    const Vec2& attraction_sum() const { return sum_a_; }
-    const Vec2& orientation_sum() const { return sum_o_; }
+    const Vec2& attraction_sum() const { return sum_[kAttraction]; }
+    const Vec2& orientation_sum() const { return sum_[kOrientation]; }
 
     // Mean distance to the 4 nearest perceived neighbours, each missing one counted as zoa.
     double separation() const;
 
 private:
-    void add_perceived(const Vec2& offset, const Vec2& other_direction, double d2);
+    // Indices into sum_ and count_; kUnseen collects the neighbours in the blind angle, unread.
+    enum Zone { kRepulsion, kOrientation, kAttraction, kUnseen, kZones };
+    // One neighbour at distance d (> 0) in direction `unit` from the robot.
+    void add_one(const Vec2& other_direction, double d, const Vec2& unit);
 
     Vec2 direction_;
     ZoneRadii radii_;
     double zoa2_;
     double cos_half_fov_;
     bool blind_in_zor_;
-    int n_r_ = 0, n_o_ = 0, n_a_ = 0;
-    Vec2 sum_r_ = Vec2::Zero(), sum_o_ = Vec2::Zero(), sum_a_ = Vec2::Zero();
+    std::array<int, kZones> count_{};
+    std::array<Vec2, kZones> sum_;
     std::array<double, 4> nearest_;  // ascending
 };
 

@@ -29,13 +29,22 @@ public:
     // swarms out of cache misses.
     template <class Visit>
     void for_each_candidate_slot(const Vec2& p, Visit&& visit) const {
+        for_each_candidate_row(p, [&](std::uint32_t first, std::uint32_t last) {
+            for (std::uint32_t k = first; k < last; ++k)
+                visit(k);
+        });
+    }
+
+    // The same slots as runs: visit(first, last) for slots [first, last), one run per row of
+    // the 3 x 3 cells (a row's cells are adjacent, so are their slots), rows in ascending order.
+    template <class Visit>
+    void for_each_candidate_row(const Vec2& p, Visit&& visit) const {
         const int cx = cell_x(p.x()), cy = cell_y(p.y());
         for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
             const std::size_t row = static_cast<std::size_t>(y) * nx_;
             const std::size_t first = row + std::max(cx - 1, 0);
             const std::size_t last = row + std::min(cx + 1, nx_ - 1);
-            for (std::uint32_t k = start_[first]; k < start_[last + 1]; ++k)
-                visit(k);
+            visit(start_[first], start_[last + 1]);
         }
     }
 
@@ -44,8 +53,19 @@ public:
     std::vector<std::uint32_t> neighbors_within(std::span<const Vec2> positions, std::uint32_t i,
                                                 double radius) const;
 
-    // The robot in each slot.
+    // The robot in each slot, and the slot of each robot.
     std::span<const std::uint32_t> items() const { return items_; }
+    std::uint32_t slot_of(std::uint32_t robot) const { return slot_of_[robot]; }
+
+    // Where robot `i` moves to `p`, the grid becomes what rebuild() over the new positions with
+    // the same bounds and cell size would give (p must lie in the bounds). The robot's slot
+    // moves from `from` to `to` and the slots between shift by one towards `from`: data laid
+    // out by slot follows with move_slot(data, from, to). Costs the cells and slots between the
+    // old and new cell, a few rows for a small move.
+    struct SlotMove {
+        std::uint32_t from, to;
+    };
+    SlotMove relocate(std::uint32_t i, const Vec2& p);
 
 private:
     // Inline: every candidate query asks both, and the call cost showed in profiles.
@@ -62,7 +82,18 @@ private:
     std::vector<std::uint32_t> cell_of_;
     std::vector<std::uint32_t> start_;  // start_[c] .. start_[c + 1]: robots of cell c in items_
     std::vector<std::uint32_t> items_;
+    std::vector<std::uint32_t> slot_of_;
     std::vector<std::uint32_t> next_;  // fill cursor per cell during rebuild
 };
+
+// Applies a NeighborGrid::SlotMove to data laid out by slot.
+template <class T>
+void move_slot(std::vector<T>& data, NeighborGrid::SlotMove move) {
+    const auto at = [&](std::uint32_t slot) { return data.begin() + slot; };
+    if (move.from < move.to)
+        std::rotate(at(move.from), at(move.from + 1), at(move.to + 1));
+    else if (move.to < move.from)
+        std::rotate(at(move.to), at(move.from), at(move.from + 1));
+}
 
 }  // namespace sim

@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "sim/behavior.hpp"
 #include "sim/contact_solver.hpp"
 #include "sim/manual_command.hpp"
 #include "sim/neighbor_grid.hpp"
@@ -119,8 +120,22 @@ private:
     void act(std::size_t begin, std::size_t end, const ManualCommand& command);
     // Takes the positions the contact solver left, and the contact flags.
     void settle(std::size_t begin, std::size_t end);
-    template <class Visit>
-    void for_each_candidate(std::size_t i, Visit&& visit) const;
+    // Scratch space for sense(): the candidates in range of one robot, in visiting order.
+    struct Perceived {
+        std::vector<Vec2> offsets, directions;
+    };
+    // Adds the perceived neighbours of the robot in slot q to `sums`.
+    void sense(std::size_t q, ZoneSums& sums, Perceived& perceived) const;
+    // What phase 1 reads of each robot, copied in the order it visits them ("slots": the grid's
+    // cell order, or index order for the all-pairs search), so that its reads are sequential.
+    struct Slots {
+        std::vector<std::uint32_t> robot;  // the robot in each slot
+        std::vector<Vec2> positions, directions;
+        std::vector<double> zone_scale;
+        std::vector<std::uint8_t> link_up;
+        // Fills the rest from `robot`.
+        void gather(std::span<const RobotState> robots, std::span<const Vec2> robot_directions);
+    };
 
     Scenario scenario_;
     SimulationOptions options_;
@@ -130,7 +145,7 @@ private:
     std::vector<RobotDecision> decisions_;
     std::vector<Vec2> positions_;   // phase-1 snapshot for the grid
     std::vector<Vec2> directions_;  // unit headings of the current state (kept by act())
-    std::vector<Vec2> slot_positions_, slot_directions_;  // the same, in grid slot order
+    Slots slots_;
     std::vector<Vec2> moved_to_;  // phase 2: where each robot's move ends, then the contacts'
     std::vector<std::uint8_t> wall_touch_, began_wall_;
     NeighborGrid grid_;
