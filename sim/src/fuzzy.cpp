@@ -34,14 +34,28 @@ int clipped_pieces(const Triangle& t, double w, Piece* out) {
     return n;
 }
 
-double aggregate(const std::vector<FuzzyTerm>& terms, const double* w, double y) {
+// An output term that fires, clipped at its strength w (> 0).
+struct Firing {
+    const Triangle* shape;
+    double w;
+};
+
+double aggregate(const Firing* firing, int count, double y) {
     double value = 0.0;
-    for (std::size_t t = 0; t < terms.size(); ++t) {
-        if (w[t] > 0.0) {
-            value = std::max(value, std::min(w[t], terms[t].shape.membership(y)));
-        }
-    }
+    for (int t = 0; t < count; ++t)
+        value = std::max(value, std::min(firing[t].w, firing[t].shape->membership(y)));
     return value;
+}
+
+// Insertion sort: the few breakpoints of one evaluation (about a dozen) sort fastest this way.
+void sort_small(double* first, double* last) {
+    for (double* i = first + 1; i < last; ++i) {
+        const double v = *i;
+        double* j = i;
+        for (; j > first && *(j - 1) > v; --j)
+            *j = *(j - 1);
+        *j = v;
+    }
 }
 
 std::string describe(const char* input, const FuzzyTerm& term, const char* problem) {
@@ -154,16 +168,21 @@ FuzzyController::FuzzyController(FuzzyDef def) : def_(std::move(def)) {}
 double FuzzyController::integrity(double distance, double separation, FuzzyTrace* trace) const {
     distance = std::clamp(distance, 0.0, 1.0);
     separation = std::clamp(separation, 0.0, 1.0);
+    // Each input term's membership once, however many rules name it.
+    std::array<double, kMaxTerms> near{}, apart{};
+    for (std::size_t t = 0; t < def_.distance.size(); ++t)
+        near[t] = def_.distance[t].shape.membership(distance);
+    for (std::size_t t = 0; t < def_.separation.size(); ++t)
+        apart[t] = def_.separation[t].shape.membership(separation);
     std::array<double, kMaxTerms> strength{};  // per integrity term
     if (trace)
         trace->rule_strength.clear();
     for (const FuzzyRule& rule : def_.rules) {
         double w = 1.0;
         if (rule.distance)
-            w = std::min(w, def_.distance[*rule.distance].shape.membership(distance));
-        if (rule.separation) {
-            w = std::min(w, def_.separation[*rule.separation].shape.membership(separation));
-        }
+            w = std::min(w, near[*rule.distance]);
+        if (rule.separation)
+            w = std::min(w, apart[*rule.separation]);
         strength[rule.integrity] = std::max(strength[rule.integrity], w);
         if (trace)
             trace->rule_strength.push_back(w);
@@ -171,11 +190,13 @@ double FuzzyController::integrity(double distance, double separation, FuzzyTrace
 
     std::array<Piece, kMaxPieces> pieces;
     std::array<double, kMaxBreaks> breaks;
-    int np = 0, nb = 0;
+    std::array<Firing, kMaxTerms> firing;
+    int np = 0, nb = 0, nf = 0;
     breaks[nb++] = 0.0;
     breaks[nb++] = 1.0;
     for (std::size_t t = 0; t < def_.integrity.size(); ++t) {
         if (strength[t] > 0.0) {
+            firing[nf++] = {&def_.integrity[t].shape, strength[t]};
             const int first = np;
             np += clipped_pieces(def_.integrity[t].shape, strength[t], pieces.data() + np);
             for (int p = first; p < np; ++p)
@@ -195,7 +216,7 @@ double FuzzyController::integrity(double distance, double separation, FuzzyTrace
             }
         }
     }
-    std::sort(breaks.begin(), breaks.begin() + nb);
+    sort_small(breaks.data(), breaks.data() + nb);
 
     // Between breakpoints the aggregate is linear: take it from two interior points (this also
     // gets a shoulder's jump right) and integrate exactly.
@@ -204,8 +225,8 @@ double FuzzyController::integrity(double distance, double separation, FuzzyTrace
         const double y0 = breaks[i - 1], y1 = breaks[i], h = y1 - y0;
         if (h <= 0.0)
             continue;
-        const double v1 = aggregate(def_.integrity, strength.data(), y0 + h / 3.0);
-        const double v2 = aggregate(def_.integrity, strength.data(), y0 + 2.0 * h / 3.0);
+        const double v1 = aggregate(firing.data(), nf, y0 + h / 3.0);
+        const double v2 = aggregate(firing.data(), nf, y0 + 2.0 * h / 3.0);
         const double m0 = 2.0 * v1 - v2;  // the line through them, at y0
         const double m1 = 2.0 * v2 - v1;  // and at y1
         area += 0.5 * (m0 + m1) * h;

@@ -185,8 +185,10 @@ void Simulation::sense(std::size_t q, ZoneSums& sums, Perceived& perceived) cons
     const double zoa2 = sums.zoa_squared();
     std::size_t n = 0;
     grid_.for_each_candidate_row(p, [&](std::uint32_t first, std::uint32_t last) {
-        perceived.offsets.resize(n + (last - first));
-        perceived.directions.resize(n + (last - first));
+        if (perceived.offsets.size() < n + (last - first)) {  // grows to the densest crowd
+            perceived.offsets.resize(n + (last - first));
+            perceived.directions.resize(n + (last - first));
+        }
         for (std::uint32_t k = first; k < last; ++k) {
             const Vec2 offset = slots_.positions[k] - p;
             const double d2 = offset.squaredNorm();

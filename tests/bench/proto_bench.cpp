@@ -1,48 +1,72 @@
-// Encoding and decoding a 10,000-robot state frame, and its size against the same state as JSON.
+// Quantising, encoding and decoding a state frame of 10,000 and 100,000 robots, and its size
+// against the same state as JSON.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "proto/frame.hpp"
 
 namespace {
 
-sim::Simulation& field() {
-    static sim::Simulation simulation = [] {
+// The open field's density (0.3 robots per m^2) for `count` robots, one step in.
+const sim::Simulation& field(int count) {
+    static std::map<int, std::unique_ptr<sim::Simulation>> fields;
+    auto& simulation = fields[count];
+    if (!simulation) {
         sim::Scenario s = sim::load_scenario("open_field");
-        s.world.bounds = {0, 0, 190, 190};
-        s.swarm.count = 10000;
-        s.swarm.spawn = {1, 1, 189, 189};
+        const double side = std::sqrt(count / 0.3) + 2.0;
+        s.world.bounds = {0, 0, side, side};
+        s.swarm.count = count;
+        s.swarm.spawn = {1, 1, side - 1, side - 1};
         s.route.clear();
         s.goal.reset();
-        sim::Simulation sim(s);
-        sim.step();
-        return sim;
-    }();
-    return simulation;
+        simulation = std::make_unique<sim::Simulation>(s);
+        simulation->step();
+    }
+    return *simulation;
 }
 
-void BM_QuantiseFrame10k(benchmark::State& state) {
+int robots(const benchmark::State& state) {
+    return static_cast<int>(state.range(0));
+}
+
+void BM_QuantiseFrame(benchmark::State& state) {
+    const auto& simulation = field(robots(state));
     for (auto _ : state) {
         benchmark::DoNotOptimize(
-            proto::frame_from_simulation(field(), proto::FrameKind::live, false));
+            proto::frame_from_simulation(simulation, proto::FrameKind::live, false));
     }
 }
 
-void BM_EncodeFrame10k(benchmark::State& state) {
-    const auto frame = proto::frame_from_simulation(field(), proto::FrameKind::live, false);
+void BM_EncodeFrame(benchmark::State& state) {
+    const auto frame =
+        proto::frame_from_simulation(field(robots(state)), proto::FrameKind::live, false);
     std::string bytes;
     for (auto _ : state) {
         proto::encode_frame(frame, bytes);
         benchmark::DoNotOptimize(bytes.data());
     }
     state.counters["bytes"] = static_cast<double>(bytes.size());
-    state.counters["bytes_per_robot"] = static_cast<double>(bytes.size() - 80) / 10000.0;
+    state.counters["bytes_per_robot"] = static_cast<double>(bytes.size() - 80) / robots(state);
 }
 
-void BM_DecodeFrame10k(benchmark::State& state) {
-    const std::string bytes =
-        proto::encode_frame(proto::frame_from_simulation(field(), proto::FrameKind::live, false));
+// What the server does once a tick for every live frame.
+void BM_QuantiseAndEncodeFrame(benchmark::State& state) {
+    const auto& simulation = field(robots(state));
+    std::string bytes;
+    for (auto _ : state) {
+        proto::encode_frame(proto::frame_from_simulation(simulation, proto::FrameKind::live, false),
+                            bytes);
+        benchmark::DoNotOptimize(bytes.data());
+    }
+}
+
+void BM_DecodeFrame(benchmark::State& state) {
+    const std::string bytes = proto::encode_frame(
+        proto::frame_from_simulation(field(robots(state)), proto::FrameKind::live, false));
     for (auto _ : state)
         benchmark::DoNotOptimize(proto::decode_frame(bytes));
 }
@@ -51,7 +75,7 @@ void BM_SameStateAsJson(benchmark::State& state) {
     std::string text;
     for (auto _ : state) {
         nlohmann::json robots = nlohmann::json::array();
-        const auto& s = field();
+        const auto& s = field(10000);
         for (std::size_t i = 0; i < s.robots().size(); ++i) {
             const auto& r = s.robots()[i];
             robots.push_back(
@@ -65,9 +89,10 @@ void BM_SameStateAsJson(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_QuantiseFrame10k)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EncodeFrame10k)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DecodeFrame10k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuantiseFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuantiseAndEncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DecodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SameStateAsJson)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -65,15 +65,17 @@ void BM_StepAllPairs(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_StepGrid)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepGrid2Threads)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepGridNoContacts)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepGrid2ThreadsNoContacts)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+// The sizes of the performance goals: 1,000 to 1,000,000 robots, one and two threads, with and
+// without contacts.
+void swarm_sizes(benchmark::internal::Benchmark* b) {
+    for (int count : {1000, 10000, 100000, 1000000})
+        b->Arg(count);
+    b->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_StepGrid)->Arg(100)->Apply(swarm_sizes);
+BENCHMARK(BM_StepGrid2Threads)->Apply(swarm_sizes);
+BENCHMARK(BM_StepGridNoContacts)->Apply(swarm_sizes);
+BENCHMARK(BM_StepGrid2ThreadsNoContacts)->Apply(swarm_sizes);
 BENCHMARK(BM_StepAllPairs)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "sim/random.hpp"
+
 using sim::FuzzyController;
 using sim::FuzzyDef;
 using sim::FuzzyTrace;
@@ -128,4 +132,29 @@ TEST(Fuzzy, ValidationFindsGapsAndBadTerms) {
     bad = sim::default_fuzzy();
     bad.distance[0].shape = {-0.1, 0, 0.3};
     EXPECT_EQ(sim::validate_fuzzy(bad), "fuzzy.distance.near: feet must lie in [0, 1]");
+}
+
+// The controller's every bit matters: mu enters eq. 10, so a change in the last bit changes every
+// recording's state hashes. This hash of the shipped rule base's output over a lattice that hits
+// each breakpoint and 200,000 random inputs (some outside [0, 1]) was taken before the
+// controller was made faster; any rewrite must keep it.
+TEST(FuzzyController, ShippedRuleBaseGivesTheSameBitsAsBefore) {
+    const FuzzyController controller(sim::default_fuzzy());
+    std::uint64_t hash = 0xcbf29ce484222325ULL;
+    const auto add = [&](double v) {
+        unsigned char bytes[sizeof v];
+        std::memcpy(bytes, &v, sizeof v);
+        for (unsigned char b : bytes)
+            hash = (hash ^ b) * 0x100000001b3ULL;
+    };
+    for (int i = 0; i <= 400; ++i) {
+        for (int j = 0; j <= 400; ++j)
+            add(controller.integrity(i / 400.0, j / 400.0));
+    }
+    for (std::uint32_t k = 0; k < 200000; ++k) {
+        const double d = sim::random_uniform({3, k, 0, sim::RandomPurpose::spawn_x}) * 1.2 - 0.1;
+        const double s = sim::random_uniform({3, k, 0, sim::RandomPurpose::spawn_y}) * 1.2 - 0.1;
+        add(controller.integrity(d, s));
+    }
+    EXPECT_EQ(hash, 0x8a4480722a71f94eu);
 }
