@@ -1,6 +1,7 @@
 #include "sim/contact_solver.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace sim {
@@ -16,7 +17,7 @@ double contact_cell(std::span<const Vec2> positions, const Box& extent, double c
 
 }  // namespace
 
-void ContactSolver::examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_before,
+bool ContactSolver::examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_before,
                                   double radius) {
     const double diameter = 2.0 * radius;
     const double contact = diameter + kTouchMargin_m;
@@ -46,6 +47,7 @@ void ContactSolver::examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_
     overlapping_[i] = overlapping;
     touching_[i] = touching;
     began_[i] = began;
+    return overlapping;
 }
 
 bool ContactSolver::examine(double radius, std::span<const Vec2> before,
@@ -53,47 +55,62 @@ bool ContactSolver::examine(double radius, std::span<const Vec2> before,
                             bool all) {
     const std::size_t n = positions.size();
     if (all || !follow_pushes(positions))
-        index_positions(radius, before, positions);
+        index_positions(radius, before, positions, parallel_for);
     const auto items = grid_.items();
+    // Counted per range, and for a re-examined robot as the change of its flag, so that no pass
+    // over every robot is needed to know whether any overlaps.
+    std::atomic<std::int64_t> overlapping_change = 0;
     if (all) {
         push_.resize(n);
         overlapping_.resize(n);
         touching_.resize(n);
         began_.resize(n);
+        overlapping_count_ = 0;
         // In slot order too; each robot's result depends on the positions only.
         run_ranges(parallel_for, n, [&](std::size_t begin, std::size_t end) {
+            std::int64_t count = 0;
             for (std::size_t k = begin; k < end; ++k)
-                examine_robot(items[k], slot_positions_[k], slot_before_[k], radius);
+                count += examine_robot(items[k], slot_positions_[k], slot_before_[k], radius);
+            overlapping_change += count;
         });
+        examined_ = std::span<const std::uint32_t>(items);
     } else {
         list_affected(positions);
         run_ranges(parallel_for, robots_.size(), [&](std::size_t begin, std::size_t end) {
+            std::int64_t change = 0;
             for (std::size_t k = begin; k < end; ++k) {
                 const std::uint32_t i = robots_[k];
-                examine_robot(i, positions[i], before[i], radius);
+                change -= overlapping_[i];
+                change += examine_robot(i, positions[i], before[i], radius);
             }
+            overlapping_change += change;
         });
+        examined_ = robots_;
     }
-    return std::any_of(overlapping_.begin(), overlapping_.end(), [](std::uint8_t o) { return o; });
+    overlapping_count_ += overlapping_change;
+    return overlapping_count_ > 0;
 }
 
 void ContactSolver::index_positions(double radius, std::span<const Vec2> before,
-                                    std::span<const Vec2> positions) {
+                                    std::span<const Vec2> positions,
+                                    const ParallelFor& parallel_for) {
     const std::size_t n = positions.size();
     const double contact = 2.0 * radius + kTouchMargin_m;
     robots_box_ = bounding_box(positions);
     Box extent = robots_box_;
     extent.x1 = std::max(extent.x1, extent.x0 + contact);
     extent.y1 = std::max(extent.y1, extent.y0 + contact);
-    grid_.rebuild(positions, extent, contact_cell(positions, extent, contact));
+    grid_.rebuild(positions, extent, contact_cell(positions, extent, contact), parallel_for);
     // Copies in slot order: a robot's candidates are then read from consecutive memory.
     const auto items = grid_.items();
     slot_positions_.resize(n);
     slot_before_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        slot_positions_[k] = positions[items[k]];
-        slot_before_[k] = before[items[k]];
-    }
+    run_ranges(parallel_for, n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            slot_positions_[k] = positions[items[k]];
+            slot_before_[k] = before[items[k]];
+        }
+    });
 }
 
 bool ContactSolver::follow_pushes(std::span<const Vec2> positions) {
@@ -121,9 +138,11 @@ void ContactSolver::apply_pushes(const World& world, double radius, std::span<Ve
                                  const ParallelFor& parallel_for) {
     moved_now_.clear();
     moved_from_.clear();
-    for (std::size_t i = 0; i < positions.size(); ++i) {
+    // Only an examined robot can have a push: any other had none at its last examination, and
+    // nothing near it has moved since. The order of moved_now_ changes no result.
+    for (const std::uint32_t i : examined_) {
         if (push_[i].x() != 0.0 || push_[i].y() != 0.0) {
-            moved_now_.push_back(static_cast<std::uint32_t>(i));
+            moved_now_.push_back(i);
             moved_from_.push_back(positions[i]);
         }
     }

@@ -5,7 +5,8 @@
 
 namespace sim {
 
-void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m) {
+void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m,
+                           const ParallelFor& parallel_for) {
     constexpr double kMaxCells = 4.0e6;
     bounds_ = bounds;
     cell_ = std::max(cell_m, std::sqrt(bounds.width() * bounds.height() / kMaxCells));
@@ -15,12 +16,14 @@ void NeighborGrid::rebuild(std::span<const Vec2> positions, const Box& bounds, d
 
     start_.assign(cells + 1, 0);
     cell_of_.resize(positions.size());
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-        const auto c =
-            static_cast<std::uint32_t>(cell_y(positions[i].y()) * nx_ + cell_x(positions[i].x()));
-        cell_of_[i] = c;
+    run_ranges(parallel_for, positions.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            cell_of_[i] = static_cast<std::uint32_t>(cell_y(positions[i].y()) * nx_ +
+                                                     cell_x(positions[i].x()));
+        }
+    });
+    for (const std::uint32_t c : cell_of_)
         ++start_[c + 1];
-    }
     for (std::size_t c = 0; c < cells; ++c)
         start_[c + 1] += start_[c];
     items_.resize(positions.size());

@@ -158,19 +158,22 @@ void Simulation::refresh_directions() {
 }
 
 void Simulation::Slots::gather(std::span<const RobotState> robots,
-                               std::span<const Vec2> robot_directions) {
+                               std::span<const Vec2> robot_directions,
+                               const ParallelFor& parallel_for) {
     const std::size_t n = robot.size();
     positions.resize(n);
     directions.resize(n);
     zone_scale.resize(n);
     link_up.resize(n);
-    for (std::size_t q = 0; q < n; ++q) {
-        const RobotState& r = robots[robot[q]];
-        positions[q] = r.position;
-        directions[q] = robot_directions[robot[q]];
-        zone_scale[q] = r.zone_scale;
-        link_up[q] = r.link_up;
-    }
+    run_ranges(parallel_for, n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t q = begin; q < end; ++q) {
+            const RobotState& r = robots[robot[q]];
+            positions[q] = r.position;
+            directions[q] = robot_directions[robot[q]];
+            zone_scale[q] = r.zone_scale;
+            link_up[q] = r.link_up;
+        }
+    });
 }
 
 void Simulation::sense(std::size_t q, ZoneSums& sums, Perceived& perceived) const {
@@ -295,14 +298,14 @@ void Simulation::step(const ManualCommand& command) {
         Box extent = bounding_box(positions_);
         extent.x1 = std::max(extent.x1, extent.x0 + cell);
         extent.y1 = std::max(extent.y1, extent.y0 + cell);
-        grid_.rebuild(positions_, extent, cell);
+        grid_.rebuild(positions_, extent, cell, options_.parallel_for);
         const auto items = grid_.items();
         slots_.robot.assign(items.begin(), items.end());
     } else {
         slots_.robot.resize(n);
         std::iota(slots_.robot.begin(), slots_.robot.end(), 0u);
     }
-    slots_.gather(state_.robots, directions_);
+    slots_.gather(state_.robots, directions_, options_.parallel_for);
     const ParallelFor& parallel = options_.parallel_for;
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e, command); });

@@ -50,12 +50,12 @@ private:
                  const ParallelFor& parallel_for, bool all);
     // Rebuilds the grid and the slot copies over `positions`.
     void index_positions(double radius, std::span<const Vec2> before,
-                         std::span<const Vec2> positions);
+                         std::span<const Vec2> positions, const ParallelFor& parallel_for);
     // Brings the grid and the slot copies up to date with the last apply_pushes, giving what
     // index_positions would; false (nothing done) when the bounding box may have changed.
     bool follow_pushes(std::span<const Vec2> positions);
-    // Robot i, at p now and at p_before when the tick began.
-    void examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_before, double radius);
+    // Robot i, at p now and at p_before when the tick began; returns whether it overlaps.
+    bool examine_robot(std::uint32_t i, const Vec2& p, const Vec2& p_before, double radius);
     // Moves every robot with a push; lists them in moved_now_ (their old places in moved_from_).
     void apply_pushes(const World& world, double radius, std::span<Vec2> positions,
                       const ParallelFor& parallel_for);
@@ -69,6 +69,8 @@ private:
     std::vector<std::uint32_t> moved_now_, robots_;
     std::vector<Vec2> moved_from_;
     std::vector<Vec2> slot_positions_, slot_before_;  // positions and before, in grid slot order
+    std::span<const std::uint32_t> examined_;         // the robots the last examine() looked at
+    std::int64_t overlapping_count_ = 0;              // robots whose overlapping_ flag is set
     Box robots_box_;  // the bounding box of the positions the grid was built over
     std::vector<std::uint8_t> listed_;
 };

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/geometry.hpp"
+#include "sim/parallel_for.hpp"
 
 namespace sim {
 
@@ -15,7 +16,9 @@ class NeighborGrid {
 public:
     // Buckets `positions` (all inside `bounds`, or clamped to its edge cells) into square cells
     // of side `cell_m` (> 0). The grid keeps at most ~4M cells, growing the cells if needed.
-    void rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m);
+    // `parallel_for` (optional) spreads the per-robot part; the result does not depend on it.
+    void rebuild(std::span<const Vec2> positions, const Box& bounds, double cell_m,
+                 const ParallelFor& parallel_for = {});
 
     // Calls visit(j) for every robot j in the 3 x 3 cells around `p`: a superset of those within
     // the cell size of p. Order: by cell row, cell column, then robot index.

@@ -134,7 +134,8 @@ private:
         std::vector<double> zone_scale;
         std::vector<std::uint8_t> link_up;
         // Fills the rest from `robot`.
-        void gather(std::span<const RobotState> robots, std::span<const Vec2> robot_directions);
+        void gather(std::span<const RobotState> robots, std::span<const Vec2> robot_directions,
+                    const ParallelFor& parallel_for);
     };
 
     Scenario scenario_;
