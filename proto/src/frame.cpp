@@ -115,15 +115,16 @@ StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind ki
     return f;
 }
 
-void encode_frame(const StateFrame& f, std::string& out) {
-    out.assign(kFrameHeaderBytes + kRobotRecordBytes * f.robots.size(), '\0');
+namespace {
+
+void encode_header(const StateFrame& f, std::uint32_t robot_count, std::string& out) {
     put<std::uint32_t>(out, 0, kFrameMagic);
     put<std::uint8_t>(out, 4, kFrameVersion);
     put<std::uint8_t>(out, 5, static_cast<std::uint8_t>(f.kind));
     put<std::uint16_t>(out, 6, f.flags);
     put<std::uint64_t>(out, 8, f.tick);
     put<double>(out, 16, f.time);
-    put<std::uint32_t>(out, 24, static_cast<std::uint32_t>(f.robots.size()));
+    put<std::uint32_t>(out, 24, robot_count);
     for (int k = 0; k < 4; ++k)
         put<float>(out, 28 + 4 * k, f.bounds[k]);
     put<float>(out, 44, f.mu_max);
@@ -134,13 +135,96 @@ void encode_frame(const StateFrame& f, std::string& out) {
     for (int k = 0; k < 8; ++k)
         put<float>(out, 48 + 4 * k, summary[k]);
     put<double>(out, 80, f.sent_at);
+}
+
+void encode_record(const RobotRecord& r, std::string& out, std::size_t at) {
+    put<std::uint16_t>(out, at, r.x);
+    put<std::uint16_t>(out, at + 2, r.y);
+    put<std::uint16_t>(out, at + 4, r.heading);
+    put<std::uint8_t>(out, at + 6, r.mu);
+    put<std::uint8_t>(out, at + 7, r.flags);
+}
+
+RobotRecord decode_record(std::string_view in, std::size_t at) {
+    return {get<std::uint16_t>(in, at), get<std::uint16_t>(in, at + 2),
+            get<std::uint16_t>(in, at + 4), get<std::uint8_t>(in, at + 6),
+            get<std::uint8_t>(in, at + 7)};
+}
+
+void encode_view(const StateFrame& f, std::string& out) {
+    const ViewSection& v = *f.view;
+    const std::size_t cells = std::size_t{v.cols} * v.rows;
+    out.assign(
+        kFrameHeaderBytes + kViewSectionBytes + kViewRecordBytes * f.robots.size() + 2 * cells,
+        '\0');
+    encode_header(f, v.swarm_count, out);
+    std::size_t at = kFrameHeaderBytes;
+    for (int k = 0; k < 4; ++k)
+        put<float>(out, at + 4 * k, v.rect[k]);
+    put<std::uint32_t>(out, at + 16, static_cast<std::uint32_t>(f.robots.size()));
+    put<std::uint16_t>(out, at + 20, v.cols);
+    put<std::uint16_t>(out, at + 22, v.rows);
+    at += kViewSectionBytes;
+    for (std::size_t i = 0; i < f.robots.size(); ++i) {
+        put<std::uint32_t>(out, at, v.robot_index[i]);
+        encode_record(f.robots[i], out, at + 4);
+        at += kViewRecordBytes;
+    }
+    for (const std::uint16_t count : v.density) {
+        put<std::uint16_t>(out, at, count);
+        at += 2;
+    }
+}
+
+// The view section of `in` (flags bit 1) into f; an error message, or "" when it adds up.
+std::string decode_view(std::string_view in, std::uint32_t swarm_count, StateFrame& f) {
+    std::size_t at = kFrameHeaderBytes;
+    if (in.size() < at + kViewSectionBytes)
+        return "frame: a view frame shorter than its 112-byte header";
+    ViewSection v;
+    for (int k = 0; k < 4; ++k)
+        v.rect[k] = get<float>(in, at + 4 * k);
+    const auto detailed = get<std::uint32_t>(in, at + 16);
+    v.cols = get<std::uint16_t>(in, at + 20);
+    v.rows = get<std::uint16_t>(in, at + 22);
+    v.swarm_count = swarm_count;
+    const std::uint64_t cells = std::uint64_t{v.cols} * v.rows;
+    if (in.size() !=
+        at + kViewSectionBytes + kViewRecordBytes * std::uint64_t{detailed} + 2 * cells) {
+        return "frame: " + std::to_string(in.size()) + " bytes do not hold " +
+               std::to_string(detailed) + " robots and " + std::to_string(cells) + " cells";
+    }
+    if (detailed > swarm_count)
+        return "frame: more robots in the view than in the swarm";
+    at += kViewSectionBytes;
+    f.robots.resize(detailed);
+    v.robot_index.resize(detailed);
+    for (std::uint32_t i = 0; i < detailed; ++i) {
+        v.robot_index[i] = get<std::uint32_t>(in, at);
+        if (v.robot_index[i] >= swarm_count || (i > 0 && v.robot_index[i] <= v.robot_index[i - 1]))
+            return "frame: view robot indices must ascend within the swarm";
+        f.robots[i] = decode_record(in, at + 4);
+        at += kViewRecordBytes;
+    }
+    v.density.resize(cells);
+    for (std::uint16_t& count : v.density) {
+        count = get<std::uint16_t>(in, at);
+        at += 2;
+    }
+    f.view = std::move(v);
+    return "";
+}
+
+}  // namespace
+
+void encode_frame(const StateFrame& f, std::string& out) {
+    if (f.view)
+        return encode_view(f, out);
+    out.assign(kFrameHeaderBytes + kRobotRecordBytes * f.robots.size(), '\0');
+    encode_header(f, static_cast<std::uint32_t>(f.robots.size()), out);
     std::size_t at = kFrameHeaderBytes;
     for (const RobotRecord& r : f.robots) {
-        put<std::uint16_t>(out, at, r.x);
-        put<std::uint16_t>(out, at + 2, r.y);
-        put<std::uint16_t>(out, at + 4, r.heading);
-        put<std::uint8_t>(out, at + 6, r.mu);
-        put<std::uint8_t>(out, at + 7, r.flags);
+        encode_record(r, out, at);
         at += kRobotRecordBytes;
     }
 }
@@ -167,14 +251,16 @@ std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept 
         if (kind != 1 && kind != 2)
             return FrameError{"frame: kind " + std::to_string(kind) + " is not 1 or 2"};
         const auto count = get<std::uint32_t>(in, 24);
-        if (in.size() !=
-            kFrameHeaderBytes + kRobotRecordBytes * static_cast<std::uint64_t>(count)) {
+        const auto flags = get<std::uint16_t>(in, 6);
+        const bool is_view = (flags & frame_flags::view) != 0;
+        if (!is_view && in.size() != kFrameHeaderBytes +
+                                         kRobotRecordBytes * static_cast<std::uint64_t>(count)) {
             return FrameError{"frame: " + std::to_string(in.size()) + " bytes do not hold " +
                               std::to_string(count) + " robots"};
         }
         StateFrame f;
         f.kind = static_cast<FrameKind>(kind);
-        f.flags = get<std::uint16_t>(in, 6);
+        f.flags = flags;
         f.tick = get<std::uint64_t>(in, 8);
         f.time = get<double>(in, 16);
         for (int k = 0; k < 4; ++k)
@@ -185,12 +271,15 @@ std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept 
             s[k] = get<float>(in, 48 + 4 * k);
         f.summary = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
         f.sent_at = get<double>(in, 80);
+        if (is_view) {
+            if (auto problem = decode_view(in, count, f); !problem.empty())
+                return FrameError{problem};
+            return f;
+        }
         f.robots.resize(count);
         std::size_t at = kFrameHeaderBytes;
         for (RobotRecord& r : f.robots) {
-            r = {get<std::uint16_t>(in, at), get<std::uint16_t>(in, at + 2),
-                 get<std::uint16_t>(in, at + 4), get<std::uint8_t>(in, at + 6),
-                 get<std::uint8_t>(in, at + 7)};
+            r = decode_record(in, at);
             at += kRobotRecordBytes;
         }
         return f;

@@ -1,5 +1,6 @@
 #include "proto/messages.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -185,6 +186,42 @@ Focus parse_focus(Fields& f) {
     return focus;
 }
 
+View parse_view(Fields& f) {
+    View v;
+    if (f.is_null("rect")) {
+        f.finish();
+        return v;
+    }
+    const json& rect = f.array("rect");
+    if (rect.size() != 4 || !std::all_of(rect.begin(), rect.end(), [](const json& x) {
+            return x.is_number() && std::abs(x.get<double>()) <= kMaxViewCoordinate;
+        })) {
+        fail(ErrorCode::bad_value, "view.rect: must be [x0, y0, x1, y1], numbers within +-1e7 m");
+    }
+    ViewRequest r;
+    r.x0 = rect[0].get<double>();
+    r.y0 = rect[1].get<double>();
+    r.x1 = rect[2].get<double>();
+    r.y1 = rect[3].get<double>();
+    if (!(r.x0 < r.x1 && r.y0 < r.y1))
+        fail(ErrorCode::bad_value, "view.rect: must have x0 < x1 and y0 < y1");
+    const json& pixels = f.array("pixels");
+    const auto in_range = [](const json& x) {
+        return x.is_number_integer() && x.get<double>() >= kMinViewPixels &&
+               x.get<double>() <= kMaxViewPixels;
+    };
+    if (pixels.size() != 2 || !in_range(pixels[0]) || !in_range(pixels[1])) {
+        fail(ErrorCode::bad_value, "view.pixels: must be [width, height], integers within [" +
+                                       std::to_string(kMinViewPixels) + ", " +
+                                       std::to_string(kMaxViewPixels) + "]");
+    }
+    r.width_px = pixels[0].get<int>();
+    r.height_px = pixels[1].get<int>();
+    f.finish();
+    v.view = r;
+    return v;
+}
+
 ClientMessage parse_fields(Fields& f, const std::string& type) {
     if (type == "hello")
         return parse_hello(f);
@@ -213,6 +250,8 @@ ClientMessage parse_fields(Fields& f, const std::string& type) {
     }
     if (type == "focus")
         return parse_focus(f);
+    if (type == "view")
+        return parse_view(f);
     fail(ErrorCode::unknown_type, "unknown type \"" + type.substr(0, 32) + "\"");
 }
 
@@ -310,6 +349,13 @@ std::string encode_client_message(const ClientMessage& message) {
                     j["ticks"] = *m.ticks;
             } else if constexpr (std::is_same_v<T, Focus>) {
                 j = {{"type", "focus"}, {"robot", m.robot ? json(*m.robot) : json(nullptr)}};
+            } else if constexpr (std::is_same_v<T, View>) {
+                j = {{"type", "view"}, {"rect", nullptr}};
+                if (m.view) {
+                    const ViewRequest& r = *m.view;
+                    j["rect"] = {number(r.x0), number(r.y0), number(r.x1), number(r.y1)};
+                    j["pixels"] = {r.width_px, r.height_px};
+                }
             } else {
                 j = {{"type", "ping"}, {"t", number(m.t)}};
             }

@@ -16,6 +16,7 @@
 #include "live/pilot_seat.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
+#include "proto/view_frame.hpp"
 #include "sim/simulation.hpp"
 #include "sim/worker_pool.hpp"
 
@@ -150,11 +151,25 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     // --- sending -----------------------------------------------------------------------------
 
     void publish_frame() {
-        auto frame = proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused);
-        frame.sent_at = unix_now();
+        last_state = proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused);
+        last_state.sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
-        proto::encode_frame(frame, *bytes);
+        proto::encode_frame(last_state, *bytes);
         last_frame = std::move(bytes);
+    }
+
+    // The latest frame as `to` wants it: its view of it, or the whole frame when it has no view
+    // or when the view frame would not be smaller.
+    SharedBytes frame_for(const MissionMember& to) const {
+        if (!to.view)
+            return last_frame;
+        auto bytes = proto::encode_view_of(last_state, *to.view);
+        return bytes ? make_shared_bytes(std::move(*bytes)) : last_frame;
+    }
+
+    void send_frame(const MissionMember& to) {
+        if (auto client = to.client.lock())
+            client->send_frame(frame_for(to));
     }
 
     template <class Send>
@@ -166,8 +181,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void broadcast_frame() {
-        for_each_client([&](MissionClient& c) { c.send_frame(last_frame); });
         for (const auto& member : members) {
+            send_frame(member);
             if (member.focus)
                 send_telemetry(member);
         }
@@ -249,8 +264,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
                               {"name", member.name},
                               {"role", proto::role_name(member.role)}});
         reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
-        if (auto client = member.client.lock())
-            client->send_frame(last_frame);
+        send_frame(member);
         presence_changed();
         update_status();
     }
@@ -395,6 +409,13 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             send_telemetry(m);
     }
 
+    // Anyone may narrow what they receive to a view; it changes nothing in the mission. The
+    // next frame is the view's at once, also while paused.
+    void on(MissionMember& m, const proto::View& v) {
+        m.view = v.view;
+        send_frame(m);
+    }
+
     template <class Other>
     void on(MissionMember& m, const Other&) {
         refuse(m, proto::ErrorCode::forbidden, "this message is not for a live mission");
@@ -421,7 +442,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
     PilotSeat seat;
-    SharedBytes last_frame;
+    proto::StateFrame last_state;  // the latest frame, decoded, for views
+    SharedBytes last_frame;        // and its bytes, which every client without a view gets
     bool presence_dirty = false;
     std::int64_t session = 0;
     bool session_open = false;

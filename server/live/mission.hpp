@@ -38,7 +38,8 @@ struct MissionMember {
     std::string name;
     proto::Role role = proto::Role::observer;
     std::weak_ptr<MissionClient> client;
-    std::optional<std::int64_t> focus;  // the robot whose telemetry follows each frame
+    std::optional<std::int64_t> focus;       // the robot whose telemetry follows each frame
+    std::optional<proto::ViewRequest> view;  // what of each frame it receives; none: all
 };
 
 struct MissionConfig {

@@ -10,6 +10,7 @@
 
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
+#include "proto/view_frame.hpp"
 #include "review/session_review.hpp"
 
 namespace server {
@@ -157,9 +158,19 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
         auto frame =
             proto::frame_from_simulation(cursor->simulation(), proto::FrameKind::replay, !playing);
         frame.sent_at = unix_now();
+        std::optional<std::string> bytes;
+        if (view)
+            bytes = proto::encode_view_of(frame, *view);
         if (auto c = client.lock())
-            c->send_frame(make_shared_bytes(proto::encode_frame(frame)));
+            c->send_frame(
+                make_shared_bytes(bytes ? std::move(*bytes) : proto::encode_frame(frame)));
         send_telemetry();
+    }
+
+    void set_view(const proto::View& v) {
+        view = v.view;
+        if (cursor)
+            send_frame();
     }
 
     void send_status() {
@@ -192,6 +203,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
     std::unique_ptr<db::SessionStore> store;
     std::unique_ptr<db::ReplayCursor> cursor;
     std::optional<std::int64_t> focus;
+    std::optional<proto::ViewRequest> view;
     bool playing = false;
     double speed = 1;
     double owed = 0;  // ticks due but not yet stepped (fractions at speeds below 1)
@@ -216,6 +228,10 @@ void ReplayViewer::control(const proto::ReplayControl& control) {
 
 void ReplayViewer::focus(const proto::Focus& focus) {
     asio::post(impl_->strand, [impl = impl_, focus] { impl->set_focus(focus); });
+}
+
+void ReplayViewer::view(const proto::View& view) {
+    asio::post(impl_->strand, [impl = impl_, view] { impl->set_view(view); });
 }
 
 }  // namespace server

@@ -28,6 +28,8 @@ public:
     void control(const proto::ReplayControl& control);
     // Thread-safe; a robot's telemetry then follows every frame (or stops, with no robot).
     void focus(const proto::Focus& focus);
+    // Thread-safe; the frames then carry that view (or every robot, with no view).
+    void view(const proto::View& view);
 
 private:
     struct Impl;

@@ -203,9 +203,12 @@ private:
         }
         if (auto* focus = std::get_if<proto::Focus>(&message); focus && replay_)
             return replay_->focus(*focus);
+        if (auto* view = std::get_if<proto::View>(&message); view && replay_)
+            return replay_->view(*view);
         if (replay_) {
-            return refuse(proto::ErrorCode::forbidden,
-                          "this connection watches a recording; only replay, focus and ping apply");
+            return refuse(
+                proto::ErrorCode::forbidden,
+                "this connection watches a recording; only replay, focus, view and ping apply");
         }
         mission_->receive(id_, std::move(message));
     }
@@ -232,7 +235,7 @@ private:
         role_gauge_ = operator_role ? &hub_->metrics().operators : &hub_->metrics().observers;
         role_gauge_->fetch_add(1);
         mission_ = std::move(mission);
-        mission_->join({id_, name, hello.role, weak_from_this(), std::nullopt});
+        mission_->join({id_, name, hello.role, weak_from_this(), std::nullopt, std::nullopt});
     }
 
     void open_replay(std::int64_t session) {

@@ -6,8 +6,10 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "proto/frame.hpp"
+#include "proto/view_frame.hpp"
 
 namespace {
 
@@ -64,6 +66,23 @@ void BM_QuantiseAndEncodeFrame(benchmark::State& state) {
     }
 }
 
+// What a zoomed-in observer costs and gets: a 30 x 20 m view in the middle of the field on a
+// 1440 x 900 drawing, built from the tick's whole frame.
+void BM_ViewFrame(benchmark::State& state) {
+    const auto full =
+        proto::frame_from_simulation(field(robots(state)), proto::FrameKind::live, false);
+    const double mid = (full.bounds[2] - full.bounds[0]) / 2;
+    const proto::ViewRequest view{mid - 15, mid - 10, mid + 15, mid + 10, 1440, 900};
+    std::optional<std::string> bytes;
+    for (auto _ : state) {
+        bytes = proto::encode_view_of(full, view);
+        benchmark::DoNotOptimize(bytes);
+    }
+    const auto whole = static_cast<double>(proto::encode_frame(full).size());
+    state.counters["bytes"] = bytes ? static_cast<double>(bytes->size()) : whole;
+    state.counters["of_whole_frame"] = state.counters["bytes"] / whole;
+}
+
 void BM_DecodeFrame(benchmark::State& state) {
     const std::string bytes = proto::encode_frame(
         proto::frame_from_simulation(field(robots(state)), proto::FrameKind::live, false));
@@ -92,6 +111,7 @@ void BM_SameStateAsJson(benchmark::State& state) {
 BENCHMARK(BM_QuantiseFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QuantiseAndEncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ViewFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SameStateAsJson)->Unit(benchmark::kMicrosecond);
 

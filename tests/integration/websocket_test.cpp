@@ -8,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <set>
 #include <thread>
@@ -372,4 +373,104 @@ TEST(WebSocket, AFocusedRobotsTelemetryFollowsEveryFrameUntilCleared) {
         ASSERT_TRUE(message->binary || json::parse(message->data)["type"] != "robot")
             << message->data;
     }
+}
+
+namespace {
+
+bool inside(const proto::StateFrame& f, std::size_t i, const float rect[4]) {
+    return f.x(i) >= rect[0] && f.x(i) <= rect[2] && f.y(i) >= rect[1] && f.y(i) <= rect[3];
+}
+
+// The next view frame (frames queued before the view was taken may come first).
+proto::StateFrame next_view_frame(WsClient& client, std::string* bytes = nullptr) {
+    for (int k = 0; k < 30; ++k) {
+        std::string b = client.read_frame();
+        auto f = decode(b);
+        if (f.view) {
+            if (bytes)
+                *bytes = std::move(b);
+            return f;
+        }
+    }
+    throw std::runtime_error("no view frame in 30 frames");
+}
+
+}  // namespace
+
+TEST(WebSocket, AViewGetsTheRobotsInsideItInFullAndTheRestAsADensityGrid) {
+    ServerProcess server(server_args({"--scenario", temp_scenario("view", 2000)}));
+    WsClient viewer(server.port()), whole(server.port());
+    hello_observer(viewer, "viewer");
+    hello_observer(whole, "whole");
+
+    // A refused view changes nothing, and the connection goes on.
+    viewer.send_text(R"({"type":"view","rect":[30,20,10,40],"pixels":[160,120]})");
+    const json refused = viewer.read_type("error");
+    EXPECT_EQ(refused["code"], "bad_value");
+    EXPECT_NE(refused["message"].get<std::string>().find("view.rect"), std::string::npos);
+    EXPECT_FALSE(decode(viewer.read_frame()).view.has_value());
+
+    viewer.send_text(R"({"type":"view","rect":[10,10,25,20],"pixels":[160,120]})");
+    std::map<std::uint64_t, proto::StateFrame> whole_frames;
+    int compared = 0;
+    for (int k = 0; k < 8; ++k) {
+        std::string bytes;
+        const auto f = next_view_frame(viewer, &bytes);
+        const proto::ViewSection& v = *f.view;
+        EXPECT_EQ(v.swarm_count, 2000u);
+        EXPECT_EQ(v.cols, 20);  // 160 / 8 pixels
+        EXPECT_EQ(v.rows, 15);  // 120 / 8
+        EXPECT_FLOAT_EQ(v.rect[0], 10);
+        EXPECT_FLOAT_EQ(v.rect[3], 20);
+        ASSERT_GT(f.robots.size(), 20u);
+        std::uint64_t counted = 0;
+        for (const std::uint16_t c : v.density)
+            counted += c;
+        EXPECT_EQ(counted + f.robots.size(), 2000u);
+        for (std::size_t i = 0; i < f.robots.size(); ++i)
+            ASSERT_TRUE(inside(f, i, v.rect)) << "robot " << v.robot_index[i];
+        EXPECT_LT(bytes.size() * 5, 88 + 8 * 2000u);  // a fifth of the whole frame, at most
+
+        // The same tick as the client without a view saw it: the same robots, the same records.
+        while (whole_frames.empty() || whole_frames.rbegin()->first < f.tick) {
+            auto w = decode(whole.read_frame());
+            ASSERT_FALSE(w.view.has_value());
+            ASSERT_EQ(w.robots.size(), 2000u);
+            whole_frames.emplace(w.tick, std::move(w));
+        }
+        const auto same = whole_frames.find(f.tick);
+        if (same == whole_frames.end())
+            continue;  // that tick was skipped for the slower reader
+        ++compared;
+        const proto::StateFrame& w = same->second;
+        std::vector<std::uint32_t> expected;
+        for (std::size_t i = 0; i < w.robots.size(); ++i) {
+            if (inside(w, i, v.rect))
+                expected.push_back(static_cast<std::uint32_t>(i));
+        }
+        ASSERT_EQ(v.robot_index, expected) << "tick " << f.tick;
+        for (std::size_t i = 0; i < f.robots.size(); ++i) {
+            EXPECT_EQ(f.robots[i].x, w.robots[v.robot_index[i]].x);
+            EXPECT_EQ(f.robots[i].heading, w.robots[v.robot_index[i]].heading);
+        }
+    }
+    EXPECT_GT(compared, 0);
+
+    // A view of the whole world would be no smaller: whole frames. No view: whole frames again.
+    const auto whole_frames_follow = [&] {
+        int k = 0;
+        while (decode(viewer.read_frame()).view && ++k < 30) {
+        }
+        for (int n = 0; n < 3; ++n) {
+            const auto f = decode(viewer.read_frame());
+            EXPECT_FALSE(f.view.has_value());
+            EXPECT_EQ(f.robots.size(), 2000u);
+        }
+    };
+    viewer.send_text(R"({"type":"view","rect":[-10,-10,100,100],"pixels":[160,120]})");
+    whole_frames_follow();
+    viewer.send_text(R"({"type":"view","rect":[10,10,25,20],"pixels":[160,120]})");
+    next_view_frame(viewer);
+    viewer.send_text(R"({"type":"view","rect":null})");
+    whole_frames_follow();
 }

@@ -32,6 +32,29 @@ for (const n of [0, 1, 10]) {
   });
 }
 
+test('a view frame decodes to its meaning: the robots inside, their indices, the density grid', () => {
+  const bytes = readFileSync(join(vectors, 'frame_view.bin'));
+  const expected = JSON.parse(readFileSync(join(vectors, 'frame_view.json'), 'utf8'));
+  const f = proto.decodeFrame(bytes);
+  assert.equal(f.flags & proto.FRAME_FLAG_VIEW, proto.FRAME_FLAG_VIEW);
+  assert.equal(f.tick, expected.tick);
+  assert.equal(f.count, expected.robots.length);
+  assert.deepEqual(f.view.rect, expected.view.rect);
+  assert.equal(f.view.swarmCount, expected.view.swarm_count);
+  assert.deepEqual(Array.from(f.view.index), expected.view.robot_index);
+  assert.equal(f.view.cols, expected.view.cols);
+  assert.equal(f.view.rows, expected.view.rows);
+  assert.deepEqual(Array.from(f.view.density), expected.view.density);
+  expected.robots.forEach((r, i) => {
+    assert.ok(Math.abs(f.robots.x[i] - r.x) < 1e-5, `x of robot ${i}`);
+    assert.ok(Math.abs(f.robots.heading[i] - r.heading) < 1e-6, `heading of robot ${i}`);
+    assert.equal(f.robots.flags[i], r.flags);
+  });
+  const counted = expected.view.density.reduce((a, b) => a + b, 0);
+  assert.equal(counted + f.count, f.view.swarmCount);
+  assert.throws(() => proto.decodeFrame(bytes.subarray(0, bytes.length - 2)), /do not hold/);
+});
+
 test('an unaligned buffer decodes like an aligned one', () => {
   const bytes = readFileSync(join(vectors, 'frame_10.bin'));
   const shifted = new Uint8Array(bytes.length + 1);
@@ -73,6 +96,8 @@ test('client messages are built exactly as the C++ codec writes them', () => {
   assert.equal(proto.buildPing(1234.5), canonical.ping);
   assert.equal(proto.buildFocus(4), canonical.focus);
   assert.equal(proto.buildFocus(null), canonical['focus off']);
+  assert.equal(proto.buildView([10, 20.5, 30, 40], [1440, 900]), canonical.view);
+  assert.equal(proto.buildView(null), canonical['view off']);
   assert.ok(messages.filter((m) => m.error).length >= 8, 'the vectors hold errors too');
 });
 

@@ -4,6 +4,7 @@
 
 #include "proto/frame.hpp"
 #include "proto/messages.hpp"
+#include "proto/view_frame.hpp"
 
 namespace testing_support {
 namespace {
@@ -29,6 +30,10 @@ const char* const kMessages[][2] = {
     {"ping", R"({"type":"ping","t":1234.5})"},
     {"focus", R"({"type":"focus","robot":4})"},
     {"focus off", R"({"type":"focus","robot":null})"},
+    {"view", R"({"type":"view","rect":[10,20.5,30,40],"pixels":[1440,900]})"},
+    {"view off", R"({"type":"view","rect":null})"},
+    {"view empty rect", R"({"type":"view","rect":[30,20,10,40],"pixels":[1440,900]})"},
+    {"view few pixels", R"({"type":"view","rect":[0,0,1,1],"pixels":[8,900]})"},
     {"invalid json", R"({"type":"command",)"},
     {"not an object", R"([1,2,3])"},
     {"no type", R"({"seq":1})"},
@@ -107,6 +112,19 @@ json frame_json(const proto::StateFrame& f) {
             {"robots", robots}};
 }
 
+// A view frame's meaning: frame_json of its records, their indices, and the view section.
+json view_frame_json(const proto::StateFrame& f) {
+    json out = frame_json(f);
+    const proto::ViewSection& v = *f.view;
+    out["view"] = {{"rect", {v.rect[0], v.rect[1], v.rect[2], v.rect[3]}},
+                   {"swarm_count", v.swarm_count},
+                   {"robot_index", v.robot_index},
+                   {"cols", v.cols},
+                   {"rows", v.rows},
+                   {"density", v.density}};
+    return out;
+}
+
 }  // namespace
 
 std::map<std::string, std::string> proto_vectors() {
@@ -123,6 +141,11 @@ std::map<std::string, std::string> proto_vectors() {
         files["frame_" + std::to_string(n) + ".bin"] = proto::encode_frame(frame);
         files["frame_" + std::to_string(n) + ".json"] = frame_json(frame).dump(2) + "\n";
     }
+    // The 10-robot frame seen through a view over its left half, on a 64 x 48 pixel canvas (an
+    // 8 x 6 density grid over the 40 x 60 m world).
+    const auto view = proto::view_of(sample_frame(10), {0, 0, 20, 60, 64, 48});
+    files["frame_view.bin"] = proto::encode_frame(view);
+    files["frame_view.json"] = view_frame_json(view).dump(2) + "\n";
     return files;
 }
 

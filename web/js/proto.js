@@ -7,6 +7,10 @@ export const FRAME_MAGIC = 0x46505753; // "SWPF"
 export const FRAME_HEADER_BYTES = 88;
 export const FRAME_VERSION = 2;
 export const ROBOT_RECORD_BYTES = 8;
+export const FRAME_FLAG_PAUSED = 1;
+export const FRAME_FLAG_VIEW = 2;
+export const VIEW_SECTION_BYTES = 24;
+export const VIEW_RECORD_BYTES = 12;
 export const FLAG_LINK_DOWN = 1;
 export const FLAG_OBSTACLE_IN_ZOR = 2;
 export const FLAG_IN_CONTACT = 4;
@@ -29,13 +33,29 @@ export function decodeFrame(data) {
   if (version !== FRAME_VERSION) throw new FrameError(`frame: version ${version} is not ${FRAME_VERSION}`);
   const kind = view.getUint8(5);
   if (kind !== 1 && kind !== 2) throw new FrameError(`frame: kind ${kind} is not 1 or 2`);
+  const f32 = (offset) => view.getFloat32(offset, true);
+  const bounds = [f32(28), f32(32), f32(36), f32(40)];
+  const muMax = f32(44);
+  const frameFlags = view.getUint16(6, true);
+  const header = {
+    kind,
+    flags: frameFlags,
+    paused: (frameFlags & FRAME_FLAG_PAUSED) !== 0,
+    tick: Number(view.getBigUint64(8, true)),
+    time: view.getFloat64(16, true),
+    sentAt: view.getFloat64(80, true),
+    bounds,
+    muMax,
+    summary: {
+      centroidX: f32(48), centroidY: f32(52), meanHeading: f32(56), meanMu: f32(60),
+      minMu: f32(64), meanSpeed: f32(68), meanZoneScale: f32(72), polarization: f32(76),
+    },
+  };
+  if (frameFlags & FRAME_FLAG_VIEW) return decodeViewFrame(view, header);
   const count = view.getUint32(24, true);
   if (view.byteLength !== FRAME_HEADER_BYTES + ROBOT_RECORD_BYTES * count) {
     throw new FrameError(`frame: ${view.byteLength} bytes do not hold ${count} robots`);
   }
-  const f32 = (offset) => view.getFloat32(offset, true);
-  const bounds = [f32(28), f32(32), f32(36), f32(40)];
-  const muMax = f32(44);
   const x = new Float32Array(count);
   const y = new Float32Array(count);
   const heading = new Float32Array(count);
@@ -65,21 +85,55 @@ export function decodeFrame(data) {
       flags[i] = view.getUint8(at + 7);
     }
   }
+  return { ...header, count, robots: { x, y, heading, mu, flags } };
+}
+
+// A view frame (PROTOCOL.md "Views"): `count` and `robots` are the robots inside the view, and
+// `view` adds which robot each is, the swarm's size and the density grid of the others.
+function decodeViewFrame(view, header) {
+  const at = FRAME_HEADER_BYTES;
+  if (view.byteLength < at + VIEW_SECTION_BYTES) {
+    throw new FrameError('frame: a view frame shorter than its 112-byte header');
+  }
+  const swarmCount = view.getUint32(24, true);
+  const rect = [0, 4, 8, 12].map((k) => view.getFloat32(at + k, true));
+  const count = view.getUint32(at + 16, true);
+  const cols = view.getUint16(at + 20, true);
+  const rows = view.getUint16(at + 22, true);
+  const cells = cols * rows;
+  if (view.byteLength !== at + VIEW_SECTION_BYTES + VIEW_RECORD_BYTES * count + 2 * cells) {
+    throw new FrameError(`frame: ${view.byteLength} bytes do not hold ${count} robots and ${cells} cells`);
+  }
+  if (count > swarmCount) throw new FrameError('frame: more robots in the view than in the swarm');
+  const [bx0, by0, bx1, by1] = header.bounds;
+  const sx = (bx1 - bx0) / 65535;
+  const sy = (by1 - by0) / 65535;
+  const sh = (2 * Math.PI) / 65536;
+  const index = new Uint32Array(count);
+  const x = new Float32Array(count);
+  const y = new Float32Array(count);
+  const heading = new Float32Array(count);
+  const mu = new Float32Array(count);
+  const flags = new Uint8Array(count);
+  let r = at + VIEW_SECTION_BYTES;
+  for (let i = 0; i < count; i += 1, r += VIEW_RECORD_BYTES) {
+    index[i] = view.getUint32(r, true);
+    if (index[i] >= swarmCount || (i > 0 && index[i] <= index[i - 1])) {
+      throw new FrameError('frame: view robot indices must ascend within the swarm');
+    }
+    x[i] = bx0 + view.getUint16(r + 4, true) * sx;
+    y[i] = by0 + view.getUint16(r + 6, true) * sy;
+    heading[i] = view.getUint16(r + 8, true) * sh - Math.PI;
+    mu[i] = (view.getUint8(r + 10) / 255) * header.muMax;
+    flags[i] = view.getUint8(r + 11);
+  }
+  const density = new Uint16Array(cells);
+  for (let c = 0; c < cells; c += 1, r += 2) density[c] = view.getUint16(r, true);
   return {
-    kind,
-    flags: view.getUint16(6, true),
-    paused: (view.getUint16(6, true) & 1) === 1,
-    tick: Number(view.getBigUint64(8, true)),
-    time: view.getFloat64(16, true),
-    sentAt: view.getFloat64(80, true),
+    ...header,
     count,
-    bounds,
-    muMax,
-    summary: {
-      centroidX: f32(48), centroidY: f32(52), meanHeading: f32(56), meanMu: f32(60),
-      minMu: f32(64), meanSpeed: f32(68), meanZoneScale: f32(72), polarization: f32(76),
-    },
     robots: { x, y, heading, mu, flags },
+    view: { rect, swarmCount, index, cols, rows, density },
   };
 }
 
@@ -108,3 +162,5 @@ export const buildMission = (action) => canonical({ type: 'mission', action });
 export const buildReplay = (action, { tick, speed, ticks } = {}) => canonical({ type: 'replay', action, tick, speed, ticks });
 export const buildPing = (t) => canonical({ type: 'ping', t });
 export const buildFocus = (robot) => canonical({ type: 'focus', robot: robot ?? null });
+// rect: [x0, y0, x1, y1] in m, pixels: [width, height]; no rect: whole frames again.
+export const buildView = (rect, pixels) => canonical(rect ? { type: 'view', rect, pixels } : { type: 'view', rect: null });

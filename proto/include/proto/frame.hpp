@@ -3,6 +3,7 @@
 // and the send time, then 8 bytes a robot, little-endian, positions and headings quantised to 16
 // bits.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -17,8 +18,16 @@ inline constexpr std::uint32_t kFrameMagic = 0x46505753;  // "SWPF"
 inline constexpr std::uint8_t kFrameVersion = 2;
 inline constexpr std::size_t kFrameHeaderBytes = 88;
 inline constexpr std::size_t kRobotRecordBytes = 8;
+// A view frame (flags bit 1) adds a section after the header and gives each record its index.
+inline constexpr std::size_t kViewSectionBytes = 24;
+inline constexpr std::size_t kViewRecordBytes = 12;
 
 enum class FrameKind : std::uint8_t { live = 1, replay = 2 };
+
+namespace frame_flags {
+inline constexpr std::uint16_t paused = 1;
+inline constexpr std::uint16_t view = 2;  // the frame carries a ViewSection
+}  // namespace frame_flags
 
 namespace robot_flags {
 inline constexpr std::uint8_t link_down = 1;
@@ -41,9 +50,20 @@ struct RobotRecord {
     std::uint8_t mu = 0, flags = 0;
 };
 
+// What a view frame adds (PROTOCOL.md "Views"): `robots` then holds only the robots inside the
+// view's rectangle, robot_index says which each is, and the others are counted on a grid of
+// cols x rows equal cells over the world bounds, row by row from (x0, y0).
+struct ViewSection {
+    float rect[4] = {0, 0, 1, 1};            // x0, y0, x1, y1 (m): the view
+    std::uint32_t swarm_count = 0;           // robots in the swarm, detailed or counted
+    std::vector<std::uint32_t> robot_index;  // one per record, ascending
+    std::uint16_t cols = 0, rows = 0;
+    std::vector<std::uint16_t> density;  // cols * rows counts, saturating at 65535
+};
+
 struct StateFrame {
     FrameKind kind = FrameKind::live;
-    std::uint16_t flags = 0;  // bit 0: paused
+    std::uint16_t flags = 0;  // frame_flags
     std::uint64_t tick = 0;
     double time = 0;                 // s
     float bounds[4] = {0, 0, 1, 1};  // x0, y0, x1, y1 (m)
@@ -52,6 +72,7 @@ struct StateFrame {
     double sent_at =
         0;  // s since the Unix epoch, the server's clock when it made the frame; 0 unset
     std::vector<RobotRecord> robots;
+    std::optional<ViewSection> view;  // set exactly when flags has frame_flags::view
 
     // The dequantised values of robot i.
     double x(std::size_t i) const;
@@ -66,7 +87,7 @@ StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind ki
 // One robot's telemetry from the simulation's last tick; `robot` must be a valid index.
 RobotTelemetry robot_telemetry(const sim::Simulation& simulation, std::size_t robot);
 
-// The frame's bytes (appended to `out`, which is cleared first).
+// The frame's bytes (into `out`, which is cleared first).
 void encode_frame(const StateFrame& frame, std::string& out);
 std::string encode_frame(const StateFrame& frame);
 
@@ -74,7 +95,8 @@ struct FrameError {
     std::string message;
 };
 
-// Never throws; a FrameError says what is wrong (magic, version, kind, length).
+// Never throws; a FrameError says what is wrong (magic, version, kind, length, a view section
+// that does not add up).
 std::variant<StateFrame, FrameError> decode_frame(std::string_view bytes) noexcept;
 
 }  // namespace proto

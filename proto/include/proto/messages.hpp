@@ -20,7 +20,9 @@ inline constexpr int kMaxJsonDepth = 8;
 inline constexpr std::size_t kMaxNameBytes = 64;
 inline constexpr std::size_t kMaxTokenBytes = 128;
 inline constexpr std::size_t kMaxLinkRobots = 10000;
-inline constexpr std::int64_t kMaxReplayStep = 100000;  // ticks one replay step may move
+inline constexpr std::int64_t kMaxReplayStep = 100000;             // ticks one replay step may move
+inline constexpr int kMinViewPixels = 16, kMaxViewPixels = 16384;  // a view's pixels, per axis
+inline constexpr double kMaxViewCoordinate = 1e7;                  // m, |rect| bounds
 
 // A connection's role; on the wire "observer", "operator", "replay".
 enum class Role { observer, operator_, replay };
@@ -62,8 +64,18 @@ struct Focus {
     std::optional<std::int64_t> robot;
 };
 
+// The part of the world a client draws and on how many pixels (PROTOCOL.md "Views"): frames then
+// carry the robots inside it in full and a density grid of the rest. None: whole frames.
+struct ViewRequest {
+    double x0 = 0, y0 = 0, x1 = 1, y1 = 1;  // m, x0 < x1, y0 < y1
+    int width_px = 0, height_px = 0;        // kMinViewPixels .. kMaxViewPixels
+};
+struct View {
+    std::optional<ViewRequest> view;
+};
+
 using ClientMessage = std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks,
-                                   MissionAction, ReplayControl, Ping, Focus>;
+                                   MissionAction, ReplayControl, Ping, Focus, View>;
 
 struct ParseError {
     ErrorCode code = ErrorCode::bad_json;
