@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { artifactsDir, launchBrowser, startServer, steeringScenario } from './harness.mjs';
+import { artifactsDir, fieldScenario, launchBrowser, startServer, steeringScenario } from './harness.mjs';
 import { decodeFrame } from '../../web/js/proto.js';
 
 // Runs `body` against a fresh server and browser, and stops both whatever happens.
@@ -301,3 +301,49 @@ test('a gamepad steers and rumbles with suppression; on-screen buttons and the l
   await page.screenshot({ path: join(artifactsDir, 'console-gamepad-links.png') });
   assert.deepEqual(page.errors, []);
 }, ['--scenario', steeringScenario()]));
+
+test('zoomed in on a large swarm, the console asks for a view and draws the rest as density', async () => {
+  const robots = 25000;
+  const server = await startServer(['--scenario', fieldScenario(robots)]);
+  const browser = await launchBrowser();
+  try {
+    const page = await openPage(browser, `${server.url}#/live/1`);
+    const seen = watchFrames(page);
+    const sizes = { whole: 0, view: 0 };
+    page.on('websocket', (ws) => ws.on('framereceived', ({ payload }) => {
+      if (typeof payload !== 'string') sizes[decodeFrame(payload).view ? 'view' : 'whole'] = payload.length;
+    }));
+    await page.locator('#hud-robots', { hasText: String(robots) }).waitFor();
+    const until = async (predicate, what) => {
+      const deadline = Date.now() + 30000;
+      while (!predicate()) {
+        if (Date.now() > deadline) throw new Error(what);
+        await page.waitForTimeout(100);
+      }
+    };
+    await until(() => seen.last && !seen.last.view, 'no whole frame while the whole map shows');
+
+    const box = await page.locator('#map').boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let k = 0; k < 6; k += 1) await page.mouse.wheel(0, -240); // zoom in
+    await until(() => seen.last?.view, 'no view frame after zooming in');
+    const shown = await page.evaluate(() => window.swarmpilot.map.shownRect());
+    const rect = seen.last.view.rect;
+    assert.ok(rect[0] <= shown[0] && rect[1] <= shown[1] && rect[2] >= shown[2] && rect[3] >= shown[3],
+      `the view ${rect} covers what the map shows, ${shown}`);
+    assert.equal(seen.last.view.swarmCount, robots);
+    const counted = seen.last.view.density.reduce((a, b) => a + b, 0);
+    assert.equal(counted + seen.last.count, robots);
+    assert.ok(sizes.view > 0 && sizes.view * 4 < sizes.whole, `view frames ${sizes.view} B, whole ${sizes.whole} B`);
+    await page.locator('#hud-robots', { hasText: String(robots) }).waitFor();
+    assert.ok(await page.evaluate(() => Boolean(window.swarmpilot.frame.view)), 'the page draws the view frame');
+    await page.screenshot({ path: join(artifactsDir, 'console-view-25000.png') });
+
+    await page.locator('#fit-map').click();
+    await until(() => seen.last && !seen.last.view, 'no whole frame after Fit map');
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});

@@ -2,7 +2,7 @@
 // enabled; an operator (who holds the token) sees Take control, an observer a note saying how to
 // become one. Commands come from PilotInput; link tools, pause, resume and reset from buttons.
 
-import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinks, buildTakeControl, FLAG_LINK_DOWN } from './proto.js';
+import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinks, buildTakeControl, frameRobotAt, frameSlotOf, FLAG_LINK_DOWN } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
 import { $ } from './dom.js';
@@ -115,15 +115,17 @@ export class LiveView extends MissionView {
   }
 
   toggleLink(robot) {
-    if (robot === null || !this.frame) return;
-    const down = (this.frame.robots.flags[robot] & FLAG_LINK_DOWN) !== 0;
+    const slot = robot === null || !this.frame ? -1 : frameSlotOf(this.frame, robot);
+    if (slot < 0) return;
+    const down = (this.frame.robots.flags[slot] & FLAG_LINK_DOWN) !== 0;
     this.socket.send(buildSetLinks([robot], down));
   }
 
+  // The robots the latest frame holds (in a view frame, those in view) whose link is down or up.
   robotsWhere(linkDown) {
     const out = [];
     for (let i = 0; i < (this.frame?.count ?? 0); i += 1) {
-      if (((this.frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0) === linkDown) out.push(i);
+      if (((this.frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0) === linkDown) out.push(frameRobotAt(this.frame, i));
     }
     return out;
   }

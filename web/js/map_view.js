@@ -7,10 +7,13 @@
 // SPRITE_MAX_PX are written as pixels into one ImageData (a 3x3 body and a nose pixel ahead of it)
 // and composited in one drawImage; larger ones are triangles, one Path2D per colour bucket (8
 // fills in all). Robots outside the view are skipped. Trails are pixels too.
+//
+// A view frame (a large swarm seen in part, PROTOCOL.md "Views") holds only the robots in and
+// around the view; the others are drawn as the density grid it carries, a shaded cell per count.
 
 import { Camera } from './camera.js';
 import { bindGestures } from './pointer.js';
-import { FLAG_LINK_DOWN } from './proto.js';
+import { FLAG_LINK_DOWN, frameRobotAt, frameSlotOf } from './proto.js';
 import { TrailBuffer } from './trails.js';
 
 const MU_BUCKETS = 8;
@@ -52,8 +55,17 @@ export class MapView {
 
   setFrame(frame) {
     this.frame = frame;
-    this.trails.add(frame);
+    if (frame.view) this.trails.clear(); // trails need every robot in every frame
+    else this.trails.add(frame);
     this.dirty = true;
+  }
+
+  // The world rectangle the canvas shows, [x0, y0, x1, y1].
+  shownRect() {
+    const { width, height } = this.cssSize();
+    const [x0, y1] = this.camera.toWorld(0, 0);
+    const [x1, y0] = this.camera.toWorld(width, height);
+    return [x0, y0, x1, y1];
   }
 
   select(index) {
@@ -74,12 +86,15 @@ export class MapView {
 
   fitSwarm() {
     const f = this.frame;
-    if (!f || f.count === 0) return;
+    if (!f) return;
     let x0 = Infinity; let y0 = Infinity; let x1 = -Infinity; let y1 = -Infinity;
-    for (let i = 0; i < f.count; i += 1) {
-      x0 = Math.min(x0, f.robots.x[i]); x1 = Math.max(x1, f.robots.x[i]);
-      y0 = Math.min(y0, f.robots.y[i]); y1 = Math.max(y1, f.robots.y[i]);
-    }
+    const include = (x, y) => {
+      x0 = Math.min(x0, x); x1 = Math.max(x1, x);
+      y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    };
+    for (let i = 0; i < f.count; i += 1) include(f.robots.x[i], f.robots.y[i]);
+    if (f.view) forEachDensityCell(f, (cx0, cy0, cx1, cy1) => { include(cx0, cy0); include(cx1, cy1); });
+    if (x0 > x1) return;
     const pad = (this.world?.zones.zoa ?? 2) / 2;
     this.camera.fitBox(x0 - pad, y0 - pad, x1 + pad, y1 + pad);
     this.camera.userMoved = true;
@@ -105,7 +120,7 @@ export class MapView {
       const d2 = (sx - px) ** 2 + (sy - py) ** 2;
       if (d2 < bestD2) { bestD2 = d2; best = i; }
     }
-    return best;
+    return best === null ? null : frameRobotAt(f, best);
   }
 
   // --- drawing -----------------------------------------------------------------------------
@@ -128,6 +143,7 @@ export class MapView {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, width, height);
     if (this.world) this.drawWorld(ctx);
+    if (this.frame?.view) this.drawDensity(ctx);
     if (this.frame) {
       const size = this.robotSizePx();
       const sprites = size <= SPRITE_MAX_PX;
@@ -139,7 +155,7 @@ export class MapView {
         ctx.drawImage(this.layer, 0, 0, width, height);
       }
       if (!sprites) this.drawRobots(ctx, width, height, size);
-      if (this.selected !== null && this.selected < this.frame.count) this.drawSelection(ctx);
+      if (this.selected !== null && frameSlotOf(this.frame, this.selected) >= 0) this.drawSelection(ctx);
     }
     return true;
   }
@@ -279,9 +295,33 @@ export class MapView {
     ctx.stroke(cut);
   }
 
+  // The robots a view frame only counts: each cell shaded by how many it holds, outside the view
+  // (inside it every robot is drawn; a cell on its edge holds only those beyond it).
+  drawDensity(ctx) {
+    const { density, rect } = this.frame.view;
+    let most = 0;
+    for (const c of density) most = Math.max(most, c);
+    if (most === 0) return;
+    const { width, height } = this.cssSize();
+    const [vx0, vy0] = this.toScreen(rect[0], rect[3]);
+    const [vx1, vy1] = this.toScreen(rect[2], rect[1]);
+    ctx.save();
+    const outside = new Path2D();
+    outside.rect(0, 0, width, height);
+    outside.rect(vx0, vy0, vx1 - vx0, vy1 - vy0);
+    ctx.clip(outside, 'evenodd');
+    forEachDensityCell(this.frame, (x0, y0, x1, y1, count) => {
+      const [sx0, sy0] = this.toScreen(x0, y1);
+      const [sx1, sy1] = this.toScreen(x1, y0);
+      ctx.fillStyle = `rgba(120, 170, 230, ${(0.12 + 0.6 * (count / most)).toFixed(3)})`;
+      ctx.fillRect(sx0, sy0, sx1 - sx0, sy1 - sy0);
+    });
+    ctx.restore();
+  }
+
   drawSelection(ctx) {
     const f = this.frame;
-    const i = this.selected;
+    const i = frameSlotOf(f, this.selected);
     const [sx, sy] = this.toScreen(f.robots.x[i], f.robots.y[i]);
     if (this.showZones) {
       const zones = this.telemetry?.zones ?? scaleZones(this.world?.zones, f.summary.meanZoneScale);
@@ -300,6 +340,20 @@ export class MapView {
     ctx.beginPath();
     ctx.arc(sx, sy, Math.max(8, (this.world?.robotRadius ?? 0.15) * this.camera.scale * 2.5), 0, 2 * Math.PI);
     ctx.stroke();
+  }
+}
+
+// visit(x0, y0, x1, y1, count) for each non-empty cell of a view frame's density grid (m).
+function forEachDensityCell(frame, visit) {
+  const { cols, rows, density } = frame.view;
+  const [bx0, by0, bx1, by1] = frame.bounds;
+  const w = (bx1 - bx0) / cols;
+  const h = (by1 - by0) / rows;
+  for (let r = 0; r < rows; r += 1) {
+    for (let c = 0; c < cols; c += 1) {
+      const count = density[r * cols + c];
+      if (count > 0) visit(bx0 + c * w, by0 + r * h, bx0 + (c + 1) * w, by0 + (r + 1) * h, count);
+    }
   }
 }
 

@@ -2,9 +2,10 @@
 // selected robot (and its `focus` telemetry) and the two plots. Frames are decoded in the
 // animation frame that draws them, so a frame that is never shown costs nothing but its bytes.
 
-import { decodeFrame, buildFocus, FLAG_IN_CONTACT, FLAG_LINK_DOWN } from './proto.js';
+import { decodeFrame, buildFocus, frameSlotOf, frameSwarmCount, FLAG_IN_CONTACT, FLAG_LINK_DOWN } from './proto.js';
 import { MapView } from './map_view.js';
 import { SwarmSocket } from './socket.js';
+import { ViewTracker } from './view_tracker.js';
 import { worldFromScenario } from './world.js';
 import { largestGroupFraction } from './group.js';
 import { robotPlot, swarmPlot } from './plots.js';
@@ -49,6 +50,7 @@ export class MissionView {
     $('show-zones').onchange = (e) => { this.map.showZones = e.target.checked; this.map.dirty = true; };
     $('robot-clear').onclick = () => this.select(null);
     $('my-name').value = name;
+    this.views = new ViewTracker((text) => this.socket.send(text));
     this.socket = new SwarmSocket({
       hello: () => this.hello(),
       onMessage: (m) => this.message(m),
@@ -81,6 +83,11 @@ export class MissionView {
       } catch (e) {
         this.showError(`a state frame did not decode: ${e.message}`);
       }
+    }
+    if (this.frame) {
+      const { width, height } = this.map.cssSize();
+      this.views.update(this.map.shownRect(), [width, height], this.world?.bounds ?? this.frame.bounds,
+        frameSwarmCount(this.frame));
     }
     if (this.map.draw()) {
       this.stats.drawn += 1;
@@ -119,7 +126,9 @@ export class MissionView {
   sampleSwarm(frame) {
     const zoa = (this.world?.zones.zoa ?? 4) * frame.summary.meanZoneScale;
     const mean = frame.muMax > 0 ? frame.summary.meanMu / frame.muMax : 0;
-    this.swarmPlot.push(frame.time, mean, largestGroupFraction(frame, zoa), frame.summary.polarization);
+    // A view frame holds part of the swarm: no group fraction from it.
+    const group = frame.view ? null : largestGroupFraction(frame, zoa);
+    this.swarmPlot.push(frame.time, mean, group, frame.summary.polarization);
   }
 
   frameShown() {}
@@ -134,11 +143,11 @@ export class MissionView {
     setText('hud-zones', `×${fixed(s.meanZoneScale, 2)}`);
     setText('hud-mean-mu', fixed(s.meanMu, 2));
     setText('hud-min-mu', fixed(s.minMu, 2));
-    setText('hud-contacts', String(contacts));
-    setText('hud-robots', String(frame.count));
+    setText('hud-contacts', frame.view ? `${contacts} in view` : String(contacts));
+    setText('hud-robots', String(frameSwarmCount(frame)));
     setText('hud-dropped', String(this.framesDropped));
     setText('hud-ping', this.socket.rttMs === null ? '–' : `${this.socket.rttMs.toFixed(0)} ms`);
-    if (this.selected !== null && this.selected < frame.count) this.updateRobotPanel(frame);
+    if (this.selected !== null && frameSlotOf(frame, this.selected) >= 0) this.updateRobotPanel(frame);
   }
 
   connectionState(state, detail = '') {
@@ -158,6 +167,7 @@ export class MissionView {
       case 'welcome':
         this.clientId = m.client_id;
         this.role = m.role;
+        this.views.forget();
         this.welcomed(m);
         if (this.selected !== null) this.socket.send(buildFocus(this.selected));
         break;
@@ -234,8 +244,8 @@ export class MissionView {
   }
 
   updateRobotPanel(frame) {
-    const i = this.selected;
-    const t = this.telemetry?.robot === i ? this.telemetry : null;
+    const i = frameSlotOf(frame, this.selected);
+    const t = this.telemetry?.robot === this.selected ? this.telemetry : null;
     const linkDown = (frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0;
     const parts = [
       `μ ${fixed(t?.mu ?? frame.robots.mu[i], 2)}`,

@@ -137,6 +137,27 @@ function decodeViewFrame(view, header) {
   };
 }
 
+// Robot `robot`'s place in a decoded frame's arrays, -1 when the frame does not hold it (a view
+// frame holds only the robots inside the view).
+export function frameSlotOf(frame, robot) {
+  if (!frame.view) return robot >= 0 && robot < frame.count ? robot : -1;
+  const index = frame.view.index;
+  let lo = 0;
+  let hi = index.length - 1;
+  while (lo <= hi) {
+    const mid = (lo + hi) >> 1;
+    if (index[mid] === robot) return mid;
+    if (index[mid] < robot) lo = mid + 1; else hi = mid - 1;
+  }
+  return -1;
+}
+
+// The robot index at a place in a decoded frame's arrays.
+export const frameRobotAt = (frame, slot) => (frame.view ? frame.view.index[slot] : slot);
+
+// Robots in the swarm, also when a view frame holds only some of them.
+export const frameSwarmCount = (frame) => (frame.view ? frame.view.swarmCount : frame.count);
+
 // Client messages, with keys in the canonical (alphabetical) order the server writes too.
 function canonical(fields) {
   const out = {};
