@@ -12,6 +12,7 @@ import { robotPlot, swarmPlot } from './plots.js';
 import { $ } from './dom.js';
 
 const SWARM_SAMPLE_EVERY_MS = 200;
+const GROUP_TIME_SHARE = 20;
 const ROBOT_SAMPLE_EVERY_TICKS = 3;
 const DRAW_SAMPLES_KEPT = 600;
 
@@ -39,7 +40,7 @@ export class MissionView {
     this.framesDropped = 0;
     this.lastLiveTick = -1;
     // Read by the browser benchmark and tests: frames received and what decode + draw cost.
-    this.stats = { received: 0, drawn: 0, drawMs: [] };
+    this.stats = { received: 0, bytes: 0, drawn: 0, drawMs: [] };
     window.swarmpilot = this;
     this.swarmPlot = swarmPlot($('swarm-plot'), 600);
     this.robotPlot = robotPlot($('robot-plot'), 600);
@@ -100,6 +101,7 @@ export class MissionView {
   // the live ticks is frames the server skipped for this client (a slow link): "frames dropped".
   frameArrived(data) {
     this.stats.received += 1;
+    this.stats.bytes += data.byteLength;
     this.pendingFrame = data;
     if (data.byteLength < 16) return;
     const view = new DataView(data);
@@ -126,9 +128,20 @@ export class MissionView {
   sampleSwarm(frame) {
     const zoa = (this.world?.zones.zoa ?? 4) * frame.summary.meanZoneScale;
     const mean = frame.muMax > 0 ? frame.summary.meanMu / frame.muMax : 0;
-    // A view frame holds part of the swarm: no group fraction from it.
-    const group = frame.view ? null : largestGroupFraction(frame, zoa);
-    this.swarmPlot.push(frame.time, mean, group, frame.summary.polarization);
+    this.swarmPlot.push(frame.time, mean, this.groupFraction(frame, zoa), frame.summary.polarization);
+  }
+
+  // The largest group's share, recomputed so that it takes at most 1/GROUP_TIME_SHARE of the
+  // time (73 ms for 100,000 robots): large swarms show the last value between computations. A
+  // view frame holds part of the swarm: no fraction from it.
+  groupFraction(frame, zoa) {
+    if (frame.view) return null;
+    const now = performance.now();
+    if (this.group && now < this.group.due) return this.group.value;
+    const value = largestGroupFraction(frame, zoa);
+    const took = performance.now() - now;
+    this.group = { value, due: now + GROUP_TIME_SHARE * took };
+    return value;
   }
 
   frameShown() {}
