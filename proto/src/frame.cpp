@@ -71,7 +71,7 @@ StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind ki
     const sim::Box& b = simulation.scenario().world.bounds;
     StateFrame f;
     f.kind = kind;
-    f.flags = paused ? 1 : 0;
+    f.flags = paused ? frame_flags::paused : 0;
     f.tick = simulation.tick();
     f.time = simulation.time();
     f.bounds[0] = static_cast<float>(b.x0);
