@@ -16,7 +16,6 @@
 #include "live/pilot_seat.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
-#include "proto/view_frame.hpp"
 #include "sim/simulation.hpp"
 #include "sim/worker_pool.hpp"
 
@@ -151,25 +150,22 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     // --- sending -----------------------------------------------------------------------------
 
     void publish_frame() {
-        last_state = proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused);
-        last_state.sent_at = unix_now();
+        auto state = std::make_shared<proto::StateFrame>(
+            proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused));
+        state->sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
-        proto::encode_frame(last_state, *bytes);
+        proto::encode_frame(*state, *bytes);
+        last_state = std::move(state);
         last_frame = std::move(bytes);
     }
 
-    // The latest frame as `to` wants it: its view of it, or the whole frame when it has no view
-    // or when the view frame would not be smaller.
-    SharedBytes frame_for(const MissionMember& to) const {
-        if (!to.view)
-            return last_frame;
-        auto bytes = proto::encode_view_of(last_state, *to.view);
-        return bytes ? make_shared_bytes(std::move(*bytes)) : last_frame;
-    }
-
+    // The latest frame as `to` wants it: whole, or through its view.
     void send_frame(const MissionMember& to) {
-        if (auto client = to.client.lock())
-            client->send_frame(frame_for(to));
+        auto client = to.client.lock();
+        if (client && to.view)
+            client->send_view_frame(last_state, last_frame, *to.view);
+        else if (client)
+            client->send_frame(last_frame);
     }
 
     template <class Send>
@@ -442,8 +438,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
     PilotSeat seat;
-    proto::StateFrame last_state;  // the latest frame, decoded, for views
-    SharedBytes last_frame;        // and its bytes, which every client without a view gets
+    std::shared_ptr<const proto::StateFrame> last_state;  // the latest frame, for views
+    SharedBytes last_frame;  // and its bytes, which every client without a view gets
     bool presence_dirty = false;
     std::int64_t session = 0;
     bool session_open = false;

@@ -18,6 +18,10 @@ namespace db {
 class Recorder;
 }
 
+namespace proto {
+struct StateFrame;
+}
+
 namespace boost::asio {
 class io_context;
 }
@@ -31,6 +35,11 @@ public:
     virtual ~MissionClient() = default;
     virtual void send_control(SharedBytes message) = 0;  // never dropped
     virtual void send_frame(SharedBytes frame) = 0;      // may be replaced by a newer one
+    // A frame seen through `view` (PROTOCOL.md "Views"), encoded by the client on its own
+    // thread so that many views cost the tick nothing; `whole` (the frame's bytes) goes instead
+    // when the view frame would not be smaller. May be replaced by a newer one.
+    virtual void send_view_frame(std::shared_ptr<const proto::StateFrame> frame, SharedBytes whole,
+                                 const proto::ViewRequest& view) = 0;
 };
 
 struct MissionMember {

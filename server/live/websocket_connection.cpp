@@ -11,6 +11,7 @@
 #include "live/rate_limiter.hpp"
 #include "live/replay_viewer.hpp"
 #include "live/wall_clock.hpp"
+#include "proto/view_frame.hpp"
 
 namespace server {
 
@@ -62,6 +63,14 @@ public:
     void send_frame(SharedBytes frame) override {
         asio::post(ws_.get_executor(),
                    [self = shared_from_this(), f = std::move(frame)] { self->queue_frame(f); });
+    }
+    void send_view_frame(std::shared_ptr<const proto::StateFrame> frame, SharedBytes whole,
+                         const proto::ViewRequest& view) override {
+        asio::post(ws_.get_executor(), [self = shared_from_this(), frame = std::move(frame),
+                                        whole = std::move(whole), view] {
+            auto bytes = proto::encode_view_of(*frame, view);
+            self->queue_frame(bytes ? make_shared_bytes(std::move(*bytes)) : whole);
+        });
     }
     void shut_down() override {
         asio::post(ws_.get_executor(), [self = shared_from_this()] {

@@ -2,6 +2,7 @@
 # The load benchmark of issue 7: a release server with an open field of ROBOTS robots (spawned at
 # the benchmark density, 0.3 robots/m^2), OBSERVERS load clients for SECONDS, the JSON report on
 # stdout. Usage: tests/load/run_load.sh ROBOTS OBSERVERS SECONDS [serve options...]
+# SWARM_LOAD_ARGS adds options of swarm_load, e.g. SWARM_LOAD_ARGS="--view 280 280 310 300".
 set -euo pipefail
 robots=${1:?robots}; observers=${2:?observers}; seconds=${3:?seconds}; shift 3
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -31,4 +32,6 @@ for _ in $(seq 100); do
   sleep 0.1
 done
 [ -n "$port" ] || { cat "$work/serve.out" >&2; exit 1; }
-"$bin/tests/load/swarm_load" --port "$port" --observers "$observers" --seconds "$seconds"
+# shellcheck disable=SC2086 # SWARM_LOAD_ARGS is a list of words
+"$bin/tests/load/swarm_load" --port "$port" --observers "$observers" --seconds "$seconds" \
+  ${SWARM_LOAD_ARGS:-}

@@ -34,6 +34,7 @@ struct Options {
     double warmup = 2;  // s after all have joined before counting starts
     int threads = 1;
     std::int64_t mission = 0;  // 0: the default mission
+    std::vector<double> view;  // x0, y0, x1, y1 (m): each observer asks for this view; empty: none
 };
 
 double unix_now() {
@@ -42,7 +43,7 @@ double unix_now() {
 }
 
 struct ClientStats {
-    std::uint64_t frames = 0;
+    std::uint64_t frames = 0, bytes = 0;
     std::uint64_t first_tick = 0, last_tick = 0;
     std::vector<float> latency_ms;
     bool failed = false;
@@ -102,6 +103,19 @@ private:
                         [self = shared_from_this()](beast::error_code ec, std::size_t) {
                             if (ec)
                                 return self->fail("hello", ec);
+                            self->send_view();
+                        });
+    }
+
+    // The view message (PROTOCOL.md "Views") on a 1440 x 900 drawing, when one was asked for.
+    void send_view() {
+        if (options_.view.empty())
+            return read();
+        view_ = json{{"type", "view"}, {"rect", options_.view}, {"pixels", {1440, 900}}}.dump();
+        ws_.async_write(asio::buffer(view_),
+                        [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                            if (ec)
+                                return self->fail("view", ec);
                             self->read();
                         });
     }
@@ -138,6 +152,7 @@ private:
             stats_.first_tick = tick;
         stats_.last_tick = tick;
         ++stats_.frames;
+        stats_.bytes += buffer_.size();
         stats_.latency_ms.push_back(static_cast<float>((unix_now() - sent_at) * 1000));
     }
 
@@ -146,7 +161,7 @@ private:
     const Options& options_;
     const std::atomic<bool>& counting_;
     ClientStats& stats_;
-    std::string hello_;
+    std::string hello_, view_;
     std::atomic<bool> joined_{false};
     bool stopping_ = false;
 };
@@ -253,6 +268,7 @@ int run(const Options& o) {
     std::vector<float> latencies, fps, share;
     std::uint64_t missed = 0;
     int failed = 0, healthy = 0;
+    std::uint64_t frames = 0, bytes = 0;
     std::string first_error;
     for (auto& s : stats) {
         if (s.failed) {
@@ -267,6 +283,8 @@ int run(const Options& o) {
         missed += span > 0 ? static_cast<std::uint64_t>(span) - s.frames : 0;
         healthy += (!s.failed && got >= 0.99) ? 1 : 0;
         latencies.insert(latencies.end(), s.latency_ms.begin(), s.latency_ms.end());
+        frames += s.frames;
+        bytes += s.bytes;
     }
     auto minmax = [](const std::vector<float>& v) {
         const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
@@ -284,6 +302,7 @@ int run(const Options& o) {
         {"frames_per_second", minmax(fps)},
         {"share_of_ticks_received", minmax(share)},
         {"frames_missed_total", missed},
+        {"bytes_per_frame", frames ? static_cast<double>(bytes) / static_cast<double>(frames) : 0},
         {"latency_ms", {{"p50", quantile(latencies, 0.5)}, {"p99", quantile(latencies, 0.99)}}},
         {"server_tick_ms",
          {{"p50", 1000 * histogram_quantile(before, after, 0.5)},
@@ -313,6 +332,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 16))
         ->capture_default_str();
     app.add_option("--mission", o.mission, "Mission id (default: the server's default)");
+    app.add_option("--view", o.view,
+                   "Every observer asks for this view, x0 y0 x1 y1 in m, on a 1440 x 900 drawing")
+        ->expected(4);
     CLI11_PARSE(app, argc, argv);
     try {
         return run(o);
