@@ -15,8 +15,13 @@ if(SWARM_WERROR)
   add_compile_options(-Werror)
 endif()
 if(SWARM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Without UBSan's vptr check: to validate an object's vtable it opens a pipe, so in a server
+  # that has run out of descriptors (what the accept-loop test makes happen) every check that
+  # misses its small cache reports a false "invalid vptr" and aborts. AddressSanitizer still
+  # catches the use-after-free that the check would otherwise find.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
