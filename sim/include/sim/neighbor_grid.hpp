@@ -28,7 +28,7 @@ public:
     }
 
     // The same, but visits slots: robot items()[slot]. Robots of a cell have consecutive slots,
-    // so data laid out by slot (see robot_at_slot) is read in order, which is what keeps large
+    // so data laid out by slot (see items()) is read in order, which is what keeps large
     // swarms out of cache misses.
     template <class Visit>
     void for_each_candidate_slot(const Vec2& p, Visit&& visit) const {
@@ -63,7 +63,7 @@ public:
     // Where robot `i` moves to `p`, the grid becomes what rebuild() over the new positions with
     // the same bounds and cell size would give (p must lie in the bounds). The robot's slot
     // moves from `from` to `to` and the slots between shift by one towards `from`: data laid
-    // out by slot follows with move_slot(data, from, to). Costs the cells and slots between the
+    // out by slot follows with move_slot(data, move). Costs the cells and slots between the
     // old and new cell, a few rows for a small move.
     struct SlotMove {
         std::uint32_t from, to;
