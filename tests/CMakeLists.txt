@@ -93,6 +93,17 @@ add_test(NAME browser.console
 set_tests_properties(browser.console PROPERTIES LABELS browser TIMEOUT 300
   ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>;SWARM_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 
+# Interop with the peers' own libraries, from npm and pinned in browser/package-lock.json:
+# Foxglove's FoxgloveClient (@foxglove/ws-protocol) on the live socket, @mcap/core's indexed reader
+# on an exported session. Each starts its own server.
+foreach(peer foxglove_live mcap_export)
+  add_test(NAME interop.${peer}
+           COMMAND ${NODE_EXECUTABLE} --test --test-reporter=spec
+                   ${CMAKE_CURRENT_SOURCE_DIR}/browser/interop/${peer}.mjs)
+  set_tests_properties(interop.${peer} PROPERTIES LABELS interop TIMEOUT 300
+    ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
+endforeach()
+
 # The JavaScript codec (web/js/proto.js) against the same golden vectors.
 add_test(NAME node.proto COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/node/)
 set_tests_properties(node.proto PROPERTIES LABELS unit)

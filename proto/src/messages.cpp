@@ -39,8 +39,9 @@ struct Failure {
     throw Failure{{code, std::move(message), ref_seq}};
 }
 
-// Nesting depth of objects and arrays, strings skipped; stops counting past the limit.
-int nesting_depth(std::string_view text) {
+}  // namespace
+
+int json_nesting_depth(std::string_view text) {
     int depth = 0, deepest = 0;
     bool in_string = false;
     for (std::size_t i = 0; i < text.size(); ++i) {
@@ -62,6 +63,8 @@ int nesting_depth(std::string_view text) {
     }
     return deepest;
 }
+
+namespace {
 
 // One message's fields: the strict reader with the protocol's words ("unknown field"), the
 // choices among the enums' wire names, and the seq of a command once read (an error about a
@@ -290,7 +293,7 @@ ParseResult parse_client_message(std::string_view text) noexcept {
                                   " bytes; the limit is " + std::to_string(kMaxTextMessageBytes),
                               std::nullopt};
         }
-        if (nesting_depth(text) > kMaxJsonDepth) {
+        if (json_nesting_depth(text) > kMaxJsonDepth) {
             return ParseError{ErrorCode::bad_json, "nested deeper than 8 levels", std::nullopt};
         }
         const json j = json::parse(text, nullptr, false);

@@ -7,6 +7,8 @@
 
 #include "db/schema.hpp"
 #include "db/session_store.hpp"
+#include "live/build_id.hpp"
+#include "review/mcap_export.hpp"
 #include "review/session_review.hpp"
 
 namespace server {
@@ -75,10 +77,18 @@ Progress progress_on_stderr(const char* what) {
     };
 }
 
-int export_csv(db::SessionStore& store, const SessionsArgs& a) {
-    const std::string out = a.out.empty() ? "session-" + std::to_string(a.id) + ".csv" : a.out;
+int export_session(db::SessionStore& store, const SessionsArgs& a) {
+    const std::string out =
+        a.out.empty() ? "session-" + std::to_string(a.id) + "." + a.format : a.out;
     try {
-        if (!export_session_csv(store, a.id, a.every, out, progress_on_stderr("export")))
+        const auto progress = progress_on_stderr("export");
+        const bool found =
+            a.format == "mcap"
+                ? export_session_mcap(store, a.id,
+                                      {a.every, "swarmpilot " + std::string(build_id())}, out,
+                                      progress)
+                : export_session_csv(store, a.id, a.every, out, progress);
+        if (!found)
             return no_session(a.id);
     } catch (const std::exception& e) {
         std::cerr << "\nswarmpilot sessions export: " << e.what() << "\n";
@@ -130,15 +140,19 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
         ->capture_default_str();
     auto* show_cmd = cmd->add_subcommand("show", "One session as JSON");
     show_cmd->add_option("id", a->id, "Session id")->required();
-    auto* export_cmd = cmd->add_subcommand("export", "Trajectories of a session, re-simulated");
+    auto* export_cmd = cmd->add_subcommand(
+        "export", "A session re-simulated: trajectories (csv) or a Foxglove-ready MCAP file");
     export_cmd->add_option("id", a->id, "Session id")->required();
-    export_cmd->add_option("--format", a->format, "Output format")
-        ->check(CLI::IsMember({"csv"}))
+    export_cmd
+        ->add_option("--format", a->format,
+                     "csv: tick,robot,x,y,heading,speed,mu,link rows; mcap: the Foxglove topics, "
+                     "commands, events and metadata, zstd chunks with a summary index")
+        ->check(CLI::IsMember({"csv", "mcap"}))
         ->capture_default_str();
-    export_cmd->add_option("--every", a->every, "Write every Nth tick")
+    export_cmd->add_option("--every", a->every, "Write every Nth tick (robots and metrics)")
         ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
-    export_cmd->add_option("--out", a->out, "Output file (default session-ID.csv)");
+    export_cmd->add_option("--out", a->out, "Output file (default session-ID.csv or .mcap)");
     auto* verify_cmd = cmd->add_subcommand(
         "verify", "Re-simulate and check every stored hash (exit 1 on a mismatch)");
     verify_cmd->add_option("id", a->id, "Session id")->required();
@@ -156,7 +170,7 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
         run = with_store([a](db::SessionStore& s) { return show(s, a->id); });
     });
     export_cmd->callback([&run, a, with_store] {
-        run = with_store([a](db::SessionStore& s) { return export_csv(s, *a); });
+        run = with_store([a](db::SessionStore& s) { return export_session(s, *a); });
     });
     verify_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return verify(s, a->id); });

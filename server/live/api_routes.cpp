@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "db/session_store.hpp"
+#include "live/build_id.hpp"
 #include "live/operator_token.hpp"
 #include "live/request_target.hpp"
+#include "review/mcap_export.hpp"
 #include "review/session_review.hpp"
 
 namespace server {
@@ -174,21 +176,31 @@ ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
     return json_reply(200, reply);
 }
 
-ApiReply session_export(std::int64_t id, const std::string& target, db::SessionStore& store) {
-    const auto every = std::clamp<std::int64_t>(query_integer(target, "every", 30), 1, 1000000);
+// export.csv (every 30 ticks unless ?every=N) or export.mcap (every tick unless ?every=N).
+ApiReply session_export(std::int64_t id, const std::string& target, db::SessionStore& store,
+                        const std::string& format) {
+    const auto every = std::clamp<std::int64_t>(
+        query_integer(target, "every", format == "mcap" ? 1 : 30), 1, 1000000);
     static std::atomic<int> counter{0};
     const auto file = std::filesystem::temp_directory_path() /
                       ("swarmpilot-export-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter++) + ".csv");
-    if (!export_session_csv(store, id, static_cast<int>(every), file))
+                       std::to_string(counter++) + "." + format);
+    const bool found =
+        format == "mcap"
+            ? export_session_mcap(
+                  store, id, {static_cast<int>(every), "swarmpilot " + std::string(build_id())},
+                  file)
+            : export_session_csv(store, id, static_cast<int>(every), file);
+    if (!found)
         return error_reply(404, "no recorded session " + std::to_string(id));
-    ApiReply reply = plain_reply(200, "text/csv; charset=utf-8", "");
+    ApiReply reply = plain_reply(
+        200, format == "mcap" ? "application/octet-stream" : "text/csv; charset=utf-8", "");
     reply.file = file;
-    reply.download_name = "session-" + std::to_string(id) + ".csv";
+    reply.download_name = "session-" + std::to_string(id) + "." + format;
     return reply;
 }
 
-// /api/sessions/ID[/series|/export.csv] against the store.
+// /api/sessions/ID[/series|/export.csv|/export.mcap] against the store.
 ApiReply session_route(const std::string& path, const std::string& target,
                        db::SessionStore& store) {
     static constexpr std::string_view kPrefix = "/api/sessions/";
@@ -207,7 +219,9 @@ ApiReply session_route(const std::string& path, const std::string& target,
         return plain_reply(200, "application/json", *series + "\n");
     }
     if (tail == "/export.csv")
-        return session_export(*id, target, store);
+        return session_export(*id, target, store, "csv");
+    if (tail == "/export.mcap")
+        return session_export(*id, target, store, "mcap");
     return error_reply(404, "no API route " + path);
 }
 

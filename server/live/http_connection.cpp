@@ -11,14 +11,18 @@
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 #include <cctype>
+#include <charconv>
 #include <chrono>
 #include <optional>
 
 #include "live/api_routes.hpp"
+#include "live/foxglove_connection.hpp"
 #include "live/http_responses.hpp"
+#include "live/operator_token.hpp"
 #include "live/request_target.hpp"
 #include "live/static_files.hpp"
 #include "live/websocket_connection.hpp"
+#include "proto/foxglove_protocol.hpp"
 
 namespace server {
 namespace {
@@ -106,8 +110,49 @@ private:
                                        "Sec-WebSocket-Key: must be 16 bytes in base64\n"),
                          false);
         }
+        const auto subprotocol =
+            proto::foxglove::choose_subprotocol(request[http::field::sec_websocket_protocol]);
+        if (subprotocol)
+            return upgrade_to_foxglove(std::move(request), asked, *subprotocol);
         stream_.expires_never();
         serve_websocket(stream_.release_socket(), std::move(request), hub_);
+    }
+
+    // A Foxglove client says in the URL what a native one says in its hello: ?mission=ID
+    // (default: the first mission) and ?token=T for the operator role. A wrong token or mission
+    // is refused before the upgrade, with the reason in the body.
+    void upgrade_to_foxglove(Request request, const Asked& asked, const std::string& subprotocol) {
+        const auto target = RequestTarget::parse(request.target());
+        const auto mission_text = target ? target->query_value("mission") : std::nullopt;
+        const auto token = target ? target->query_value("token") : std::nullopt;
+        std::shared_ptr<Mission> mission;
+        if (!mission_text) {
+            mission = hub_->missions().default_mission();
+        } else if (const auto id = parse_positive_id(*mission_text)) {
+            mission = hub_->missions().find(*id);
+        }
+        if (!mission) {
+            return write(text_response(asked, http::status::not_found,
+                                       "mission: no mission " + mission_text.value_or("") + "\n"),
+                         false);
+        }
+        if (token && !tokens_equal(*token, options().operator_token)) {
+            hub_->metrics().refused_token.fetch_add(1);
+            return write(
+                text_response(asked, http::status::forbidden, "token: not the operator token\n"),
+                false);
+        }
+        stream_.expires_never();
+        serve_foxglove(stream_.release_socket(), std::move(request), hub_,
+                       {subprotocol, std::move(mission), token.has_value()});
+    }
+
+    static std::optional<std::int64_t> parse_positive_id(const std::string& text) {
+        std::int64_t id = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+        if (ec != std::errc() || end != text.data() + text.size() || id < 1)
+            return std::nullopt;
+        return id;
     }
 
     http::message_generator respond(const Request& request, const Asked& asked) {

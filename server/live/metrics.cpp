@@ -67,7 +67,22 @@ void histogram(std::ostringstream& out, const std::string& labels, const Histogr
     out << name << "_count{" << labels << "} " << s.cumulative.back() << '\n';
 }
 
+// A family with one sample per protocol, `value` reading it from that protocol's counters.
+template <class Value>
+void per_protocol(std::ostringstream& out, const char* name, const char* type, const char* help,
+                  const ServerMetrics& m, Value value) {
+    family(out, name, type, help);
+    for (std::size_t i = 0; i < kWireProtocolCount; ++i) {
+        out << name << "{protocol=\"" << protocol_name(static_cast<WireProtocol>(i)) << "\"} "
+            << value(m.protocols[i]) << '\n';
+    }
+}
+
 }  // namespace
+
+const char* protocol_name(WireProtocol protocol) {
+    return protocol == WireProtocol::foxglove ? "foxglove" : "native";
+}
 
 std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetrics>& missions,
                            const RecorderMetrics& r) {
@@ -86,18 +101,24 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         out << "swarmpilot_ticks_late_total{mission=\"" << mission.id << "\"} "
             << mission.ticks_late << '\n';
     }
-    single(out, "swarmpilot_frames_sent_total", "counter", "State frames written to clients.",
-           m.frames_sent.load());
-    single(out, "swarmpilot_frames_dropped_total", "counter",
-           "State frames replaced by a newer one before a slow client could take them.",
-           m.frames_dropped.load());
+    per_protocol(out, "swarmpilot_frames_sent_total", "counter", "State frames written to clients.",
+                 m, [](const ProtocolMetrics& p) { return p.frames_sent.load(); });
+    per_protocol(out, "swarmpilot_frames_dropped_total", "counter",
+                 "State frames replaced by a newer one before a slow client could take them.", m,
+                 [](const ProtocolMetrics& p) { return p.frames_dropped.load(); });
     family(out, "swarmpilot_clients", "gauge", "WebSocket clients by role.");
     std::int64_t pilots = 0;
     for (const auto& mission : missions)
         pilots += mission.has_pilot ? 1 : 0;
-    out << "swarmpilot_clients{role=\"observer\"} " << m.observers.load() << '\n'
-        << "swarmpilot_clients{role=\"operator\"} " << m.operators.load() << '\n'
-        << "swarmpilot_clients{role=\"pilot\"} " << pilots << '\n'
+    for (std::size_t i = 0; i < kWireProtocolCount; ++i) {
+        const auto& p = m.protocols[i];
+        const std::string label =
+            std::string("protocol=\"") + protocol_name(static_cast<WireProtocol>(i)) + "\"";
+        out << "swarmpilot_clients{" << label << ",role=\"observer\"} " << p.observers.load()
+            << "\nswarmpilot_clients{" << label << ",role=\"operator\"} " << p.operators.load()
+            << '\n';
+    }
+    out << "swarmpilot_clients{role=\"pilot\"} " << pilots << '\n'
         << "swarmpilot_clients{role=\"replay\"} " << m.replay_viewers.load() << '\n'
         << "swarmpilot_clients{role=\"none\"} " << m.unjoined.load() << '\n';
     single(out, "swarmpilot_commands_accepted_total", "counter", "Pilot commands accepted.",
@@ -109,8 +130,8 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
             << proto::error_code_name(static_cast<proto::ErrorCode>(code)) << "\"} "
             << m.rejected[code].load() << '\n';
     }
-    single(out, "swarmpilot_connections_total", "counter", "WebSocket connections accepted.",
-           m.connections_accepted.load());
+    per_protocol(out, "swarmpilot_connections_total", "counter", "WebSocket connections accepted.",
+                 m, [](const ProtocolMetrics& p) { return p.connections_accepted.load(); });
     single(out, "swarmpilot_accept_errors_total", "counter",
            "Failed accepts (out of file descriptors, mostly); the server retries after 100 ms.",
            m.accept_errors.load());
@@ -118,15 +139,20 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
            "WebSocket upgrades refused, by reason.");
     out << "swarmpilot_connections_refused_total{reason=\"origin\"} " << m.refused_origin.load()
         << "\nswarmpilot_connections_refused_total{reason=\"full\"} " << m.refused_full.load()
+        << "\nswarmpilot_connections_refused_total{reason=\"token\"} " << m.refused_token.load()
         << '\n';
     family(out, "swarmpilot_connections_closed_total", "counter",
            "WebSocket connections the server closed, by reason.");
-    out << "swarmpilot_connections_closed_total{reason=\"stalled\"} " << m.closed_stalled.load()
-        << "\nswarmpilot_connections_closed_total{reason=\"too_big\"} " << m.closed_oversize.load()
-        << "\nswarmpilot_connections_closed_total{reason=\"binary\"} " << m.closed_binary.load()
-        << "\nswarmpilot_connections_closed_total{reason=\"flooding\"} " << m.closed_flooding.load()
-        << "\nswarmpilot_connections_closed_total{reason=\"idle\"} " << m.closed_idle.load()
-        << '\n';
+    for (std::size_t i = 0; i < kWireProtocolCount; ++i) {
+        const auto& p = m.protocols[i];
+        const std::string prefix = std::string("swarmpilot_connections_closed_total{protocol=\"") +
+                                   protocol_name(static_cast<WireProtocol>(i)) + "\",reason=\"";
+        out << prefix << "stalled\"} " << p.closed_stalled.load() << '\n'
+            << prefix << "too_big\"} " << p.closed_oversize.load() << '\n'
+            << prefix << "binary\"} " << p.closed_binary.load() << '\n'
+            << prefix << "flooding\"} " << p.closed_flooding.load() << '\n'
+            << prefix << "idle\"} " << p.closed_idle.load() << '\n';
+    }
     single(out, "swarmpilot_outbound_queued_bytes", "gauge",
            "Bytes waiting in the clients' send queues (frames and control messages).",
            m.queued_bytes.load());

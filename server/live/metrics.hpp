@@ -33,18 +33,34 @@ private:
 // The tick duration buckets, 0.25 ms to 100 ms: fine around the 5 ms budget.
 std::vector<double> tick_duration_buckets();
 
-struct ServerMetrics {
-    std::atomic<std::uint64_t> frames_sent{0};
+// The protocols a WebSocket on /ws may speak: the `protocol` label in /metrics.
+enum class WireProtocol { native, foxglove };
+inline constexpr std::size_t kWireProtocolCount = 2;
+const char* protocol_name(WireProtocol protocol);  // "native", "foxglove"
+
+// What is counted for each protocol alike.
+struct ProtocolMetrics {
+    std::atomic<std::uint64_t> frames_sent{0};  // a Foxglove tick's messages count as one frame
     std::atomic<std::uint64_t> frames_dropped{0};
+    std::atomic<std::int64_t> observers{0}, operators{0};
+    std::atomic<std::uint64_t> connections_accepted{0};
+    std::atomic<std::uint64_t> closed_stalled{0}, closed_oversize{0}, closed_binary{0},
+        closed_flooding{0}, closed_idle{0};
+};
+
+struct ServerMetrics {
+    std::array<ProtocolMetrics, kWireProtocolCount> protocols{};
+    ProtocolMetrics& of(WireProtocol p) { return protocols[static_cast<std::size_t>(p)]; }
+    const ProtocolMetrics& of(WireProtocol p) const {
+        return protocols[static_cast<std::size_t>(p)];
+    }
+
     std::atomic<std::uint64_t> commands_accepted{0};
     std::array<std::atomic<std::uint64_t>, proto::kErrorCodeCount>
         rejected{};  // by proto::ErrorCode
-    std::atomic<std::int64_t> observers{0}, operators{0}, replay_viewers{0}, unjoined{0};
-    std::atomic<std::uint64_t> connections_accepted{0};
+    std::atomic<std::int64_t> replay_viewers{0}, unjoined{0};
     std::atomic<std::uint64_t> accept_errors{0};  // failed accept()s: out of descriptors, mostly
-    std::atomic<std::uint64_t> refused_origin{0}, refused_full{0};
-    std::atomic<std::uint64_t> closed_stalled{0}, closed_oversize{0}, closed_binary{0},
-        closed_flooding{0}, closed_idle{0};
+    std::atomic<std::uint64_t> refused_origin{0}, refused_full{0}, refused_token{0};
     std::atomic<std::int64_t> queued_bytes{0};  // waiting in every connection's queue
 
     void count_rejection(proto::ErrorCode code) {

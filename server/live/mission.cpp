@@ -106,6 +106,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             options.parallel_for = pool->parallel_for();
         simulation = std::make_unique<sim::Simulation>(config.scenario, options);
         pending = {};
+        group_tick.reset();
     }
 
     // The next expiry is the previous one plus the period, never "now plus the period", so the
@@ -155,17 +156,39 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         state->sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
         proto::encode_frame(*state, *bytes);
-        last_state = std::move(state);
-        last_frame = std::move(bytes);
+        last.state = std::move(state);
+        last.bytes = std::move(bytes);
+        last.foxglove = foxglove_members > 0 ? make_foxglove_tick() : nullptr;
+    }
+
+    // The largest group is recomputed every kGroupEveryTicks ticks (10 ticks at 10,000 robots
+    // would otherwise add 5 ms to each); the sample says which tick its value is of.
+    static constexpr std::uint64_t kGroupEveryTicks = 10;
+
+    std::shared_ptr<const FoxgloveTick> make_foxglove_tick() {
+        auto extras = std::make_shared<FoxgloveTick>();
+        proto::foxglove::pack_robot_points(*simulation, extras->points);
+        const auto tick = simulation->tick();
+        const bool due = !group_tick || tick - *group_tick >= kGroupEveryTicks;
+        extras->sample = proto::foxglove::swarm_sample(
+            *simulation, due ? std::nullopt : std::optional<double>(group_fraction));
+        if (due) {
+            group_tick = tick;
+            group_fraction = extras->sample.largest_group_fraction;
+        }
+        extras->sample.largest_group_tick = *group_tick;
+        extras->sample.pilot = seat.pilot();
+        extras->sample.paused = paused;
+        return extras;
     }
 
     // The latest frame as `to` wants it: whole, or through its view.
     void send_frame(const MissionMember& to) {
         auto client = to.client.lock();
         if (client && to.view)
-            client->send_view_frame(last_state, last_frame, *to.view);
+            client->send_view_frame(last, *to.view);
         else if (client)
-            client->send_frame(last_frame);
+            client->send_frame(last);
     }
 
     template <class Send>
@@ -256,6 +279,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void join(MissionMember member) {
         members.push_back(member);
+        if (member.foxglove && foxglove_members++ == 0)
+            last.foxglove = make_foxglove_tick();
         record_event("join", {{"client", member.id},
                               {"name", member.name},
                               {"role", proto::role_name(member.role)}});
@@ -266,7 +291,11 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void leave(std::int64_t id) {
-        std::erase_if(members, [id](const MissionMember& m) { return m.id == id; });
+        std::erase_if(members, [&](const MissionMember& m) {
+            if (m.id == id && m.foxglove)
+                --foxglove_members;
+            return m.id == id;
+        });
         record_event("leave", {{"client", id}});
         if (seat.leave(id)) {
             event("release_control", {{"previous", id}, {"reason", "disconnected"}});
@@ -305,6 +334,20 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         }
         metrics.commands_accepted.fetch_add(1, std::memory_order_relaxed);
         reply(m, proto::make_ack(c.seq, simulation->tick() + 1));
+    }
+
+    // A Foxglove operator has no take_control: its first command takes a free seat.
+    void teleop(MissionMember& m, const proto::Command& c) {
+        if (!seat.pilot() && m.role == proto::Role::operator_)
+            on(m, proto::TakeControl{});
+        if (seat.pilot() && !seat.may_steer(m.id)) {
+            refuse(m, proto::ErrorCode::forbidden,
+                   "command: client " + std::to_string(*seat.pilot()) +
+                       " holds the pilot seat; the command was not applied",
+                   c.seq);
+            return;
+        }
+        on(m, c);
     }
 
     void on(MissionMember& m, const proto::TakeControl&) {
@@ -438,8 +481,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
     PilotSeat seat;
-    std::shared_ptr<const proto::StateFrame> last_state;  // the latest frame, for views
-    SharedBytes last_frame;  // and its bytes, which every client without a view gets
+    LiveFrame last;            // the latest frame, with its bytes and Foxglove extras
+    int foxglove_members = 0;  // members that want LiveFrame::foxglove
+    std::optional<std::uint64_t> group_tick;  // when group_fraction was computed
+    double group_fraction = 0;
     bool presence_dirty = false;
     std::int64_t session = 0;
     bool session_open = false;
@@ -454,6 +499,13 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     mutable std::mutex status_mutex;
     MissionStatus status;
 };
+
+const std::string& FoxgloveTick::robots_json() const {
+    std::call_once(robots_once_, [this] {
+        robots_json_ = proto::foxglove::robots_message(points, sample.time_ns);
+    });
+    return robots_json_;
+}
 
 Mission::Mission(asio::io_context& io, MissionConfig config, ServerMetrics& metrics)
     : impl_(std::make_shared<Impl>(io, std::move(config), metrics)) {}
@@ -512,6 +564,13 @@ void Mission::receive(std::int64_t client_id, proto::ClientMessage message) {
         if (!member)
             return;  // left in the meantime
         std::visit([&](const auto& m) { impl->on(*member, m); }, message);
+    });
+}
+
+void Mission::receive_teleop(std::int64_t client_id, proto::Command command) {
+    asio::post(impl_->strand, [impl = impl_, client_id, command] {
+        if (MissionMember* member = impl->find(client_id))
+            impl->teleop(*member, command);
     });
 }
 

@@ -6,11 +6,13 @@
 // link changes and pause/resume/reset do. Asio stays in mission.cpp.
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
 #include "live/metrics.hpp"
 #include "live/outbound_queue.hpp"
+#include "proto/foxglove_topics.hpp"
 #include "proto/messages.hpp"
 #include "sim/scenario.hpp"
 
@@ -28,18 +30,40 @@ class io_context;
 
 namespace server {
 
-// The mission's handle on a connection, implemented by the WebSocket session. Both calls are
-// thread-safe and return at once: the session queues and writes on its own strand.
+// What Foxglove clients get besides the frame (PROTOCOL.md "Foxglove"): the robots at full
+// precision and the swarm's figures of the tick. Made only while a Foxglove client is a member.
+struct FoxgloveTick {
+    std::string points;  // proto::foxglove::pack_robot_points
+    proto::foxglove::SwarmSample sample;
+
+    // The /swarm/robots message of `points`, made by the first client that asks and shared by
+    // the others. Thread-safe.
+    const std::string& robots_json() const;
+
+private:
+    mutable std::once_flag robots_once_;
+    mutable std::string robots_json_;
+};
+
+// One tick's output, shared by every member: the frame, its bytes, and the Foxglove extras.
+struct LiveFrame {
+    std::shared_ptr<const proto::StateFrame> state;
+    SharedBytes bytes;
+    std::shared_ptr<const FoxgloveTick> foxglove;  // nullptr while no Foxglove client is a member
+};
+
+// The mission's handle on a connection, implemented by the WebSocket sessions (native and
+// Foxglove). The calls are thread-safe and return at once: the session queues and writes on
+// its own strand, and whatever it derives from a frame it derives there, so that many clients
+// cost the tick nothing.
 class MissionClient {
 public:
     virtual ~MissionClient() = default;
-    virtual void send_control(SharedBytes message) = 0;  // never dropped
-    virtual void send_frame(SharedBytes frame) = 0;      // may be replaced by a newer one
-    // A frame seen through `view` (PROTOCOL.md "Views"), encoded by the client on its own
-    // thread so that many views cost the tick nothing; `whole` (the frame's bytes) goes instead
-    // when the view frame would not be smaller. May be replaced by a newer one.
-    virtual void send_view_frame(std::shared_ptr<const proto::StateFrame> frame, SharedBytes whole,
-                                 const proto::ViewRequest& view) = 0;
+    virtual void send_control(SharedBytes message) = 0;   // never dropped
+    virtual void send_frame(const LiveFrame& frame) = 0;  // may be replaced by a newer one
+    // A frame seen through `view` (PROTOCOL.md "Views"); `frame.bytes` goes instead when the
+    // view frame would not be smaller. May be replaced by a newer one.
+    virtual void send_view_frame(const LiveFrame& frame, const proto::ViewRequest& view) = 0;
 };
 
 struct MissionMember {
@@ -49,6 +73,7 @@ struct MissionMember {
     std::weak_ptr<MissionClient> client;
     std::optional<std::int64_t> focus;       // the robot whose telemetry follows each frame
     std::optional<proto::ViewRequest> view;  // what of each frame it receives; none: all
+    bool foxglove = false;                   // wants LiveFrame::foxglove
 };
 
 struct MissionConfig {
@@ -101,6 +126,9 @@ public:
     // A message of a member that has joined: command, take_control, release_control, set_links,
     // mission or focus. The reply (ack, robot or error) goes to that member.
     void receive(std::int64_t client_id, proto::ClientMessage message);
+    // A command published by a Foxglove operator (PROTOCOL.md "Foxglove", teleop): it takes
+    // the pilot seat when the seat is free, and is refused while another client holds it.
+    void receive_teleop(std::int64_t client_id, proto::Command command);
 
 private:
     struct Impl;

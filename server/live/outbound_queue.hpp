@@ -1,16 +1,20 @@
 #pragma once
 // What one connection still has to send. Control messages (welcome, acks, presence, events,
-// errors) queue in order and are never dropped; of the state frames only the newest unsent one is
-// kept, because a viewer wants the present, not a backlog. The writer takes control first.
+// errors; for Foxglove also the world on subscribe) queue in order and are never dropped; of
+// the state frames only the newest unsent one is kept, because a viewer wants the present, not a
+// backlog. A frame may be several messages that go together (a Foxglove tick: time, robots,
+// figures): once its first part is taken the rest follow it, and only a frame not yet begun is
+// replaced. The writer takes control first.
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace server {
 
-// A message to send, shared by every connection it goes to: JSON text or a binary state frame.
+// A message to send, shared by every connection it goes to: JSON text or binary.
 using SharedBytes = std::shared_ptr<const std::string>;
 
 inline SharedBytes make_shared_bytes(std::string bytes) {
@@ -19,14 +23,16 @@ inline SharedBytes make_shared_bytes(std::string bytes) {
 
 struct Outgoing {
     SharedBytes data;
-    bool binary = false;  // a state frame
+    bool binary = false;       // a binary WebSocket message
+    bool frame_start = false;  // the first (or only) part of a state frame
 };
 
 class OutboundQueue {
 public:
-    void push_control(SharedBytes message);
-    // Replaces an unsent older frame, which then counts as dropped.
+    void push_control(SharedBytes message, bool binary = false);
+    // Replaces an unsent older frame, which then counts as dropped. Frames are binary.
     void offer_frame(SharedBytes frame);
+    void offer_frame(std::vector<SharedBytes> parts);  // not empty
     // The next message to write, removed from the queue; nullopt when nothing waits.
     std::optional<Outgoing> take();
 
@@ -36,8 +42,9 @@ public:
     std::uint64_t frames_dropped() const { return frames_dropped_; }
 
 private:
-    std::deque<SharedBytes> control_;
-    SharedBytes frame_;
+    std::deque<Outgoing> control_;
+    std::vector<SharedBytes> frame_;      // the newest frame, not begun
+    std::deque<SharedBytes> frame_rest_;  // the parts left of the frame being written
     std::size_t queued_bytes_ = 0;
     std::uint64_t frames_dropped_ = 0;
 };

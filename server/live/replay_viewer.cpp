@@ -161,9 +161,11 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
         std::optional<std::string> bytes;
         if (view)
             bytes = proto::encode_view_of(frame, *view);
-        if (auto c = client.lock())
-            c->send_frame(
-                make_shared_bytes(bytes ? std::move(*bytes) : proto::encode_frame(frame)));
+        if (auto c = client.lock()) {
+            c->send_frame(LiveFrame{
+                nullptr, make_shared_bytes(bytes ? std::move(*bytes) : proto::encode_frame(frame)),
+                nullptr});
+        }
         send_telemetry();
     }
 

@@ -1,7 +1,6 @@
 #include "review/trajectory_csv.hpp"
 
 #include <charconv>
-#include <stdexcept>
 
 #include "sim/simulation.hpp"
 
@@ -16,16 +15,8 @@ void append_number(std::string& line, double value) {
 
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : path_(path) {
-    file_ = std::fopen(path.c_str(), "wb");
-    if (!file_)
-        throw std::runtime_error("cannot create " + path.string());
-    std::fputs("tick,robot,x,y,heading,speed,mu,link\n", file_);
-}
-
-TrajectoryWriter::~TrajectoryWriter() {
-    if (file_)
-        std::fclose(file_);
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : file_(path) {
+    file_.write("tick,robot,x,y,heading,speed,mu,link\n");
 }
 
 void TrajectoryWriter::write(const sim::Simulation& simulation) {
@@ -42,16 +33,8 @@ void TrajectoryWriter::write(const sim::Simulation& simulation) {
             append_number(line, v);
         }
         line += robots[i].link_up ? ",1\n" : ",0\n";
-        std::fwrite(line.data(), 1, line.size(), file_);
+        file_.write(line);
     }
-}
-
-void TrajectoryWriter::close() {
-    const bool failed = std::ferror(file_) != 0;
-    const bool close_failed = std::fclose(file_) != 0;
-    file_ = nullptr;
-    if (failed || close_failed)
-        throw std::runtime_error("could not write " + path_.string());
 }
 
 }  // namespace server

@@ -1,7 +1,8 @@
 #pragma once
 // trajectories.csv, the one trajectory format of a headless run and of a recorded session's export.
-#include <cstdio>
 #include <filesystem>
+
+#include "review/output_file.hpp"
 
 namespace sim {
 class Simulation;
@@ -16,17 +17,13 @@ class TrajectoryWriter {
 public:
     // Throws std::runtime_error naming the path when it cannot be created.
     explicit TrajectoryWriter(const std::filesystem::path& path);
-    ~TrajectoryWriter();
-    TrajectoryWriter(const TrajectoryWriter&) = delete;
-    TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 
     void write(const sim::Simulation& simulation);
     // Flushes and closes; throws when the disk refused any of it.
-    void close();
+    void close() { file_.close(); }
 
 private:
-    std::FILE* file_ = nullptr;
-    std::filesystem::path path_;
+    OutputFile file_;
 };
 
 }  // namespace server

@@ -77,10 +77,14 @@ double largest_group_fraction(std::span<const RobotState> robots, const ZoneRadi
     if (robots.empty())
         return 0.0;
     std::vector<Vec2> positions;
+    std::vector<double> zoa;
+    positions.reserve(robots.size());
+    zoa.reserve(robots.size());
     double cell = 0.0;
     for (const RobotState& r : robots) {
         positions.push_back(r.position);
-        cell = std::max(cell, zones.zoa * r.zone_scale);
+        zoa.push_back(zones.zoa * r.zone_scale);
+        cell = std::max(cell, zoa.back());
     }
     Box bounds = bounding_box(positions);
     bounds.x1 = std::max(bounds.x1, bounds.x0 + cell);
@@ -88,10 +92,17 @@ double largest_group_fraction(std::span<const RobotState> robots, const ZoneRadi
     NeighborGrid grid;
     grid.rebuild(positions, bounds, cell);
     UnionFind groups(robots.size());
+    // Linked when either lies within the other's r_ZOA: closer than the larger of the two, a
+    // relation of the pair, so each pair is looked at once (j > i).
     for (std::uint32_t i = 0; i < robots.size(); ++i) {
-        const double zoa = zones.zoa * robots[i].zone_scale;
-        for (std::uint32_t j : grid.neighbors_within(positions, i, zoa))
-            groups.unite(i, j);
+        const Vec2 p = positions[i];
+        grid.for_each_candidate(p, [&](std::uint32_t j) {
+            if (j <= i)
+                return;
+            const double reach = std::max(zoa[i], zoa[j]);
+            if ((positions[j] - p).squaredNorm() < reach * reach)
+                groups.unite(i, j);
+        });
     }
     return static_cast<double>(groups.largest()) / static_cast<double>(robots.size());
 }

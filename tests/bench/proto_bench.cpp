@@ -1,5 +1,6 @@
 // Quantising, encoding and decoding a state frame of 10,000 and 100,000 robots, and its size
-// against the same state as JSON.
+// against the same state as JSON; what a Foxglove client costs the server each tick at 1,000
+// and 10,000 robots (the point cloud and the figures), beside the native frame of the same size.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "proto/foxglove_topics.hpp"
 #include "proto/frame.hpp"
 #include "proto/view_frame.hpp"
 
@@ -106,8 +108,40 @@ void BM_SameStateAsJson(benchmark::State& state) {
     state.counters["bytes"] = static_cast<double>(text.size());
 }
 
+// The tick's share, made once for every Foxglove client: the robots packed at float32, and the
+// swarm's figures (the largest group is a union-find over the neighbour pairs).
+void BM_FoxgloveTick(benchmark::State& state) {
+    const auto& simulation = field(robots(state));
+    std::string points;
+    for (auto _ : state) {
+        proto::foxglove::pack_robot_points(simulation, points);
+        benchmark::DoNotOptimize(proto::foxglove::swarm_sample(simulation));
+    }
+}
+
+// The /swarm/robots message: foxglove.PointCloud JSON with the points in base64, made once a
+// tick and shared; then its 13-byte messageData header per client.
+void BM_FoxgloveRobotsMessage(benchmark::State& state) {
+    const auto& simulation = field(robots(state));
+    std::string points;
+    proto::foxglove::pack_robot_points(simulation, points);
+    std::string message;
+    for (auto _ : state) {
+        message = proto::foxglove::robots_message(points, 1000);
+        benchmark::DoNotOptimize(message.data());
+    }
+    state.counters["bytes"] = static_cast<double>(message.size());
+    state.counters["bytes_per_robot"] = static_cast<double>(message.size()) / robots(state);
+    state.counters["native_frame_bytes"] = static_cast<double>(
+        proto::encode_frame(proto::frame_from_simulation(simulation, proto::FrameKind::live, false))
+            .size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_FoxgloveTick)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FoxgloveRobotsMessage)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuantiseAndEncodeFrame)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QuantiseFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QuantiseAndEncodeFrame)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);

@@ -1,9 +1,12 @@
 // libFuzzer: client message parsing never crashes, and whatever parses re-encodes to text that
-// parses to the same canonical form.
+// parses to the same canonical form. The same bytes go to the Foxglove parsers (as text, as a
+// binary message, and as a /swarm/command payload), which must not crash either.
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
 
+#include "proto/foxglove_protocol.hpp"
+#include "proto/foxglove_topics.hpp"
 #include "proto/messages.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -16,5 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!back || proto::encode_client_message(*back) != canonical)
             std::abort();
     }
+    (void)proto::foxglove::parse_text(text);
+    (void)proto::foxglove::parse_binary(text);
+    (void)proto::foxglove::parse_command_payload(text);
     return 0;
 }

@@ -17,8 +17,15 @@ fi
 if [ "$target" = messages ]; then
   python3 - "$src/proto/vectors/messages.json" "$work/corpus-$target" <<'PY'
 import json, sys, hashlib
-for m in json.load(open(sys.argv[1])):
-    text = m["text"].encode()
+seeds = [m["text"].encode() for m in json.load(open(sys.argv[1]))]
+# Foxglove client messages (PROTOCOL.md "Foxglove"), text and binary.
+seeds += [b'{"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]}',
+          b'{"op":"unsubscribe","subscriptionIds":[1]}',
+          b'{"op":"advertise","channels":[{"id":1,"topic":"/swarm/command","encoding":"json","schemaName":"m"}]}',
+          b'{"op":"unadvertise","channelIds":[1]}',
+          b'\x01\x01\x00\x00\x00{"d_angle_deg":4.5,"d_speed":0.01}',
+          b'{"d_angle_deg":-3,"d_zones":0.02}']
+for text in seeds:
     open(f"{sys.argv[2]}/{hashlib.sha1(text).hexdigest()}", "wb").write(text)
 PY
 else

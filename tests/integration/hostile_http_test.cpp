@@ -197,7 +197,8 @@ TEST(HostileHttp, AWebSocketThatNeverAnswersIsClosedAtTheIdleTimeoutAndAQuietRea
     EXPECT_GE(open_for, kIdleS - 0.2);
     EXPECT_LE(open_for, kIdleS + 4.0);  // a busy machine may be slow to get round to it
     // Counted when the server's read ends, which may come just after the socket closed.
-    const std::string idle_closes = "swarmpilot_connections_closed_total{reason=\"idle\"}";
+    const std::string idle_closes =
+        "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"idle\"}";
     for (int i = 0; i < 50 && metric(port, idle_closes) != 1; ++i)
         std::this_thread::sleep_for(20ms);
     EXPECT_EQ(metric(port, idle_closes), 1);

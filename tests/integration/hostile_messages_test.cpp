@@ -326,7 +326,163 @@ TEST(Hostile, AFloodIsRateLimitedAndAFloodThatNeverStopsIsClosed) {
     }
     EXPECT_FALSE(flooder.read_until([](const WsMessage&) { return false; }, 10s));
     EXPECT_EQ(flooder.close_code(), 1008);
-    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_closed_total{reason=\"flooding\"}"), 1);
+    EXPECT_EQ(
+        metric(server.port(),
+               "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"flooding\"}"),
+        1);
     pilot.send_text(R"({"type":"ping","t":2})");
     EXPECT_EQ(next_reply(pilot)["type"], "pong");
+}
+
+// --- the Foxglove protocol ------------------------------------------------------------------
+
+namespace {
+
+struct HostileFoxglove {
+    std::string name;
+    std::string data;
+    bool binary = false;
+    bool from_operator = false;  // else an observer (no token)
+    int level = 2;               // the expected status level (1 warning, 2 error); 0: a close
+    int close = 0;
+};
+
+// A client message data message: opcode 1, the client channel id, the payload.
+std::string message_data(std::uint32_t channel, const std::string& payload) {
+    std::string out(5, '\0');
+    out[0] = 1;
+    for (int i = 0; i < 4; ++i)
+        out[1 + i] = static_cast<char>(channel >> (8 * i) & 0xff);
+    return out + payload;
+}
+
+std::vector<HostileFoxglove> foxglove_corpus() {
+    const std::string subscribe = R"({"op":"subscribe","subscriptions":)";
+    std::string many = "[";
+    for (int i = 0; i < 65; ++i)
+        many += (i ? "," : "") + std::string(R"({"id":)") + std::to_string(100 + i) +
+                R"(,"channelId":1})";
+    many += "]";
+    const std::string advertise =
+        R"({"op":"advertise","channels":[{"id":7,"topic":"/swarm/command","encoding":"json","schemaName":"swarmpilot.ManualCommand"}]})";
+    return {
+        {"truncated object", "{"},
+        {"array", "[1,2]"},
+        {"no op", "{}"},
+        {"op number", R"({"op":5})"},
+        {"unknown op", R"({"op":"teleport"})"},
+        {"nesting 2000",
+         R"({"op":"subscribe","x":)" + std::string(2000, '[') + std::string(2000, ']') + "}"},
+        {"subscribe without subscriptions", R"({"op":"subscribe"})"},
+        {"subscriptions not an array", subscribe + R"("all"})"},
+        {"unknown channel", subscribe + R"([{"id":1,"channelId":99}])"},
+        {"negative subscription id", subscribe + R"([{"id":-1,"channelId":1}])"},
+        {"fractional channel id", subscribe + R"([{"id":1,"channelId":1.5}])"},
+        {"65 subscriptions", subscribe + many + "}"},
+        {"unsubscribe unknown", R"({"op":"unsubscribe","subscriptionIds":[77]})"},
+        {"parameters", R"({"op":"getParameters","parameterNames":["a"]})"},
+        {"asset", R"({"op":"fetchAsset","uri":"file:///etc/passwd","requestId":1})"},
+        {"observer advertises", advertise, false, false, 1},
+        {"observer publishes", message_data(7, R"({"d_angle_deg":5})"), true, false, 1},
+        {"another topic",
+         R"({"op":"advertise","channels":[{"id":8,"topic":"/cmd_vel","encoding":"json","schemaName":"x"}]})",
+         false, true},
+        {"protobuf",
+         R"({"op":"advertise","channels":[{"id":8,"topic":"/swarm/command","encoding":"protobuf","schemaName":"x"}]})",
+         false, true},
+        {"empty binary", "", true, true},
+        {"unknown opcode", std::string("\x07\x00\x00\x00\x00", 5), true, true},
+        {"service call", std::string("\x02\x01\x00\x00\x00", 5), true, true},
+        {"short message data", std::string("\x01\x07\x00", 3), true, true},
+        {"unadvertised channel", message_data(9, R"({"d_angle_deg":5})"), true, true},
+        {"payload not JSON", message_data(7, "turn left"), true, true},
+        {"payload an array", message_data(7, "[5]"), true, true},
+        {"angle out of range", message_data(7, R"({"d_angle_deg":90})"), true, true},
+        {"angle a string", message_data(7, R"({"d_angle_deg":"5"})"), true, true},
+        {"extra field", message_data(7, R"({"d_angle_deg":5,"boost":1})"), true, true},
+        {"payload over 4 KiB", message_data(7, std::string(5000, ' ') + "{}"), true, true},
+        // Valid, but a native client holds the pilot seat: refused with a warning.
+        {"seat taken", message_data(7, R"({"d_angle_deg":5})"), true, true, 1},
+        {"over 64 KiB", std::string(70000, ' '), false, true, 0, 1009},
+    };
+}
+
+// The next status message (skipping the ticks' binary messages); null JSON on timeout.
+json next_status(WsClient& client) {
+    const auto m = client.read_until(
+        [](const WsMessage& m) { return !m.binary && json::parse(m.data)["op"] == "status"; }, 5s);
+    return m ? json::parse(m->data) : json();
+}
+
+WsOptions foxglove(const std::string& query = "") {
+    WsOptions o;
+    o.target = "/ws" + query;
+    o.subprotocols = "foxglove.websocket.v1";
+    return o;
+}
+
+}  // namespace
+
+TEST(Hostile, FoxgloveMessagesOfTheCorpusGetAStatusOrACloseAndChangeNothing) {
+    ServerProcess server(server_args());
+    WsClient pilot(server.port());
+    become_pilot(pilot, "pilot");
+    pilot.send_text(R"({"type":"mission","action":"pause"})");
+    pilot.read_until([](const WsMessage& m) { return m.binary && decode(m.data).flags & 1; }, 5s);
+    WsClient observer(server.port(), foxglove());
+    WsClient op(server.port(), foxglove("?token=" + kTestToken));
+    ASSERT_EQ(op.subprotocol(), "foxglove.websocket.v1");
+    op.send_text(
+        R"({"op":"advertise","channels":[{"id":7,"topic":"/swarm/command","encoding":"json","schemaName":"swarmpilot.ManualCommand"}]})");
+
+    const std::string picture = mission_picture(server.port());
+    const RecordingCounts before = recording(server.port());
+
+    const auto cases = foxglove_corpus();
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        std::unique_ptr<WsClient> doomed;
+        WsClient* to = c.from_operator ? &op : &observer;
+        if (c.close) {
+            doomed = std::make_unique<WsClient>(server.port(), foxglove());
+            to = doomed.get();
+        }
+        if (c.binary)
+            to->send_binary(c.data);
+        else
+            to->send_text(c.data);
+        if (c.close) {
+            EXPECT_FALSE(to->read_until([](const WsMessage&) { return false; }, 5s));
+            EXPECT_EQ(to->close_code(), c.close);
+            continue;
+        }
+        const json status = next_status(*to);
+        EXPECT_EQ(status.value("level", -1), c.level) << status.dump();
+        EXPECT_FALSE(status.value("message", "").empty());
+        // The connection goes on: an unknown unsubscribe is answered with its own status.
+        to->send_text(R"({"op":"unsubscribe","subscriptionIds":[424242]})");
+        EXPECT_NE(next_status(*to).value("message", "").find("424242"), std::string::npos);
+        std::this_thread::sleep_for(45ms);  // two messages a case: within 50 a second
+    }
+    std::cout << cases.size() << " hostile Foxglove messages\n";
+
+    EXPECT_EQ(mission_picture(server.port()), picture) << "a hostile message changed the mission";
+    const RecordingCounts after = recording(server.port());
+    EXPECT_EQ(after.commands, before.commands);
+    EXPECT_EQ(after.events, before.events);
+    pilot.send_text(R"({"type":"command","seq":99,"d_angle_deg":1})");
+    EXPECT_EQ(next_reply(pilot)["type"], "ack");
+}
+
+// A wrong token or an unknown mission is refused before the upgrade, with the reason.
+TEST(Hostile, AFoxgloveUpgradeWithAWrongTokenOrMissionIsRefused) {
+    ServerProcess server(server_args());
+    EXPECT_THROW(WsClient(server.port(), foxglove("?token=not-the-token")), std::runtime_error);
+    EXPECT_THROW(WsClient(server.port(), foxglove("?mission=99")), std::runtime_error);
+    EXPECT_THROW(WsClient(server.port(), foxglove("?mission=one")), std::runtime_error);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_refused_total{reason=\"token\"}"), 1);
+    WsClient fine(server.port(), foxglove("?mission=1"));
+    EXPECT_EQ(fine.subprotocol(), "foxglove.websocket.v1");
+    WsClient native(server.port());
+    EXPECT_EQ(native.subprotocol(), "");
 }

@@ -213,6 +213,12 @@ TEST(Recording, TheHttpApiListsShowsPlotsAndExportsSessions) {
     EXPECT_EQ(csv.body.rfind("tick,robot,", 0), 0u);
     EXPECT_EQ(http_get(server.port(), "/api/sessions/999").status, 404);
     EXPECT_EQ(http_get(server.port(), "/api/sessions/999/series").status, 404);
+    const auto mcap = http_get(server.port(), "/api/sessions/1/export.mcap?every=30");
+    EXPECT_EQ(mcap.status, 200);
+    EXPECT_NE(mcap.headers.find("session-1.mcap"), std::string::npos);
+    EXPECT_EQ(mcap.body.substr(0, 8), std::string("\x89MCAP0\r\n", 8));  // and at the end
+    EXPECT_EQ(mcap.body.substr(mcap.body.size() - 8), std::string("\x89MCAP0\r\n", 8));
+    EXPECT_EQ(http_get(server.port(), "/api/sessions/999/export.mcap").status, 404);
     EXPECT_EQ(http_get(server.port(), "/api/sessions/abc").status, 404);
     WsClient viewer(server.port());
     viewer.send_text(R"({"type":"hello","replay":999})");

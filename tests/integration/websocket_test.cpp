@@ -87,7 +87,8 @@ TEST(WebSocket, ObserversAreForbiddenToSteerAndTheConnectionGoesOn) {
     EXPECT_EQ(pong["t"], 42.5);
     EXPECT_GT(pong["server_time"].get<double>(), 1.7e9);
     EXPECT_EQ(metric(server.port(), "swarmpilot_messages_rejected_total{reason=\"forbidden\"}"), 4);
-    EXPECT_EQ(metric(server.port(), "swarmpilot_clients{role=\"observer\"}"), 1);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_clients{protocol=\"native\",role=\"observer\"}"),
+              1);
 }
 
 TEST(WebSocket, AWrongTokenIsForbiddenAndHelloCanBeRetried) {

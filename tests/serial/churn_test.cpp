@@ -70,8 +70,8 @@ TEST(Churn, TenThousandConnectionsLeaveNoGrowthInMemoryOrOpenFiles) {
               << files_end << "; RSS " << rss_warm << " -> " << rss_end << " KiB\n";
     EXPECT_LE(files_end, files_warm);
     EXPECT_LT(rss_end, rss_warm + 16 * 1024);
-    EXPECT_EQ(metric(port, "swarmpilot_clients{role=\"observer\"}"), 0);
-    EXPECT_EQ(metric(port, "swarmpilot_clients{role=\"operator\"}"), 0);
+    EXPECT_EQ(metric(port, "swarmpilot_clients{protocol=\"native\",role=\"observer\"}"), 0);
+    EXPECT_EQ(metric(port, "swarmpilot_clients{protocol=\"native\",role=\"operator\"}"), 0);
     // Still serving.
     WsClient last(port);
     hello_observer(last, "after the churn");

@@ -150,10 +150,15 @@ TEST(Offenders, StalledSlowAndFloodingClientsBesideAHundredHealthyObservers) {
               << slow_last << " (began at " << slow_first << "); the flooder was closed after "
               << flood_seconds << " s; ticks late "
               << metric(port, "swarmpilot_ticks_late_total{mission=\"1\"}") << ", frames dropped "
-              << metric(port, "swarmpilot_frames_dropped_total") << "\n";
+              << metric(port, "swarmpilot_frames_dropped_total{protocol=\"native\"}") << "\n";
     EXPECT_LE(p99, 0.033) << "the tick p99 is beyond its 33 ms period";
-    EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"stalled\"}"), 1);
-    EXPECT_EQ(metric(port, "swarmpilot_connections_closed_total{reason=\"flooding\"}"), 1);
+    EXPECT_EQ(
+        metric(port, "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"stalled\"}"),
+        1);
+    EXPECT_EQ(
+        metric(port,
+               "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"flooding\"}"),
+        1);
     EXPECT_TRUE(flood_close == 1008 || flood_close == 1006) << flood_close.value_or(0);
     // The slow client is not dropped: it gets the newest frame whenever it reads.
     EXPECT_GT(slow_last, slow_first + 60);

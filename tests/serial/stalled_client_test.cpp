@@ -42,9 +42,34 @@ TEST(WebSocket, AStalledClientIsDroppedWithoutSlowingTheOthers) {
         EXPECT_TRUE(tallies[i].kept_at_least(99))
             << "client " << i << " got " << tallies[i].received << " of " << tallies[i].span;
     }
-    EXPECT_EQ(metric(server.port(), "swarmpilot_connections_closed_total{reason=\"stalled\"}"), 1);
-    EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total"), 1);
+    EXPECT_EQ(metric(server.port(),
+                     "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"stalled\"}"),
+              1);
+    EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total{protocol=\"native\"}"), 1);
     // What is queued is at most a frame and a few control messages a client, not a backlog.
     EXPECT_LT(metric(server.port(), "swarmpilot_outbound_queued_bytes"), 60 * 9000);
     EXPECT_LT(resident_kib(server.pid()), rss_start + 64 * 1024);
+}
+
+// A Foxglove client gets the same treatment: subscribed to the robots (a 1,000-robot point
+// cloud is about 27 KB a tick) and never reading, it loses whole ticks, then is dropped, while
+// a native observer beside it keeps every frame.
+TEST(WebSocket, AStalledFoxgloveClientLosesTicksAndIsDroppedWithoutSlowingTheOthers) {
+    ServerProcess server(server_args({"--scenario", temp_scenario("stall", 1000), "--stall-timeout",
+                                      "1", "--send-buffer", "65536"}));
+    WsOptions foxglove{"", 4096};
+    foxglove.subprotocols = "foxglove.websocket.v1";
+    WsClient stalled(server.port(), foxglove);
+    stalled.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
+    WsClient healthy(server.port());
+    hello_observer(healthy, "healthy");
+    const FrameTally tally = tally_frames(healthy, 6s);
+    EXPECT_TRUE(tally.kept_at_least(99)) << tally.received << " of " << tally.span;
+    EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total{protocol=\"foxglove\"}"), 1);
+    EXPECT_EQ(metric(server.port(),
+                     "swarmpilot_connections_closed_total{protocol=\"foxglove\",reason=\"stalled\"}"),
+              1);
+    EXPECT_EQ(metric(server.port(),
+                     "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"stalled\"}"),
+              0);
 }

@@ -23,6 +23,7 @@ struct WsClient::Impl {
     bool read_done = false;
     beast::error_code read_error;
     bool open = true;
+    std::string subprotocol;  // the one the server answered with
 };
 
 WsClient::WsClient(std::uint16_t port, WsOptions options) : impl_(std::make_unique<Impl>()) {
@@ -32,14 +33,22 @@ WsClient::WsClient(std::uint16_t port, WsOptions options) : impl_(std::make_uniq
         socket.set_option(asio::socket_base::receive_buffer_size(options.receive_buffer));
     socket.connect({asio::ip::make_address("127.0.0.1"), port});
     impl_->ws.set_option(websocket::stream_base::decorator(
-        [origin = options.origin](websocket::request_type& request) {
+        [origin = options.origin, offer = options.subprotocols](websocket::request_type& request) {
             if (!origin.empty())
                 request.set(beast::http::field::origin, origin);
+            if (!offer.empty())
+                request.set(beast::http::field::sec_websocket_protocol, offer);
         }));
     beast::error_code ec;
-    impl_->ws.handshake("127.0.0.1:" + std::to_string(port), "/ws", ec);
+    websocket::response_type response;
+    impl_->ws.handshake(response, "127.0.0.1:" + std::to_string(port), options.target, ec);
     if (ec)
         throw std::runtime_error("websocket handshake: " + ec.message());
+    impl_->subprotocol = std::string(response[beast::http::field::sec_websocket_protocol]);
+}
+
+const std::string& WsClient::subprotocol() const {
+    return impl_->subprotocol;
 }
 
 WsClient::~WsClient() {

@@ -17,13 +17,16 @@ struct WsMessage {
 };
 
 struct WsOptions {
-    std::string origin;      // the Origin header; "" sends none
-    int receive_buffer = 0;  // SO_RCVBUF in bytes before connecting; 0 leaves the default
+    std::string origin;             // the Origin header; "" sends none
+    int receive_buffer = 0;         // SO_RCVBUF in bytes before connecting; 0 leaves the default
+    std::string target = "/ws";     // path and query of the upgrade request
+    std::string subprotocols = "";  // Sec-WebSocket-Protocol offered ("a, b"); "" offers none
 };
 
 class WsClient {
 public:
-    // Connects to ws://127.0.0.1:PORT/ws; throws std::runtime_error when the handshake fails.
+    // Connects to ws://127.0.0.1:PORT/ws (or options.target); throws std::runtime_error when the
+    // handshake fails.
     explicit WsClient(std::uint16_t port, WsOptions options = {});
     ~WsClient();
     WsClient(const WsClient&) = delete;
@@ -46,6 +49,8 @@ public:
     // Once the server closed the connection: its close code (1000, 1009, ...); nullopt before.
     std::optional<int> close_code() const;
     bool is_open() const;
+    // The subprotocol the server chose ("" when none).
+    const std::string& subprotocol() const;
     void close();
 
 private:

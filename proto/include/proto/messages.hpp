@@ -85,6 +85,10 @@ struct ParseError {
 
 using ParseResult = std::variant<ClientMessage, ParseError>;
 
+// The nesting depth of objects and arrays in JSON text, strings skipped; stops counting past
+// kMaxJsonDepth. Checked before parsing, so that deep input never reaches the parser's recursion.
+int json_nesting_depth(std::string_view text);
+
 // Parses one client text message. Never throws.
 ParseResult parse_client_message(std::string_view text) noexcept;
 

@@ -16,7 +16,9 @@ TEST(Metrics, HistogramIsCumulativeAndRendered) {
     EXPECT_NEAR(s.sum, 0.5045, 1e-9);
 
     ServerMetrics m;
-    m.frames_sent = 12;
+    m.of(WireProtocol::native).frames_sent = 12;
+    m.of(WireProtocol::foxglove).frames_sent = 5;
+    m.of(WireProtocol::foxglove).observers = 2;
     m.count_rejection(proto::ErrorCode::rate_limited);
     MissionMetrics mission;
     mission.id = 3;
@@ -27,7 +29,11 @@ TEST(Metrics, HistogramIsCumulativeAndRendered) {
               std::string::npos);
     EXPECT_NE(text.find("swarmpilot_tick_duration_seconds_bucket{mission=\"3\",le=\"+Inf\"} 4"),
               std::string::npos);
-    EXPECT_NE(text.find("swarmpilot_frames_sent_total 12"), std::string::npos);
+    EXPECT_NE(text.find("swarmpilot_frames_sent_total{protocol=\"native\"} 12"), std::string::npos);
+    EXPECT_NE(text.find("swarmpilot_frames_sent_total{protocol=\"foxglove\"} 5"),
+              std::string::npos);
+    EXPECT_NE(text.find("swarmpilot_clients{protocol=\"foxglove\",role=\"observer\"} 2"),
+              std::string::npos);
     EXPECT_NE(text.find("swarmpilot_messages_rejected_total{reason=\"rate_limited\"} 1"),
               std::string::npos);
     EXPECT_NE(text.find("# TYPE swarmpilot_ticks_total counter"), std::string::npos);

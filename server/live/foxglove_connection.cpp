@@ -1,0 +1,278 @@
+#include "live/foxglove_connection.hpp"
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "live/build_id.hpp"
+#include "live/mission.hpp"
+#include "live/websocket_session.hpp"
+#include "proto/foxglove_protocol.hpp"
+#include "proto/foxglove_topics.hpp"
+
+namespace server {
+
+namespace fg = proto::foxglove;
+using tcp = boost::asio::ip::tcp;
+using json = nlohmann::json;
+
+namespace {
+
+// The native error codes a client can fix by waiting or by asking for the seat: warnings; the
+// others say the message itself was wrong.
+fg::StatusLevel level_of(proto::ErrorCode code) {
+    return code == proto::ErrorCode::forbidden || code == proto::ErrorCode::rate_limited
+               ? fg::StatusLevel::warning
+               : fg::StatusLevel::error;
+}
+
+class FoxgloveConnection : public WebSocketSession {
+public:
+    FoxgloveConnection(tcp::socket&& socket, std::shared_ptr<Hub> hub, FoxgloveSetup setup)
+        : WebSocketSession(std::move(socket), std::move(hub), WireProtocol::foxglove),
+          setup_(std::move(setup)),
+          dt_(setup_.mission->scenario().dt) {}
+
+    // MissionClient: any thread.
+    void send_control(SharedBytes message) override {
+        post_to_strand([self = self(), m = std::move(message)] { self->translate(*m); });
+    }
+    void send_frame(const LiveFrame& frame) override {
+        post_to_strand([self = self(), frame] { self->on_frame(frame); });
+    }
+    void send_view_frame(const LiveFrame& frame, const proto::ViewRequest&) override {
+        send_frame(frame);  // a Foxglove client never asks for a view
+    }
+
+private:
+    std::shared_ptr<FoxgloveConnection> self() {
+        return std::static_pointer_cast<FoxgloveConnection>(shared_from_this());
+    }
+
+    // --- the session -----------------------------------------------------------------------
+
+    void on_open() override {
+        const auto& info = setup_.mission->info();
+        fg::ServerInfo server;
+        server.name = "swarmpilot " + std::string(build_id());
+        server.capabilities = {"time"};
+        if (setup_.operator_role)
+            server.capabilities.push_back("clientPublish");
+        server.supported_encodings = {"json"};
+        server.metadata = {{"mission_id", std::to_string(info.id)},
+                           {"mission", info.name},
+                           {"scenario", info.scenario},
+                           {"tick_hz", json(info.tick_hz).dump()},
+                           {"role", setup_.operator_role ? "operator" : "observer"}};
+        server.session_id = "mission-" + std::to_string(info.id);
+        status_text(fg::make_server_info(server));
+        status_text(fg::make_advertise(fg::live_channels()));
+        const auto role = setup_.operator_role ? proto::Role::operator_ : proto::Role::observer;
+        count_as(setup_.operator_role ? &wire().operators : &wire().observers);
+        setup_.mission->join({id(),
+                              std::string("foxglove ") +
+                                  (setup_.operator_role ? "operator " : "observer ") +
+                                  std::to_string(id()),
+                              role, weak_from_this(), std::nullopt, std::nullopt, true});
+    }
+
+    bool accepts_binary() const override { return true; }
+
+    void on_finish() override { setup_.mission->leave(id()); }
+
+    void refuse(proto::ErrorCode code, const std::string& message) override {
+        hub().metrics().count_rejection(code);
+        status_text(fg::make_status(level_of(code), message));
+    }
+
+    void status_text(std::string text) { queue_control(make_shared_bytes(std::move(text))); }
+
+    // --- from the mission --------------------------------------------------------------------
+
+    void on_frame(const LiveFrame& frame) {
+        if (!frame.foxglove)
+            return;
+        last_ = frame;
+        send_tick(true, {fg::robots, fg::metrics});
+    }
+
+    // The latest tick on those of `channels` that this client subscribed to, after the time.
+    void send_tick(bool with_time, std::initializer_list<std::uint32_t> channels) {
+        const auto& tick = *last_.foxglove;
+        const auto ns = tick.sample.time_ns;
+        const auto wanted = [&](std::uint32_t channel) {
+            return std::find(channels.begin(), channels.end(), channel) != channels.end()
+                       ? subscription_of(channel)
+                       : std::nullopt;
+        };
+        std::vector<SharedBytes> parts;
+        if (with_time)
+            parts.push_back(make_shared_bytes(fg::make_time(ns)));
+        if (auto sub = wanted(fg::robots))
+            parts.push_back(make_shared_bytes(fg::make_message_data(*sub, ns, tick.robots_json())));
+        if (auto sub = wanted(fg::metrics)) {
+            parts.push_back(make_shared_bytes(
+                fg::make_message_data(*sub, ns, fg::metrics_message(tick.sample))));
+        }
+        if (!parts.empty())
+            queue_frame(std::move(parts));
+    }
+
+    // The mission speaks the native protocol to its members: errors become status messages,
+    // events go out on /swarm/events; welcome, acks and presence have no Foxglove counterpart.
+    void translate(const std::string& text) {
+        const json j = json::parse(text, nullptr, false);
+        const std::string type = j.is_object() ? j.value("type", "") : "";
+        if (type == "error") {
+            const std::string code = j.value("code", "");
+            const bool wait_or_ask = code == "forbidden" || code == "rate_limited";
+            status_text(
+                fg::make_status(wait_or_ask ? fg::StatusLevel::warning : fg::StatusLevel::error,
+                                j.value("message", "")));
+        } else if (type == "event") {
+            if (auto sub = subscription_of(fg::events)) {
+                const auto tick = j.value("tick", std::uint64_t{0});
+                json fields = j;
+                fields.erase("type");
+                queue_control(make_shared_bytes(fg::make_message_data(
+                                  *sub, fg::time_ns(tick, dt_),
+                                  fg::event_message(tick, j.value("kind", ""), fields.dump()))),
+                              true);
+            }
+        }
+    }
+
+    // --- from the client ---------------------------------------------------------------------
+
+    void on_message(std::string data, bool binary) override {
+        auto parsed = binary ? fg::parse_binary(data) : fg::parse_text(data);
+        if (auto* error = std::get_if<fg::ParseError>(&parsed))
+            return refuse(binary ? proto::ErrorCode::bad_value : proto::ErrorCode::bad_json,
+                          error->message);
+        std::visit([this](auto& m) { on(m); }, std::get<fg::ClientMessage>(parsed));
+    }
+
+    std::optional<std::uint32_t> subscription_of(std::uint32_t channel) const {
+        for (const auto& [sub, ch] : subscriptions_) {
+            if (ch == channel)
+                return sub;
+        }
+        return std::nullopt;
+    }
+
+    void on(const fg::Subscribe& s) {
+        for (const auto& [sub, channel] : s.subscriptions) {
+            if (channel < fg::robots || channel > fg::events) {
+                refuse(proto::ErrorCode::not_found,
+                       "subscribe: no channel " + std::to_string(channel));
+                continue;
+            }
+            if (subscriptions_.contains(sub) || subscription_of(channel)) {
+                refuse(proto::ErrorCode::bad_value,
+                       "subscribe: subscription " + std::to_string(sub) + " or channel " +
+                           std::to_string(channel) + " already subscribed");
+                continue;
+            }
+            if (subscriptions_.size() >= fg::kMaxSubscriptions) {
+                refuse(proto::ErrorCode::too_large, "subscribe: too many subscriptions");
+                continue;
+            }
+            subscriptions_[sub] = channel;
+            if (channel == fg::world)
+                send_world(sub);
+            if ((channel == fg::robots || channel == fg::metrics) && last_.foxglove)
+                send_tick(false, {channel});  // at once, also while the mission is paused
+        }
+    }
+
+    void send_world(std::uint32_t sub) {
+        const auto ns = last_.foxglove ? last_.foxglove->sample.time_ns : 0;
+        queue_control(make_shared_bytes(fg::make_message_data(
+                          sub, ns, fg::world_message(setup_.mission->scenario(), ns))),
+                      true);
+    }
+
+    void on(const fg::Unsubscribe& u) {
+        for (const auto sub : u.subscriptions) {
+            if (subscriptions_.erase(sub) == 0)
+                refuse(proto::ErrorCode::not_found,
+                       "unsubscribe: no subscription " + std::to_string(sub));
+        }
+    }
+
+    bool may_publish(const char* what) {
+        if (setup_.operator_role)
+            return true;
+        refuse(proto::ErrorCode::forbidden,
+               std::string(what) +
+                   ": publishing needs the operator token (connect with ?token=...); nothing "
+                   "was changed");
+        return false;
+    }
+
+    void on(const fg::ClientAdvertise& a) {
+        if (!may_publish("advertise"))
+            return;
+        for (const auto& c : a.channels) {
+            if (c.topic != fg::kCommandTopic || c.encoding != "json") {
+                refuse(proto::ErrorCode::bad_value, "advertise: channel \"" + c.topic + "\" (" +
+                                                        c.encoding + "): the server takes only " +
+                                                        std::string(fg::kCommandTopic) +
+                                                        " in json");
+                continue;
+            }
+            if (!command_channels_.contains(c.id) &&
+                command_channels_.size() >= fg::kMaxClientChannels) {
+                refuse(proto::ErrorCode::too_large, "advertise: too many client channels");
+                continue;
+            }
+            command_channels_.insert(c.id);
+        }
+    }
+
+    void on(const fg::ClientUnadvertise& u) {
+        for (const auto channel : u.channels)
+            command_channels_.erase(channel);
+    }
+
+    void on(const fg::ClientMessageData& m) {
+        if (!may_publish("messageData"))
+            return;
+        if (!command_channels_.contains(m.channel)) {
+            return refuse(
+                proto::ErrorCode::not_found,
+                "messageData: client channel " + std::to_string(m.channel) + " was not advertised");
+        }
+        auto parsed = fg::parse_command_payload(m.payload);
+        if (auto* problem = std::get_if<std::string>(&parsed))
+            return refuse(proto::ErrorCode::bad_value, *problem);
+        setup_.mission->receive_teleop(id(),
+                                       {++commands_sent_, std::get<sim::ManualCommand>(parsed)});
+    }
+
+    void on(const fg::Unsupported& u) {
+        refuse(proto::ErrorCode::unknown_type,
+               u.op + ": not offered by this server (capabilities: time" +
+                   (setup_.operator_role ? ", clientPublish" : "") + ")");
+    }
+
+    FoxgloveSetup setup_;
+    const double dt_;  // s a tick
+    LiveFrame last_;
+    std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel
+    std::set<std::uint32_t> command_channels_;              // advertised by the client
+    std::int64_t commands_sent_ = 0;                        // the seq of its commands
+};
+
+}  // namespace
+
+void serve_foxglove(tcp::socket socket,
+                    boost::beast::http::request<boost::beast::http::string_body> request,
+                    std::shared_ptr<Hub> hub, FoxgloveSetup setup) {
+    auto subprotocol = setup.subprotocol;
+    std::make_shared<FoxgloveConnection>(std::move(socket), std::move(hub), std::move(setup))
+        ->start(std::move(request), std::move(subprotocol));
+}
+
+}  // namespace server

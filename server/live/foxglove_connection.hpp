@@ -1,0 +1,29 @@
+#pragma once
+// One Foxglove WebSocket client on /ws (PROTOCOL.md "Foxglove"): a connection whose upgrade
+// offered the subprotocol foxglove.websocket.v1 (or foxglove.sdk.v1). It joins a mission like a
+// native client, as an observer or, with the operator token, as an operator that may publish
+// commands on /swarm/command. Included by http_connection.cpp only.
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/http/message.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <memory>
+#include <string>
+
+#include "live/hub.hpp"
+
+namespace server {
+
+class Mission;
+
+struct FoxgloveSetup {
+    std::string subprotocol;  // the one offered that the server answers with
+    std::shared_ptr<Mission> mission;
+    bool operator_role = false;  // the request carried the operator token
+};
+
+// Takes over a connection whose upgrade request has passed the Origin and token checks.
+void serve_foxglove(boost::asio::ip::tcp::socket socket,
+                    boost::beast::http::request<boost::beast::http::string_body> request,
+                    std::shared_ptr<Hub> hub, FoxgloveSetup setup);
+
+}  // namespace server
