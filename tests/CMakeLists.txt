@@ -101,7 +101,7 @@ foreach(peer foxglove_live mcap_export)
            COMMAND ${NODE_EXECUTABLE} --test --test-reporter=spec
                    ${CMAKE_CURRENT_SOURCE_DIR}/browser/interop/${peer}.mjs)
   set_tests_properties(interop.${peer} PROPERTIES LABELS interop TIMEOUT 300
-    ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
+    ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>;SWARM_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 endforeach()
 
 # The JavaScript codec (web/js/proto.js) against the same golden vectors.

@@ -66,9 +66,10 @@ TEST(WebSocket, AStalledFoxgloveClientLosesTicksAndIsDroppedWithoutSlowingTheOth
     const FrameTally tally = tally_frames(healthy, 6s);
     EXPECT_TRUE(tally.kept_at_least(99)) << tally.received << " of " << tally.span;
     EXPECT_GE(metric(server.port(), "swarmpilot_frames_dropped_total{protocol=\"foxglove\"}"), 1);
-    EXPECT_EQ(metric(server.port(),
-                     "swarmpilot_connections_closed_total{protocol=\"foxglove\",reason=\"stalled\"}"),
-              1);
+    EXPECT_EQ(
+        metric(server.port(),
+               "swarmpilot_connections_closed_total{protocol=\"foxglove\",reason=\"stalled\"}"),
+        1);
     EXPECT_EQ(metric(server.port(),
                      "swarmpilot_connections_closed_total{protocol=\"native\",reason=\"stalled\"}"),
               0);
