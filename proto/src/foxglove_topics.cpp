@@ -329,7 +329,7 @@ std::string event_message(std::uint64_t tick, std::string_view kind, std::string
     json out = {{"tick", tick}, {"kind", kind}};
     if (fields.is_object()) {
         for (auto& [key, value] : fields.items()) {
-            if (key != "tick" && key != "kind")
+            if (key != "tick" && key != "kind" && key != "type")
                 out[key] = value;
         }
     }

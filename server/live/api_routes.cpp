@@ -1,7 +1,6 @@
 #include "live/api_routes.hpp"
 
 #include <unistd.h>
-#include <charconv>
 
 #include <algorithm>
 #include <atomic>
@@ -55,27 +54,12 @@ json status_json(const MissionStatus& s) {
             {"pilot", s.pilot ? json(*s.pilot) : json(nullptr)}};
 }
 
-// The whole of `text` as a decimal integer; nullopt for anything else (signs other than '-',
-// spaces, trailing characters, out of range).
-std::optional<std::int64_t> integer_of(std::string_view text) {
-    std::int64_t value = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size())
-        return std::nullopt;
-    return value;
-}
-
 // The integer value of `key` in the target's query, or `fallback` when absent or malformed.
 std::int64_t query_integer(const std::string& target, std::string_view key, std::int64_t fallback) {
     const auto parsed = RequestTarget::parse(target);
     const auto text = parsed ? parsed->query_value(key) : std::nullopt;
     const auto value = text ? integer_of(*text) : std::nullopt;
     return value.value_or(fallback);
-}
-
-std::optional<std::int64_t> parse_id(const std::string& text) {
-    const auto id = integer_of(text);
-    return id && *id > 0 ? id : std::nullopt;
 }
 
 bool is_operator(const ApiRequest& request, const Hub& hub) {

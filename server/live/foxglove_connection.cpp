@@ -19,12 +19,11 @@ using json = nlohmann::json;
 
 namespace {
 
-// The native error codes a client can fix by waiting or by asking for the seat: warnings; the
-// others say the message itself was wrong.
-fg::StatusLevel level_of(proto::ErrorCode code) {
-    return code == proto::ErrorCode::forbidden || code == proto::ErrorCode::rate_limited
-               ? fg::StatusLevel::warning
-               : fg::StatusLevel::error;
+// The native error codes (by their wire names) that a client can fix by waiting or by asking
+// for the seat are warnings; the others say the message itself was wrong.
+fg::StatusLevel level_of(std::string_view code) {
+    return code == "forbidden" || code == "rate_limited" ? fg::StatusLevel::warning
+                                                         : fg::StatusLevel::error;
 }
 
 class FoxgloveConnection : public WebSocketSession {
@@ -83,7 +82,7 @@ private:
 
     void refuse(proto::ErrorCode code, const std::string& message) override {
         hub().metrics().count_rejection(code);
-        status_text(fg::make_status(level_of(code), message));
+        status_text(fg::make_status(level_of(proto::error_code_name(code)), message));
     }
 
     void status_text(std::string text) { queue_control(make_shared_bytes(std::move(text))); }
@@ -125,19 +124,13 @@ private:
         const json j = json::parse(text, nullptr, false);
         const std::string type = j.is_object() ? j.value("type", "") : "";
         if (type == "error") {
-            const std::string code = j.value("code", "");
-            const bool wait_or_ask = code == "forbidden" || code == "rate_limited";
-            status_text(
-                fg::make_status(wait_or_ask ? fg::StatusLevel::warning : fg::StatusLevel::error,
-                                j.value("message", "")));
+            status_text(fg::make_status(level_of(j.value("code", "")), j.value("message", "")));
         } else if (type == "event") {
             if (auto sub = subscription_of(fg::events)) {
                 const auto tick = j.value("tick", std::uint64_t{0});
-                json fields = j;
-                fields.erase("type");
                 queue_control(make_shared_bytes(fg::make_message_data(
                                   *sub, fg::time_ns(tick, dt_),
-                                  fg::event_message(tick, j.value("kind", ""), fields.dump()))),
+                                  fg::event_message(tick, j.value("kind", ""), text))),
                               true);
             }
         }

@@ -11,7 +11,6 @@
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 #include <cctype>
-#include <charconv>
 #include <chrono>
 #include <optional>
 
@@ -128,7 +127,7 @@ private:
         std::shared_ptr<Mission> mission;
         if (!mission_text) {
             mission = hub_->missions().default_mission();
-        } else if (const auto id = parse_positive_id(*mission_text)) {
+        } else if (const auto id = parse_id(*mission_text)) {
             mission = hub_->missions().find(*id);
         }
         if (!mission) {
@@ -145,14 +144,6 @@ private:
         stream_.expires_never();
         serve_foxglove(stream_.release_socket(), std::move(request), hub_,
                        {subprotocol, std::move(mission), token.has_value()});
-    }
-
-    static std::optional<std::int64_t> parse_positive_id(const std::string& text) {
-        std::int64_t id = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-        if (ec != std::errc() || end != text.data() + text.size() || id < 1)
-            return std::nullopt;
-        return id;
     }
 
     http::message_generator respond(const Request& request, const Asked& asked) {

@@ -161,8 +161,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         last.foxglove = foxglove_members > 0 ? make_foxglove_tick() : nullptr;
     }
 
-    // The largest group is recomputed every kGroupEveryTicks ticks (10 ticks at 10,000 robots
-    // would otherwise add 5 ms to each); the sample says which tick its value is of.
+    // The largest group is recomputed every kGroupEveryTicks ticks: at 10,000 robots it costs
+    // 4-5 ms, too much for every tick. The sample says which tick its value is of.
     static constexpr std::uint64_t kGroupEveryTicks = 10;
 
     std::shared_ptr<const FoxgloveTick> make_foxglove_tick() {

@@ -1,5 +1,7 @@
 #include "live/request_target.hpp"
 
+#include <charconv>
+
 #include <boost/url/parse.hpp>
 #include <boost/url/parse_query.hpp>
 
@@ -28,6 +30,19 @@ std::optional<std::string> RequestTarget::query_value(std::string_view key) cons
 std::string path_of(std::string_view target) {
     const auto parsed = RequestTarget::parse(target);
     return parsed ? parsed->path() : std::string();
+}
+
+std::optional<std::int64_t> integer_of(std::string_view text) {
+    std::int64_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size())
+        return std::nullopt;
+    return value;
+}
+
+std::optional<std::int64_t> parse_id(std::string_view text) {
+    const auto id = integer_of(text);
+    return id && *id > 0 ? id : std::nullopt;
 }
 
 }  // namespace server

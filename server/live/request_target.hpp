@@ -1,6 +1,7 @@
 #pragma once
 // The target of an HTTP request ("/api/sessions/3?every=30"), parsed by Boost.URL as the
 // origin-form of RFC 9112 section 3.2.1. Boost.URL stays in request_target.cpp.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,5 +30,12 @@ private:
 
 // The decoded path of `target`, or "" when it does not parse (no route has the empty path).
 std::string path_of(std::string_view target);
+
+// The whole of `text` as a decimal integer; nullopt for anything else (signs other than '-',
+// spaces, trailing characters, out of range).
+std::optional<std::int64_t> integer_of(std::string_view text);
+
+// A mission or session id as a path segment or query value writes it: an integer >= 1.
+std::optional<std::int64_t> parse_id(std::string_view text);
 
 }  // namespace server

@@ -43,8 +43,6 @@ public:
     // refused any of it.
     void close();
 
-    std::uint64_t messages_written() const { return message_count_; }
-
 private:
     void write_record(std::uint8_t op, std::string_view content);
     void flush_chunk();

@@ -80,7 +80,8 @@ std::string metrics_message(const SwarmSample& sample);
 
 // --- /swarm/events and /swarm/commands ---------------------------------------------------------
 
-// {"tick":T,"kind":K, ...fields}: `fields_json` is a JSON object's text (a recorded event's).
+// {"tick":T,"kind":K, ...fields}: `fields_json` is a JSON object's text, a recorded event's
+// payload or a native `event` message (whose own tick, kind and type are not copied).
 std::string event_message(std::uint64_t tick, std::string_view kind, std::string_view fields_json);
 std::string command_message(std::uint64_t tick, std::int64_t seq, std::string_view client,
                             const sim::ManualCommand& command);
