@@ -3,7 +3,8 @@
 #   make run    needs only docker/packages-server.txt (+ Node.js for the console's uPlot) and builds
 #               only the swarmpilot executable (preset `release`, no tests);
 #   make test   adds tests/packages.txt and the browser tests' npm packages (preset `dev`);
-#   make bench  the same packages, preset `bench` (release flags, with the benchmarks).
+#   make bench  the same packages, preset `bench` (release flags, with the benchmarks), then the
+#               browser render benchmark and an hour's soak run (SOAK_MINUTES=N shortens it).
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
@@ -81,6 +82,9 @@ bench: build-bench
 	@echo "== tests/browser/render_bench.mjs"
 	SWARMPILOT_BIN=build/bench/server/swarmpilot SWARM_ARTIFACTS=build/bench/artifacts \
 	  node tests/browser/render_bench.mjs
+	@echo "== tests/load/soak.py ($${SOAK_MINUTES:-60} minutes; SOAK_MINUTES=N for less)"
+	SWARMPILOT_BIN=build/bench/server/swarmpilot \
+	  /usr/bin/python3 tests/load/soak.py --minutes $${SOAK_MINUTES:-60} --out build/bench/soak-report
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -96,13 +96,21 @@ set_tests_properties(browser.console PROPERTIES LABELS browser TIMEOUT 300
 # Interop with the peers' own libraries, from npm and pinned in browser/package-lock.json:
 # Foxglove's FoxgloveClient (@foxglove/ws-protocol) on the live socket, @mcap/core's indexed reader
 # on an exported session. Each starts its own server.
-foreach(peer foxglove_live mcap_export)
+foreach(peer foxglove_live mcap_export tls)
   add_test(NAME interop.${peer}
            COMMAND ${NODE_EXECUTABLE} --test --test-reporter=spec
                    ${CMAKE_CURRENT_SOURCE_DIR}/browser/interop/${peer}.mjs)
   set_tests_properties(interop.${peer} PROPERTIES LABELS interop TIMEOUT 300
     ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>;SWARM_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 endforeach()
+
+# WebSocket conformance against Debian's python3-websockets and python3-autobahn, and raw frames
+# for what they refuse to send (fragments around pings, bad control frames, close codes, UTF-8).
+find_program(PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME interop.websocket_peers
+         COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/peers/websocket_conformance.py)
+set_tests_properties(interop.websocket_peers PROPERTIES LABELS interop TIMEOUT 300
+  ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>")
 
 # The JavaScript codec (web/js/proto.js) against the same golden vectors.
 add_test(NAME node.proto COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/node/)

@@ -2,7 +2,22 @@
 
 #include <sqlite3.h>
 
+#include <cstring>
+
 namespace db {
+namespace {
+
+// " (File too large)" after an I/O error, a full disk or a file that cannot be opened; "" for
+// other errors, where the system's last errno says nothing about this one.
+std::string system_reason(sqlite3* handle) {
+    const int primary = sqlite3_errcode(handle) & 0xff;
+    if (primary != SQLITE_IOERR && primary != SQLITE_FULL && primary != SQLITE_CANTOPEN)
+        return "";
+    const int errno_value = sqlite3_system_errno(handle);
+    return errno_value != 0 ? std::string(" (") + std::strerror(errno_value) + ")" : "";
+}
+
+}  // namespace
 
 Database::Database(const std::string& path) {
     const int rc = sqlite3_open_v2(path.c_str(), &handle_,
@@ -25,8 +40,13 @@ void Database::execute(const std::string& sql) {
     if (sqlite3_exec(handle_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
         std::string message = error ? error : "unknown error";
         sqlite3_free(error);
+        message += system_reason(handle_);
         throw DatabaseError("SQL failed (" + message + "): " + sql.substr(0, 200));
     }
+}
+
+std::string Database::last_error() const {
+    return sqlite3_errmsg(handle_) + system_reason(handle_);
 }
 
 int Database::user_version() {

@@ -1,7 +1,10 @@
 #include "db/recorder.hpp"
 
+#include <algorithm>
 #include <ctime>
+#include <functional>
 #include <map>
+#include <optional>
 
 #include "db/database.hpp"
 #include "db/statement.hpp"
@@ -22,6 +25,23 @@ std::string utc_now() {
     char text[32];
     std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &parts);
     return text;
+}
+
+// Runs `body` in one transaction; on an error rolls back and returns SQLite's message.
+std::optional<std::string> try_transaction(Database& database, const std::function<void()>& body) {
+    try {
+        database.execute("BEGIN");
+        body();
+        database.execute("COMMIT");
+        return std::nullopt;
+    } catch (const DatabaseError& e) {
+        try {
+            database.execute("ROLLBACK");
+        } catch (const DatabaseError&) {
+            // SQLite rolls back by itself after some errors; there was nothing left to undo.
+        }
+        return e.what();
+    }
 }
 
 }  // namespace
@@ -134,42 +154,136 @@ RecorderStats Recorder::stats() const {
 void Recorder::writer_loop() {
     Database database(path_);
     database.execute("PRAGMA synchronous=NORMAL");
+    auto last_prune = std::chrono::steady_clock::time_point{};  // at once, the first time
     std::unique_lock lock(mutex_);
     for (;;) {
         wake_.wait_for(lock, options_.batch_interval,
                        [&] { return stopping_ || flush_wanted_ > written_; });
         std::vector<Row> rows;
         rows.swap(queue_);
+        // A stopped session's rows are dropped: its recording has a gap, replay could not use them.
+        const auto dropped = std::erase_if(rows, [&](const Row& r) {
+            if (stopped_.count(r.session) == 0)
+                return false;
+            queued_keyframe_bytes_ -= keyframe_bytes(r);
+            return true;
+        });
         lock.unlock();
-        if (!rows.empty()) {
-            const auto started = std::chrono::steady_clock::now();
-            database.execute("BEGIN");
-            write_batch(database, rows);  // prepared per batch: microseconds against a commit
-            database.execute("COMMIT");
-            const double took =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-            lock.lock();
-            stats_.last_commit_s = took;
-            stats_.max_commit_s = std::max(stats_.max_commit_s, took);
-            ++stats_.batches;
-            stats_.rows += rows.size();
-        } else {
-            lock.lock();
+        bool written = true;
+        if (!rows.empty())
+            written = commit_batch(database, rows);
+        if (!unmarked_.empty())
+            mark_incomplete(database);
+        const bool ended = std::any_of(rows.begin(), rows.end(), [](const Row& r) {
+            return std::holds_alternative<End>(r.what);
+        });
+        const auto now = std::chrono::steady_clock::now();
+        if (options_.retention.any() && (ended || now - last_prune >= options_.prune_interval)) {
+            last_prune = now;
+            apply_retention(database);
         }
+        lock.lock();
+        stats_.rows_dropped += dropped + (written ? 0 : rows.size());
         for (const Row& r : rows) {
             if (std::holds_alternative<Keyframe>(r.what)) {
                 queued_keyframe_bytes_ -= keyframe_bytes(r);
-                ++stats_.keyframes_written;
+                stats_.keyframes_written += written ? 1 : 0;
             }
         }
-        written_ += rows.size();
+        written_ += rows.size() + dropped;
         flushed_.notify_all();
         if (stopping_ && queue_.empty())
             return;
     }
 }
 
-void Recorder::write_batch(Database& database, const std::vector<Row>& rows) {
+bool Recorder::commit_batch(Database& database, const std::vector<Row>& rows) {
+    const auto started = std::chrono::steady_clock::now();
+    std::map<std::int64_t, std::uint64_t> hashed;
+    // The statements are prepared per batch: microseconds against a commit.
+    const auto error = try_transaction(database, [&] { hashed = write_batch(database, rows); });
+    if (error) {
+        stop_sessions(rows, *error);
+        return false;
+    }
+    for (const auto& [session, tick] : hashed)
+        committed_tick_[session] = std::max(committed_tick_[session], tick);
+    for (const Row& r : rows) {
+        if (std::holds_alternative<End>(r.what))
+            committed_tick_.erase(r.session);
+    }
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::lock_guard lock(mutex_);
+    stats_.last_commit_s = took;
+    stats_.max_commit_s = std::max(stats_.max_commit_s, took);
+    ++stats_.batches;
+    stats_.rows += rows.size();
+    stats_.writing = true;
+    return true;
+}
+
+void Recorder::stop_sessions(const std::vector<Row>& rows, const std::string& error) {
+    std::vector<RecordingFailure> failures;
+    for (const Row& r : rows) {
+        if (stopped_.insert(r.session).second) {
+            unmarked_.insert(r.session);
+            failures.push_back({r.session, committed_tick_[r.session], error});
+        }
+    }
+    {
+        std::lock_guard lock(mutex_);
+        ++stats_.write_errors;
+        stats_.sessions_stopped += failures.size();
+        stats_.writing = false;
+    }
+    if (options_.on_failure) {
+        for (const auto& failure : failures)
+            options_.on_failure(failure);
+    }
+}
+
+void Recorder::apply_retention(Database& database) {
+    std::vector<std::int64_t> deleted;
+    try {
+        deleted = prune_sessions(database, options_.retention);
+    } catch (const DatabaseError&) {
+        return;  // a full disk, say: the next attempt may do better, and nothing was half-deleted
+    }
+    if (deleted.empty())
+        return;
+    {
+        std::lock_guard lock(mutex_);
+        stats_.sessions_pruned += deleted.size();
+    }
+    if (options_.on_pruned)
+        options_.on_pruned(deleted);
+}
+
+void Recorder::mark_incomplete(Database& database) {
+    auto mark = [&] {
+        Statement update(database,
+                         "UPDATE sessions SET ended_at = ?, end_reason = 'incomplete' "
+                         "WHERE id = ? AND ended_at IS NULL");
+        const std::string now = utc_now();
+        for (const std::int64_t session : unmarked_)
+            update.bind(1, now).bind(2, session).run();
+    };
+    if (try_transaction(database, mark)) {
+        // The log (WAL) may be what is full: move it into the database and truncate it, which
+        // can free the room the mark needs; a failure here changes nothing.
+        try {
+            database.execute("PRAGMA wal_checkpoint(TRUNCATE)");
+        } catch (const DatabaseError&) {
+        }
+        if (try_transaction(database, mark))
+            return;  // still no room: tried again after the next batch
+    }
+    unmarked_.clear();
+}
+
+std::map<std::int64_t, std::uint64_t> Recorder::write_batch(Database& database,
+                                                            const std::vector<Row>& rows) {
     Statement begin(database,
                     "INSERT INTO sessions (id, mission_name, scenario_json, seed, build_id, "
                     "tick_hz, started_at, robots, model) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -241,6 +355,7 @@ void Recorder::write_batch(Database& database, const std::vector<Row>& rows) {
         const auto t = static_cast<std::int64_t>(tick);
         last.bind(1, t).bind(2, session).bind(3, t).run();
     }
+    return last_hashed;
 }
 
 }  // namespace db

@@ -49,7 +49,7 @@ bool Statement::step() {
         return true;
     if (rc == SQLITE_DONE)
         return false;
-    throw DatabaseError("SQL failed: " + std::string(sqlite3_errmsg(database_.handle())));
+    throw DatabaseError("SQL failed: " + database_.last_error());
 }
 
 void Statement::run() {

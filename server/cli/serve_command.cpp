@@ -1,5 +1,8 @@
 #include "cli/serve_command.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -51,6 +54,22 @@ std::string operator_url(const std::string& url, const ChosenToken& chosen) {
     return url + "?token=<the token from " + chosen.source + ">";
 }
 
+// Descriptors: one a connection (HTTP or WebSocket) and a few dozen for the server itself. The
+// soft limit is raised towards the hard one when it is lower than that; a warning otherwise, since
+// connections beyond it wait in the kernel's backlog rather than being answered.
+void ensure_descriptors(const ServerOptions& options) {
+    const rlim_t wanted = options.max_clients + options.max_http_connections + 64;
+    rlimit limit{};
+    if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur >= wanted)
+        return;
+    const rlimit raised{std::min(wanted, limit.rlim_max), limit.rlim_max};
+    if (setrlimit(RLIMIT_NOFILE, &raised) == 0 && raised.rlim_cur >= wanted)
+        return;
+    std::cout << "note: the descriptor limit (" << std::min(raised.rlim_cur, limit.rlim_max)
+              << ") is below --max-clients + --max-http-connections + 64 (" << wanted
+              << "); connections beyond it wait until others close\n";
+}
+
 int serve(ServerOptions options) {
     if (!std::filesystem::is_regular_file(options.web_dir / "index.html")) {
         std::cerr << "swarmpilot serve: no index.html in --web " << options.web_dir << "\n";
@@ -65,15 +84,25 @@ int serve(ServerOptions options) {
             db::Database store(options.db_path);
             db::migrate(store);
         }
+        ensure_descriptors(options);
         HttpServer http(options);
-        const std::string url =
-            "http://" + host_for_url(options.host) + ":" + std::to_string(http.port()) + "/";
+        const std::string url = std::string(options.tls_cert.empty() ? "http" : "https") + "://" +
+                                host_for_url(options.host) + ":" + std::to_string(http.port()) +
+                                "/";
         std::cout << "swarmpilot serving " << options.web_dir.string() << ", sessions in "
                   << options.db_path << "\n";
         if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
             std::cout << crashed << " session(s) left open by an earlier crash marked crashed\n";
         }
         std::cout << "mission 1: " << options.scenario << "\n";
+        if (!options.tls_cert.empty())
+            std::cout << "TLS: https:// and wss:// only (TLS 1.2 and newer), " << options.tls_cert
+                      << "\n";
+        if (!is_loopback_host(options.host) && options.tls_cert.empty()) {
+            std::cout << "warning: listening beyond loopback without TLS: the operator token and "
+                         "every command cross the network in clear; use --tls-cert/--tls-key or "
+                         "a TLS proxy in front (README, Security)\n";
+        }
         if (!is_loopback_host(options.host)) {
             std::cout << "note: listening beyond loopback; browsers that reach this server by a "
                          "name other than "
@@ -102,6 +131,15 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
         ->capture_default_str();
     cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
     cmd->add_option("--db", o.db_path, "SQLite session store")->capture_default_str();
+    cmd->add_option("--keep-sessions", o.keep_sessions,
+                    "Keep the newest N sessions, deleting older finished ones (0: keep all)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
+        ->capture_default_str();
+    cmd->add_option("--max-db-size", o.max_db_bytes,
+                    "Delete the oldest finished sessions while the store holds more than this, "
+                    "e.g. 500MB or 2GiB (0: no cap)")
+        ->transform(CLI::AsSizeValue(false))
+        ->capture_default_str();
     cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
         ->capture_default_str();
     cmd->add_option("--operator-token", o.operator_token,
@@ -110,6 +148,12 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--allow-origin", o.allowed_origins,
                     "A further web origin allowed to connect, e.g. http://console.example:8080 "
                     "(loopback and the server's own origin always are)");
+    auto* cert = cmd->add_option("--tls-cert", o.tls_cert,
+                                 "Serve https:// and wss:// (TLS 1.2+) with this certificate "
+                                 "chain (PEM); needs --tls-key");
+    auto* key = cmd->add_option("--tls-key", o.tls_key, "The certificate's private key (PEM)");
+    cert->needs(key);
+    key->needs(cert);
     cmd->add_option("--web", o.web_dir, "Folder with the console's files")->capture_default_str();
     cmd->add_option("--io-threads", o.io_threads, "Threads for sockets and mission ticks")
         ->check(CLI::Range(1, 64))
@@ -122,6 +166,14 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     cmd->add_option("--max-clients", o.max_clients, "WebSocket connections; more get close 1013")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--max-http-connections", o.max_http_connections,
+                    "Plain HTTP connections at once (keep-alive included); more get 503")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--max-per-ip", o.max_per_ip,
+                    "Connections of any kind from one client address; more get 503")
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     cmd->add_option("--send-buffer", o.send_buffer_bytes,
@@ -145,6 +197,11 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--idle-timeout", o.idle_timeout_s,
                     "Seconds without any data from a client (pings included) before it is closed")
         ->check(CLI::Range(2, 86400))
+        ->capture_default_str();
+    cmd->add_option("--handshake-timeout", o.handshake_timeout_s,
+                    "Seconds a WebSocket client has after the upgrade to send its hello (and for "
+                    "the opening and closing handshakes); then it is closed with 1008")
+        ->check(CLI::Range(1, 300))
         ->capture_default_str();
     cmd->add_option("--message-rate", o.message_rate,
                     "Client messages a second allowed per connection (bursts of twice that)")

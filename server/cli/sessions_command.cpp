@@ -5,6 +5,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "db/retention.hpp"
 #include "db/schema.hpp"
 #include "db/session_store.hpp"
 #include "live/build_id.hpp"
@@ -21,6 +22,8 @@ struct SessionsArgs {
     int every = 1;
     std::string format = "csv";
     std::string out;
+    std::int64_t keep = 0;
+    std::string backup_to;
 };
 
 // Opens an existing store, migrated; nullptr (with the reason on stderr) when it cannot be.
@@ -127,11 +130,43 @@ int verify(db::SessionStore& store, std::int64_t id) {
     return 0;
 }
 
+int prune(db::SessionStore& store, std::int64_t keep) {
+    std::vector<std::int64_t> deleted;
+    try {
+        deleted = db::prune_to(store.database(), keep);
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot sessions prune: " << e.what() << "\n";
+        return 1;
+    }
+    if (deleted.empty()) {
+        std::printf("nothing to delete: %lld session(s), none finished beyond the newest %lld\n",
+                    static_cast<long long>(store.count()), static_cast<long long>(keep));
+        return 0;
+    }
+    std::printf("deleted %zu finished session(s), ids %lld to %lld; %lld left\n", deleted.size(),
+                static_cast<long long>(deleted.front()), static_cast<long long>(deleted.back()),
+                static_cast<long long>(store.count()));
+    return 0;
+}
+
+int backup(const std::string& db_path, const std::string& to) {
+    try {
+        const auto bytes = db::backup_database(db_path, to);
+        std::printf("backed up %s to %s (%.1f MB)\n", db_path.c_str(), to.c_str(),
+                    static_cast<double>(bytes) / 1e6);
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot sessions backup: " << e.what() << "\n";
+        return 1;
+    }
+}
+
 }  // namespace
 
 void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     auto a = std::make_shared<SessionsArgs>();
-    auto* cmd = app.add_subcommand("sessions", "The recorded sessions: list, show, export, verify");
+    auto* cmd = app.add_subcommand(
+        "sessions", "The recorded sessions: list, show, export, verify, prune, backup");
     cmd->add_option("--db", a->db_path, "SQLite session store")->capture_default_str();
     cmd->require_subcommand(1);
     auto* list_cmd = cmd->add_subcommand("list", "Sessions, newest first");
@@ -157,6 +192,15 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
         "verify", "Re-simulate and check every stored hash (exit 1 on a mismatch)");
     verify_cmd->add_option("id", a->id, "Session id")->required();
 
+    auto* prune_cmd = cmd->add_subcommand(
+        "prune", "Delete the finished sessions older than the newest N (never a live one)");
+    prune_cmd->add_option("--keep", a->keep, "How many of the newest sessions to keep")
+        ->required()
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    auto* backup_cmd = cmd->add_subcommand(
+        "backup", "Copy the store to a new file with SQLite's online backup (safe while serving)");
+    backup_cmd->add_option("file", a->backup_to, "The new file")->required();
+
     auto with_store = [a](auto body) {
         return [a, body] {
             auto store = open_store(a->db_path);
@@ -175,6 +219,10 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     verify_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return verify(s, a->id); });
     });
+    prune_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return prune(s, a->keep); });
+    });
+    backup_cmd->callback([&run, a] { run = [a] { return backup(a->db_path, a->backup_to); }; });
 }
 
 }  // namespace server

@@ -13,7 +13,9 @@ add_custom_target(swarm_build_id
 add_library(swarm_live STATIC ${LIVE_SOURCES} ${BUILD_ID_CPP})
 add_dependencies(swarm_live swarm_build_id)
 target_include_directories(swarm_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+find_package(OpenSSL REQUIRED)  # TLS (--tls-cert), Debian's libssl-dev
 target_link_libraries(swarm_live PUBLIC swarm_review swarm_proto Boost::headers Threads::Threads
+                                        OpenSSL::SSL OpenSSL::Crypto
                                  PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
                                              BOOST_ASIO_SEPARATE_COMPILATION

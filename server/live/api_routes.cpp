@@ -244,9 +244,17 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
         for (const auto& m : hub.missions().all())
             missions.push_back(m->metrics());
         const auto r = hub.recorder_stats();
-        const RecorderMetrics recorder{
-            r.batches,     r.rows, r.queued_rows, r.keyframes_written, r.keyframes_deferred,
-            r.max_commit_s};
+        const RecorderMetrics recorder{r.batches,
+                                       r.rows,
+                                       r.queued_rows,
+                                       r.keyframes_written,
+                                       r.keyframes_deferred,
+                                       r.max_commit_s,
+                                       r.write_errors,
+                                       r.sessions_stopped,
+                                       r.rows_dropped,
+                                       r.sessions_pruned,
+                                       r.writing};
         return plain_reply(200, "text/plain; version=0.0.4; charset=utf-8",
                            render_metrics(hub.metrics(), missions, recorder));
     }

@@ -2,5 +2,6 @@
 // compilation): every other server file includes only their declarations, which keeps a 2-core
 // build tolerable.
 #include <boost/asio/impl/src.hpp>
+#include <boost/asio/ssl/impl/src.hpp>
 #include <boost/beast/src.hpp>
 #include <boost/url/src.hpp>

@@ -14,7 +14,6 @@
 namespace server {
 
 namespace fg = proto::foxglove;
-using tcp = boost::asio::ip::tcp;
 using json = nlohmann::json;
 
 namespace {
@@ -28,8 +27,8 @@ fg::StatusLevel level_of(std::string_view code) {
 
 class FoxgloveConnection : public WebSocketSession {
 public:
-    FoxgloveConnection(tcp::socket&& socket, std::shared_ptr<Hub> hub, FoxgloveSetup setup)
-        : WebSocketSession(std::move(socket), std::move(hub), WireProtocol::foxglove),
+    FoxgloveConnection(Transport&& transport, std::shared_ptr<Hub> hub, FoxgloveSetup setup)
+        : WebSocketSession(std::move(transport), std::move(hub), WireProtocol::foxglove),
           setup_(std::move(setup)),
           dt_(setup_.mission->scenario().dt) {}
 
@@ -77,6 +76,7 @@ private:
     }
 
     bool accepts_binary() const override { return true; }
+    bool needs_greeting() const override { return false; }  // the URL said who it is
 
     void on_finish() override { setup_.mission->leave(id()); }
 
@@ -260,12 +260,12 @@ private:
 
 }  // namespace
 
-void serve_foxglove(tcp::socket socket,
+void serve_foxglove(Transport transport,
                     boost::beast::http::request<boost::beast::http::string_body> request,
-                    std::shared_ptr<Hub> hub, FoxgloveSetup setup) {
+                    std::shared_ptr<Hub> hub, FoxgloveSetup setup, ConnectionLimits::Hold hold) {
     auto subprotocol = setup.subprotocol;
-    std::make_shared<FoxgloveConnection>(std::move(socket), std::move(hub), std::move(setup))
-        ->start(std::move(request), std::move(subprotocol));
+    std::make_shared<FoxgloveConnection>(std::move(transport), std::move(hub), std::move(setup))
+        ->start(std::move(request), std::move(subprotocol), std::move(hold));
 }
 
 }  // namespace server

@@ -3,13 +3,13 @@
 // offered the subprotocol foxglove.websocket.v1 (or foxglove.sdk.v1). It joins a mission like a
 // native client, as an observer or, with the operator token, as an operator that may publish
 // commands on /swarm/command. Included by http_connection.cpp only.
-#include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <memory>
 #include <string>
 
 #include "live/hub.hpp"
+#include "live/transport.hpp"
 
 namespace server {
 
@@ -22,8 +22,8 @@ struct FoxgloveSetup {
 };
 
 // Takes over a connection whose upgrade request has passed the Origin and token checks.
-void serve_foxglove(boost::asio::ip::tcp::socket socket,
+void serve_foxglove(Transport transport,
                     boost::beast::http::request<boost::beast::http::string_body> request,
-                    std::shared_ptr<Hub> hub, FoxgloveSetup setup);
+                    std::shared_ptr<Hub> hub, FoxgloveSetup setup, ConnectionLimits::Hold hold);
 
 }  // namespace server

@@ -1,9 +1,15 @@
 #include "live/http_connection.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/ssl/context.hpp>
+#include <boost/asio/ssl/stream_base.hpp>
+#include <boost/asio/write.hpp>
 #include <boost/beast/core/bind_handler.hpp>
+#include <boost/beast/core/detect_ssl.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/parser.hpp>
@@ -20,6 +26,7 @@
 #include "live/operator_token.hpp"
 #include "live/request_target.hpp"
 #include "live/static_files.hpp"
+#include "live/transport.hpp"
 #include "live/websocket_connection.hpp"
 #include "proto/foxglove_protocol.hpp"
 
@@ -41,14 +48,16 @@ bool is_websocket_key(std::string_view key) {
     });
 }
 
-class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
+// Over PlainStream or TlsStream (transport.hpp), the same requests and answers.
+template <class Stream>
+class HttpConnection : public std::enable_shared_from_this<HttpConnection<Stream>> {
 public:
-    HttpConnection(tcp::socket&& socket, std::shared_ptr<Hub> hub)
-        : stream_(std::move(socket)), hub_(std::move(hub)) {}
+    HttpConnection(Stream&& stream, std::shared_ptr<Hub> hub, ConnectionLimits::Hold hold)
+        : stream_(std::move(stream)), hub_(std::move(hub)), hold_(std::move(hold)) {}
 
     void start() {
         asio::dispatch(stream_.get_executor(),
-                       beast::bind_front_handler(&HttpConnection::read, shared_from_this()));
+                       beast::bind_front_handler(&HttpConnection::read, this->shared_from_this()));
     }
 
 private:
@@ -58,9 +67,10 @@ private:
         parser_.emplace();
         parser_->header_limit(static_cast<std::uint32_t>(options().max_header_bytes));
         parser_->body_limit(options().max_body_bytes);
-        stream_.expires_after(std::chrono::seconds(options().request_timeout_s));
-        http::async_read(stream_, buffer_, *parser_,
-                         beast::bind_front_handler(&HttpConnection::on_read, shared_from_this()));
+        tcp().expires_after(std::chrono::seconds(options().request_timeout_s));
+        http::async_read(
+            stream_, buffer_, *parser_,
+            beast::bind_front_handler(&HttpConnection::on_read, this->shared_from_this()));
     }
 
     void on_read(beast::error_code ec, std::size_t) {
@@ -85,7 +95,7 @@ private:
 
     // Off the socket threads: the answer may need a re-simulation.
     void run_job(ApiJob job, Asked asked) {
-        hub_->jobs().post([self = shared_from_this(), job = std::move(job), asked] {
+        hub_->jobs().post([self = this->shared_from_this(), job = std::move(job), asked] {
             auto reply = std::make_shared<ApiReply>(job());
             asio::post(self->stream_.get_executor(), [self, reply, asked] {
                 self->write(api_response(asked, *reply), asked.keep_alive);
@@ -113,8 +123,9 @@ private:
             proto::foxglove::choose_subprotocol(request[http::field::sec_websocket_protocol]);
         if (subprotocol)
             return upgrade_to_foxglove(std::move(request), asked, *subprotocol);
-        stream_.expires_never();
-        serve_websocket(stream_.release_socket(), std::move(request), hub_);
+        tcp().expires_never();
+        hold_->upgraded();
+        serve_websocket(take_transport(), std::move(request), hub_, std::move(hold_));
     }
 
     // A Foxglove client says in the URL what a native one says in its hello: ?mission=ID
@@ -141,9 +152,10 @@ private:
                 text_response(asked, http::status::forbidden, "token: not the operator token\n"),
                 false);
         }
-        stream_.expires_never();
-        serve_foxglove(stream_.release_socket(), std::move(request), hub_,
-                       {subprotocol, std::move(mission), token.has_value()});
+        tcp().expires_never();
+        hold_->upgraded();
+        serve_foxglove(take_transport(), std::move(request), hub_,
+                       {subprotocol, std::move(mission), token.has_value()}, std::move(hold_));
     }
 
     http::message_generator respond(const Request& request, const Asked& asked) {
@@ -175,31 +187,171 @@ private:
     }
 
     void write(http::message_generator message, bool keep_alive) {
-        stream_.expires_after(std::chrono::seconds(options().request_timeout_s * 4));
+        tcp().expires_after(std::chrono::seconds(options().request_timeout_s * 4));
         beast::async_write(
             stream_, std::move(message),
-            [self = shared_from_this(), keep_alive](beast::error_code ec, std::size_t) {
+            [self = this->shared_from_this(), keep_alive](beast::error_code ec, std::size_t) {
                 if (ec || !keep_alive)
                     return self->close();
                 self->read();
             });
     }
 
+    // Over TLS this ends without a close_notify: the response's length or Connection: close
+    // already told the client where it ends.
     void close() {
         beast::error_code ignored;
-        stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        tcp().socket().shutdown(tcp::socket::shutdown_send, ignored);
     }
 
-    beast::tcp_stream stream_;
+    beast::tcp_stream& tcp() { return beast::get_lowest_layer(stream_); }
+
+    // The connection for a WebSocket to take over.
+    Transport take_transport() {
+        if constexpr (std::is_same_v<Stream, PlainStream>)
+            return Transport(stream_.release_socket());
+        else
+            return Transport(std::in_place_type<TlsStream>, std::move(stream_));
+    }
+
+    Stream stream_;
     beast::flat_buffer buffer_;
     std::shared_ptr<Hub> hub_;
+    ConnectionLimits::Hold hold_;
     std::optional<http::request_parser<http::string_body>> parser_;
 };
 
+// A connection over the limits: what it sent is read (so that closing does not reset the
+// connection under the reply), it gets a 503, and it is closed, within a second in all. At most
+// kMaxRefusing are in hand at once; beyond that a connection is closed without a word, so that
+// refusing never takes many descriptors itself.
+class RefusedConnection : public std::enable_shared_from_this<RefusedConnection> {
+public:
+    static constexpr int kMaxRefusing = 32;
+
+    RefusedConnection(tcp::socket&& socket, std::string reply)
+        : stream_(std::move(socket)), reply_(std::move(reply)) {}
+    ~RefusedConnection() { in_hand_.fetch_sub(1); }
+
+    static bool take_one() {
+        if (in_hand_.fetch_add(1) < kMaxRefusing)
+            return true;
+        in_hand_.fetch_sub(1);
+        return false;
+    }
+
+    void start() {
+        stream_.expires_after(std::chrono::milliseconds(500));
+        stream_.async_read_some(asio::buffer(sink_), [self = shared_from_this()](beast::error_code,
+                                                                                 std::size_t) {
+            self->stream_.expires_after(std::chrono::milliseconds(500));
+            asio::async_write(
+                self->stream_, asio::buffer(self->reply_), [self](beast::error_code, std::size_t) {
+                    beast::error_code ignored;
+                    self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                    self->stream_.socket().close(ignored);
+                });
+        });
+    }
+
+private:
+    static inline std::atomic<int> in_hand_{0};
+    beast::tcp_stream stream_;
+    std::string reply_;
+    std::array<char, 4096> sink_{};
+};
+
+// A connection to a TLS server: its first bytes must be a TLS handshake, which must complete
+// within --handshake-timeout; then it is an HttpConnection over TLS. A plain-text request gets a
+// plain-text 400 that says to use https, and is closed.
+class TlsAcceptor : public std::enable_shared_from_this<TlsAcceptor> {
+public:
+    TlsAcceptor(tcp::socket&& socket, std::shared_ptr<Hub> hub, ConnectionLimits::Hold hold)
+        : plain_(std::move(socket)), hub_(std::move(hub)), hold_(std::move(hold)) {}
+
+    void start() {
+        plain_.expires_after(std::chrono::seconds(hub_->options().handshake_timeout_s));
+        beast::async_detect_ssl(plain_, buffer_,
+                                [self = shared_from_this()](beast::error_code ec, bool tls) {
+                                    if (ec)
+                                        return self->close();
+                                    if (!tls)
+                                        return self->refuse_plain_text();
+                                    self->handshake();
+                                });
+    }
+
+private:
+    void handshake() {
+        tls_.emplace(std::move(plain_), *hub_->tls());
+        // The bytes the detection read are the handshake's first. (Beast 1.81 constrains this
+        // overload's handler to one argument though it passes two: the default satisfies both.)
+        tls_->async_handshake(asio::ssl::stream_base::server, buffer_.cdata(),
+                              [self = shared_from_this()](beast::error_code ec, std::size_t = 0) {
+                                  if (ec) {
+                                      beast::error_code ignored;
+                                      beast::get_lowest_layer(*self->tls_).socket().close(ignored);
+                                      return;
+                                  }
+                                  std::make_shared<HttpConnection<TlsStream>>(
+                                      std::move(*self->tls_), self->hub_, std::move(self->hold_))
+                                      ->start();
+                              });
+    }
+
+    void refuse_plain_text() {
+        static const std::string reply = [] {
+            const std::string body = "this server speaks TLS only: use https:// (or wss://)\n";
+            return "HTTP/1.1 400 Bad Request\r\nServer: swarmpilot\r\nContent-Type: text/plain; "
+                   "charset=utf-8\r\nContent-Length: " +
+                   std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body;
+        }();
+        asio::async_write(
+            plain_, asio::buffer(reply),
+            [self = shared_from_this()](beast::error_code, std::size_t) { self->close(); });
+    }
+
+    void close() {
+        beast::error_code ignored;
+        plain_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        plain_.socket().close(ignored);
+    }
+
+    beast::tcp_stream plain_;
+    std::optional<TlsStream> tls_;
+    beast::flat_buffer buffer_;
+    std::shared_ptr<Hub> hub_;
+    ConnectionLimits::Hold hold_;
+};
+
+std::string refusal_reply(ConnectionLimits::Refusal why) {
+    const std::string body = why == ConnectionLimits::Refusal::per_ip
+                                 ? "too many connections from your address (--max-per-ip)\n"
+                                 : "too many connections (--max-http-connections)\n";
+    return "HTTP/1.1 503 Service Unavailable\r\nServer: swarmpilot\r\nRetry-After: 1\r\n"
+           "Content-Type: text/plain; charset=utf-8\r\nContent-Length: " +
+           std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body;
+}
+
 }  // namespace
 
-void serve_http(tcp::socket socket, std::shared_ptr<Hub> hub) {
-    std::make_shared<HttpConnection>(std::move(socket), std::move(hub))->start();
+void refuse_http(tcp::socket socket, ConnectionLimits::Refusal why) {
+    if (!RefusedConnection::take_one()) {
+        beast::error_code ignored;
+        socket.close(ignored);
+        return;
+    }
+    std::make_shared<RefusedConnection>(std::move(socket), refusal_reply(why))->start();
+}
+
+void serve_http(tcp::socket socket, std::shared_ptr<Hub> hub, ConnectionLimits::Hold hold) {
+    if (hub->tls()) {
+        std::make_shared<TlsAcceptor>(std::move(socket), std::move(hub), std::move(hold))->start();
+        return;
+    }
+    std::make_shared<HttpConnection<PlainStream>>(PlainStream(std::move(socket)), std::move(hub),
+                                                  std::move(hold))
+        ->start();
 }
 
 }  // namespace server

@@ -37,7 +37,18 @@ struct HttpServer::Impl {
                 socket.set_option(tcp::no_delay(true), ignored);
                 socket.set_option(
                     asio::socket_base::send_buffer_size(hub->options().send_buffer_bytes), ignored);
-                serve_http(std::move(socket), hub);
+                const auto peer = socket.remote_endpoint(ignored);
+                auto admission = hub->limits().admit(ignored ? "?" : peer.address().to_string());
+                if (!admission.hold) {
+                    auto& m = hub->metrics();
+                    (admission.refusal == ConnectionLimits::Refusal::per_ip ? m.refused_per_ip
+                                                                            : m.refused_http_full)
+                        .fetch_add(1);
+                    if (hub->tls())
+                        return socket.close(ignored);  // a 503 in clear text means nothing to it
+                    return refuse_http(std::move(socket), admission.refusal);
+                }
+                serve_http(std::move(socket), hub, std::move(admission.hold));
             },
             hub->metrics().accept_errors);
     }

@@ -1,13 +1,41 @@
 #include "live/hub.hpp"
 
+#include <iostream>
+
+#include "live/tls_context.hpp"
+
 namespace server {
+namespace {
+
+db::RecorderOptions recorder_options(const ServerOptions& server) {
+    db::RecorderOptions options;
+    options.retention = {server.keep_sessions, server.max_db_bytes};
+    options.on_pruned = [](const std::vector<std::int64_t>& deleted) {
+        std::cerr << "swarmpilot: retention deleted " << deleted.size() << " session(s), "
+                  << deleted.front()
+                  << (deleted.size() > 1 ? " to " + std::to_string(deleted.back()) : "")
+                  << " (--keep-sessions, --max-db-size)\n";
+    };
+    options.on_failure = [](const db::RecordingFailure& failure) {
+        std::cerr << "swarmpilot: recording of session " << failure.session
+                  << " stopped (incomplete, last stored tick " << failure.last_stored_tick
+                  << "): " << failure.error << "; the mission goes on unrecorded\n";
+    };
+    return options;
+}
+
+}  // namespace
 
 Hub::Hub(boost::asio::io_context& io, ServerOptions options, std::uint16_t bound_port)
     : options_(std::move(options)),
-      origins_(options_.host, bound_port, options_.allowed_origins),
-      recorder_(options_.db_path),
+      tls_(options_.tls_cert.empty() ? nullptr
+                                     : make_tls_context(options_.tls_cert, options_.tls_key)),
+      origins_(options_.host, bound_port, options_.allowed_origins,
+               options_.tls_cert.empty() ? "http" : "https"),
+      recorder_(options_.db_path, recorder_options(options_)),
       missions_(io, metrics_, recorder_, options_),
       connections_(options_.max_clients),
+      limits_(options_.max_http_connections, options_.max_per_ip, metrics_.http_connections),
       jobs_(options_.work_threads) {}
 
 void Hub::begin_shutdown() {

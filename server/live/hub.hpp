@@ -11,11 +11,16 @@
 
 #include "db/recorder.hpp"
 #include "live/background_jobs.hpp"
+#include "live/connection_limits.hpp"
 #include "live/connection_set.hpp"
 #include "live/metrics.hpp"
 #include "live/mission_registry.hpp"
 #include "live/origin_policy.hpp"
 #include "live/server_options.hpp"
+
+namespace boost::asio::ssl {
+class context;
+}
 
 namespace server {
 
@@ -37,6 +42,9 @@ public:
     void forget(std::int64_t client) { connections_.remove(client); }
     MissionRegistry& missions() { return missions_; }
     BackgroundJobs& jobs() { return jobs_; }
+    ConnectionLimits& limits() { return limits_; }
+    // The TLS settings when the server speaks TLS (--tls-cert), else null.
+    boost::asio::ssl::context* tls() const { return tls_.get(); }
     db::RecorderStats recorder_stats() const { return recorder_.stats(); }
 
     // --- for the owner ---
@@ -48,11 +56,13 @@ public:
 
 private:
     const ServerOptions options_;
+    std::shared_ptr<boost::asio::ssl::context> tls_;
     ServerMetrics metrics_;
     OriginPolicy origins_;
     db::Recorder recorder_;
     MissionRegistry missions_;
     ConnectionSet connections_;
+    ConnectionLimits limits_;
     BackgroundJobs jobs_;
     std::atomic<std::int64_t> next_client_id_{1};
 };

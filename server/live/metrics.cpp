@@ -140,7 +140,13 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
     out << "swarmpilot_connections_refused_total{reason=\"origin\"} " << m.refused_origin.load()
         << "\nswarmpilot_connections_refused_total{reason=\"full\"} " << m.refused_full.load()
         << "\nswarmpilot_connections_refused_total{reason=\"token\"} " << m.refused_token.load()
+        << "\nswarmpilot_connections_refused_total{reason=\"http_full\"} "
+        << m.refused_http_full.load()
+        << "\nswarmpilot_connections_refused_total{reason=\"per_ip\"} " << m.refused_per_ip.load()
         << '\n';
+    single(out, "swarmpilot_http_connections", "gauge",
+           "Plain HTTP connections open now (keep-alive included; upgraded WebSockets not).",
+           m.http_connections.load());
     family(out, "swarmpilot_connections_closed_total", "counter",
            "WebSocket connections the server closed, by reason.");
     for (std::size_t i = 0; i < kWireProtocolCount; ++i) {
@@ -151,7 +157,8 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
             << prefix << "too_big\"} " << p.closed_oversize.load() << '\n'
             << prefix << "binary\"} " << p.closed_binary.load() << '\n'
             << prefix << "flooding\"} " << p.closed_flooding.load() << '\n'
-            << prefix << "idle\"} " << p.closed_idle.load() << '\n';
+            << prefix << "idle\"} " << p.closed_idle.load() << '\n'
+            << prefix << "handshake\"} " << p.closed_handshake.load() << '\n';
     }
     single(out, "swarmpilot_outbound_queued_bytes", "gauge",
            "Bytes waiting in the clients' send queues (frames and control messages).",
@@ -168,6 +175,19 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
            r.keyframes_deferred);
     single(out, "swarmpilot_recorder_commit_seconds_max", "gauge", "The longest commit so far.",
            r.max_commit_s);
+    single(out, "swarmpilot_recorder_write_errors_total", "counter",
+           "Batches that failed to write (disk full, file size limit, I/O) and were rolled back.",
+           r.write_errors);
+    single(out, "swarmpilot_recorder_sessions_stopped_total", "counter",
+           "Sessions whose recording a failed write stopped (marked incomplete).",
+           r.sessions_stopped);
+    single(out, "swarmpilot_recorder_rows_dropped_total", "counter",
+           "Rows not recorded because their session's recording had stopped.", r.rows_dropped);
+    single(out, "swarmpilot_recorder_sessions_pruned_total", "counter",
+           "Finished sessions deleted by --keep-sessions / --max-db-size.", r.sessions_pruned);
+    single(out, "swarmpilot_recorder_writing", "gauge",
+           "1 while the recorder's writes succeed, 0 from a failed write until the next success.",
+           r.writing ? 1 : 0);
     single(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.",
            resident_memory_bytes());
     return out.str();

@@ -45,7 +45,7 @@ struct ProtocolMetrics {
     std::atomic<std::int64_t> observers{0}, operators{0};
     std::atomic<std::uint64_t> connections_accepted{0};
     std::atomic<std::uint64_t> closed_stalled{0}, closed_oversize{0}, closed_binary{0},
-        closed_flooding{0}, closed_idle{0};
+        closed_flooding{0}, closed_idle{0}, closed_handshake{0};
 };
 
 struct ServerMetrics {
@@ -61,6 +61,8 @@ struct ServerMetrics {
     std::atomic<std::int64_t> replay_viewers{0}, unjoined{0};
     std::atomic<std::uint64_t> accept_errors{0};  // failed accept()s: out of descriptors, mostly
     std::atomic<std::uint64_t> refused_origin{0}, refused_full{0}, refused_token{0};
+    std::atomic<std::uint64_t> refused_http_full{0}, refused_per_ip{0};  // answered 503
+    std::atomic<std::int64_t> http_connections{0};                       // plain HTTP, not upgraded
     std::atomic<std::int64_t> queued_bytes{0};  // waiting in every connection's queue
 
     void count_rejection(proto::ErrorCode code) {
@@ -82,6 +84,8 @@ struct RecorderMetrics {
     std::uint64_t batches = 0, rows = 0, queued_rows = 0;
     std::uint64_t keyframes_written = 0, keyframes_deferred = 0;
     double max_commit_s = 0;
+    std::uint64_t write_errors = 0, sessions_stopped = 0, rows_dropped = 0, sessions_pruned = 0;
+    bool writing = true;
 };
 
 std::string render_metrics(const ServerMetrics& metrics,

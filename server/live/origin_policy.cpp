@@ -44,8 +44,8 @@ std::string host_for_url(const std::string& host) {
 }
 
 OriginPolicy::OriginPolicy(const std::string& bound_host, std::uint16_t port,
-                           std::vector<std::string> extra)
-    : own_origin_("http://" + lower(host_for_url(bound_host)) + ":" + std::to_string(port)) {
+                           std::vector<std::string> extra, const std::string& scheme)
+    : own_origin_(scheme + "://" + lower(host_for_url(bound_host)) + ":" + std::to_string(port)) {
     for (auto& origin : extra)
         extra_.push_back(lower(origin));
 }

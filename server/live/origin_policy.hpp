@@ -21,8 +21,10 @@ class OriginPolicy {
 public:
     // Allowed: pages served from a loopback host (localhost, 127.0.0.0/8, [::1]) on any port,
     // from `bound_host`:`port` (the server's own origin), and the origins listed in `extra`
-    // exactly as a browser sends them ("http://console.example:8080").
-    OriginPolicy(const std::string& bound_host, std::uint16_t port, std::vector<std::string> extra);
+    // exactly as a browser sends them ("http://console.example:8080"). `scheme` is the server's
+    // own: "https" when it speaks TLS.
+    OriginPolicy(const std::string& bound_host, std::uint16_t port, std::vector<std::string> extra,
+                 const std::string& scheme = "http");
 
     // `origin` is the request's Origin header, empty when it has none. Requests without one come
     // from programs rather than browser pages (browsers always send it on a WebSocket upgrade),

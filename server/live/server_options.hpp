@@ -15,6 +15,12 @@ struct ServerOptions {
     std::string db_path = "swarmpilot.db";  // the session store (migrated before the server starts)
     std::string operator_token;             // 16..128 URL-safe characters (see operator_token.hpp)
     std::vector<std::string> allowed_origins;  // beyond loopback and the server's own origin
+    // TLS on the same port (https:// and wss://, TLS 1.2+) when both are set: PEM files.
+    std::string tls_cert, tls_key;
+    // Retention: the newest N sessions kept (0: all), and a cap on the store's data in bytes (0:
+    // none); the oldest finished sessions go first, a live one never.
+    std::int64_t keep_sessions = 0;
+    std::uint64_t max_db_bytes = 0;
 
     int io_threads = 2;    // threads serving sockets and ticking missions, 1 .. 64
     int sim_threads = 1;   // threads for each mission's simulation step, 1 .. 64
@@ -24,6 +30,11 @@ struct ServerOptions {
     std::size_t max_header_bytes = 8 * 1024;
     std::size_t max_body_bytes = 64 * 1024;
     int request_timeout_s = 15;  // a request must arrive whole within this
+    // Plain HTTP connections at once (keep-alive ones too); more are answered 503 at once.
+    std::size_t max_http_connections = 256;
+    // Connections of any kind from one client address; more are answered 503 at once. Generous:
+    // a classroom behind one NAT address shares it.
+    std::size_t max_per_ip = 1024;
 
     // WebSocket
     std::size_t max_clients = 512;  // more get close 1013

@@ -10,15 +10,14 @@
 namespace server {
 
 namespace http = boost::beast::http;
-using tcp = boost::asio::ip::tcp;
 
 namespace {
 
 // The native protocol (PROTOCOL.md): hello, roles, JSON messages to the mission, binary frames.
 class WebSocketConnection : public WebSocketSession {
 public:
-    WebSocketConnection(tcp::socket&& socket, std::shared_ptr<Hub> hub)
-        : WebSocketSession(std::move(socket), std::move(hub), WireProtocol::native) {}
+    WebSocketConnection(Transport&& transport, std::shared_ptr<Hub> hub)
+        : WebSocketSession(std::move(transport), std::move(hub), WireProtocol::native) {}
 
     // MissionClient: any thread.
     void send_control(SharedBytes message) override {
@@ -41,6 +40,7 @@ private:
 
     void on_open() override {}
     bool accepts_binary() const override { return false; }
+    bool needs_greeting() const override { return true; }  // the hello
 
     void on_finish() override {
         if (mission_)
@@ -108,6 +108,7 @@ private:
         const std::string name = hello.name.value_or(
             std::string(operator_role ? "operator " : "observer ") + std::to_string(id()));
         count_as(operator_role ? &wire().operators : &wire().observers);
+        greeted();
         mission_ = std::move(mission);
         mission_->join(
             {id(), name, hello.role, weak_from_this(), std::nullopt, std::nullopt, false});
@@ -125,6 +126,7 @@ private:
                           "hello.replay: no recorded session " + std::to_string(session));
         }
         count_as(&hub().metrics().replay_viewers);
+        greeted();
         replay_ = std::make_unique<ReplayViewer>(hub().jobs(), hub().options().db_path, session,
                                                  id(), weak_from_this());
     }
@@ -135,10 +137,10 @@ private:
 
 }  // namespace
 
-void serve_websocket(tcp::socket socket, http::request<http::string_body> request,
-                     std::shared_ptr<Hub> hub) {
-    std::make_shared<WebSocketConnection>(std::move(socket), std::move(hub))
-        ->start(std::move(request));
+void serve_websocket(Transport transport, http::request<http::string_body> request,
+                     std::shared_ptr<Hub> hub, ConnectionLimits::Hold hold) {
+    std::make_shared<WebSocketConnection>(std::move(transport), std::move(hub))
+        ->start(std::move(request), std::nullopt, std::move(hold));
 }
 
 }  // namespace server

@@ -18,44 +18,67 @@ namespace {
 constexpr double kRefusalBurst = 250;  // rate-limited messages tolerated at once
 }  // namespace
 
-WebSocketSession::WebSocketSession(asio::ip::tcp::socket&& socket, std::shared_ptr<Hub> hub,
+namespace {
+
+using PlainWs = websocket::stream<PlainStream>;
+using TlsWs = websocket::stream<TlsStream>;
+
+std::variant<PlainWs, TlsWs> websocket_over(Transport&& transport) {
+    if (auto* socket = std::get_if<asio::ip::tcp::socket>(&transport))
+        return std::variant<PlainWs, TlsWs>(std::in_place_index<0>, std::move(*socket));
+    return std::variant<PlainWs, TlsWs>(std::in_place_index<1>,
+                                        std::move(std::get<TlsStream>(transport)));
+}
+
+asio::any_io_executor executor_of(std::variant<PlainWs, TlsWs>& ws) {
+    return std::visit([](auto& w) -> asio::any_io_executor { return w.get_executor(); }, ws);
+}
+
+}  // namespace
+
+WebSocketSession::WebSocketSession(Transport&& transport, std::shared_ptr<Hub> hub,
                                    WireProtocol protocol)
-    : ws_(std::move(socket)),
+    : ws_(websocket_over(std::move(transport))),
       hub_(std::move(hub)),
       protocol_(protocol),
       id_(hub_->new_client_id()),
       rate_(hub_->options().message_rate, hub_->options().message_burst),
-      refusals_(hub_->options().message_rate, kRefusalBurst) {}
+      refusals_(hub_->options().message_rate, kRefusalBurst),
+      greeting_deadline_(executor_of(ws_)) {}
 
 WebSocketSession::~WebSocketSession() {
     hub_->metrics().queued_bytes.fetch_sub(static_cast<std::int64_t>(reported_queued_bytes_));
 }
 
-void WebSocketSession::start(Request request, std::optional<std::string> subprotocol) {
+void WebSocketSession::start(Request request, std::optional<std::string> subprotocol,
+                             ConnectionLimits::Hold hold) {
     using namespace std::chrono;
-    beast::get_lowest_layer(ws_).expires_never();  // the websocket's own timeouts take over
-    ws_.set_option(websocket::stream_base::timeout{seconds(hub_->options().handshake_timeout_s),
-                                                   seconds(hub_->options().idle_timeout_s),
-                                                   true});  // keep-alive pings
-    ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::response_type& r) {
-        r.set(http::field::server, "swarmpilot");
-        if (subprotocol)
-            r.set(http::field::sec_websocket_protocol, *subprotocol);
-    }));
-    ws_.read_message_max(hub_->options().max_message_bytes);
+    hold_ = std::move(hold);
     admitted_ = hub_->admit(id_, weak_from_this());
-    ws_.async_accept(request,
-                     [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+    on_ws([&](auto& ws) {
+        beast::get_lowest_layer(ws).expires_never();  // the websocket's own timeouts take over
+        ws.set_option(websocket::stream_base::timeout{seconds(hub_->options().handshake_timeout_s),
+                                                      seconds(hub_->options().idle_timeout_s),
+                                                      true});  // keep-alive pings
+        ws.set_option(websocket::stream_base::decorator([subprotocol](websocket::response_type& r) {
+            r.set(http::field::server, "swarmpilot");
+            if (subprotocol)
+                r.set(http::field::sec_websocket_protocol, *subprotocol);
+        }));
+        ws.read_message_max(hub_->options().max_message_bytes);
+        ws.async_accept(request,
+                        [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+    });
 }
 
 void WebSocketSession::shut_down() {
-    asio::post(ws_.get_executor(), [self = shared_from_this()] {
+    asio::post(executor_of(ws_), [self = shared_from_this()] {
         self->close_with(websocket::close_code::going_away);
     });
 }
 
 void WebSocketSession::post_work(std::function<void()> work) {
-    asio::post(ws_.get_executor(), std::move(work));
+    asio::post(executor_of(ws_), std::move(work));
 }
 
 void WebSocketSession::count_as(std::atomic<std::int64_t>* gauge) {
@@ -78,8 +101,24 @@ void WebSocketSession::on_accept(beast::error_code ec) {
     }
     wire().connections_accepted.fetch_add(1);
     count_as(&hub_->metrics().unjoined);
+    if (needs_greeting())
+        arm_greeting_deadline();
     on_open();
     read();
+}
+
+void WebSocketSession::arm_greeting_deadline() {
+    greeting_deadline_.expires_after(std::chrono::seconds(hub_->options().handshake_timeout_s));
+    greeting_deadline_.async_wait([self = shared_from_this()](beast::error_code ec) {
+        if (ec || self->closing_)
+            return;  // greeted (cancelled) or closing anyway
+        self->wire().closed_handshake.fetch_add(1);
+        self->close_with(websocket::close_code::policy_error);
+    });
+}
+
+void WebSocketSession::greeted() {
+    greeting_deadline_.cancel();
 }
 
 // Runs once, when the read loop ends: every other path closes the socket or the websocket,
@@ -90,6 +129,7 @@ void WebSocketSession::finish() {
     finished_ = true;
     if (admitted_)
         hub_->forget(id_);
+    greeting_deadline_.cancel();
     on_finish();
     count_as(nullptr);
     closing_ = true;
@@ -100,7 +140,7 @@ void WebSocketSession::close_with(websocket::close_code code) {
         return;
     closing_ = true;
     if (!accepted_) {
-        beast::get_lowest_layer(ws_).close();
+        close_transport();
         return;
     }
     if (writing_) {
@@ -111,8 +151,10 @@ void WebSocketSession::close_with(websocket::close_code code) {
 }
 
 void WebSocketSession::start_close(websocket::close_code code) {
-    ws_.async_close(code, [self = shared_from_this()](beast::error_code) {
-        // The read loop sees the close and finishes the connection.
+    on_ws([&](auto& ws) {
+        ws.async_close(code, [self = shared_from_this()](beast::error_code) {
+            // The read loop sees the close and finishes the connection.
+        });
     });
 }
 
@@ -121,15 +163,23 @@ void WebSocketSession::start_close(websocket::close_code code) {
 void WebSocketSession::drop_stalled() {
     wire().closed_stalled.fetch_add(1);
     closing_ = true;
-    beast::error_code ignored;
-    beast::get_lowest_layer(ws_).socket().close(ignored);
+    close_transport();
+}
+
+void WebSocketSession::close_transport() {
+    on_ws([](auto& ws) {
+        beast::error_code ignored;
+        beast::get_lowest_layer(ws).socket().close(ignored);
+    });
 }
 
 // --- reading ---------------------------------------------------------------------------------
 
 void WebSocketSession::read() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-        self->on_read(ec, n);
+    on_ws([&](auto& ws) {
+        ws.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+            self->on_read(ec, n);
+        });
     });
 }
 
@@ -141,7 +191,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
             wire().closed_idle.fetch_add(1);  // not even a pong within --idle-timeout
         return finish();
     }
-    const bool binary = !ws_.got_text();
+    const bool binary = !on_ws([](auto& ws) { return ws.got_text(); });
     std::string data = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
     if (binary && !accepts_binary()) {
@@ -232,19 +282,20 @@ void WebSocketSession::write_next() {
     }
     writing_ = true;
     write_started_ = Clock::now();
-    ws_.binary(next->binary);
     const auto* data = next->data.get();
-    ws_.async_write(
-        asio::buffer(*data),
-        [self = shared_from_this(), keep = std::move(next->data), frame = next->frame_start](
-            beast::error_code ec, std::size_t) { self->on_write(ec, frame); });
+    on_ws([&](auto& ws) {
+        ws.binary(next->binary);
+        ws.async_write(
+            asio::buffer(*data),
+            [self = shared_from_this(), keep = std::move(next->data), frame = next->frame_start](
+                beast::error_code ec, std::size_t) { self->on_write(ec, frame); });
+    });
 }
 
 void WebSocketSession::on_write(beast::error_code ec, bool frame) {
     writing_ = false;
     if (ec) {
-        beast::error_code ignored;
-        beast::get_lowest_layer(ws_).socket().close(ignored);  // ends the read as well
+        close_transport();  // ends the read as well
         return;
     }
     if (frame)

@@ -4,11 +4,11 @@
 // one write in flight from an OutboundQueue (control kept, frames latest-wins), closing slow
 // clients, and the counters of its protocol. A protocol derives from it and says what a message
 // means. Included by the WebSocket .cpp files only (it brings Beast in).
-#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
-#include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <boost/beast/websocket/stream.hpp>
 #include <chrono>
 #include <memory>
@@ -18,6 +18,7 @@
 #include "live/hub.hpp"
 #include "live/mission.hpp"
 #include "live/rate_limiter.hpp"
+#include "live/transport.hpp"
 
 namespace server {
 
@@ -28,12 +29,13 @@ public:
     using Request = boost::beast::http::request<boost::beast::http::string_body>;
     using CloseCode = boost::beast::websocket::close_code;
 
-    WebSocketSession(boost::asio::ip::tcp::socket&& socket, std::shared_ptr<Hub> hub,
-                     WireProtocol protocol);
+    WebSocketSession(Transport&& transport, std::shared_ptr<Hub> hub, WireProtocol protocol);
     ~WebSocketSession() override;
 
-    // Completes the handshake (answering with `subprotocol` when set) and serves the client.
-    void start(Request request, std::optional<std::string> subprotocol = std::nullopt);
+    // Completes the handshake (answering with `subprotocol` when set) and serves the client,
+    // keeping its place in the connection limits while it lives.
+    void start(Request request, std::optional<std::string> subprotocol,
+               ConnectionLimits::Hold hold);
 
     void shut_down() override;  // Closable: any thread
 
@@ -46,12 +48,17 @@ protected:
     virtual void refuse(proto::ErrorCode code, const std::string& message) = 0;
     virtual bool accepts_binary() const = 0;  // false: a binary message closes with 1003
     virtual void on_finish() = 0;             // once, when the connection is gone
+    // True when the client must introduce itself (the native hello) before it counts as open:
+    // one that has not called greeted() within --handshake-timeout of the upgrade is closed with
+    // 1008, so that a client cannot hold a seat without ever saying who it is.
+    virtual bool needs_greeting() const = 0;
 
     // --- what a protocol may do (on the strand, except post_to_strand) ---
     void queue_control(const SharedBytes& message, bool binary = false);
     void queue_frame(const SharedBytes& frame);
     void queue_frame(std::vector<SharedBytes> parts);
     void close_with(CloseCode code);
+    void greeted();  // the client introduced itself: the handshake deadline is off
     template <class F>
     void post_to_strand(F&& f) {
         post_work(std::function<void()>(std::forward<F>(f)));
@@ -66,6 +73,7 @@ protected:
 private:
     void post_work(std::function<void()> work);
     void on_accept(boost::beast::error_code ec);
+    void arm_greeting_deadline();
     void finish();
     void start_close(CloseCode code);
     void drop_stalled();
@@ -77,13 +85,24 @@ private:
     void write_next();
     void on_write(boost::beast::error_code ec, bool frame);
 
-    boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+    // Runs `f` on the websocket, whichever transport is under it.
+    template <class F>
+    decltype(auto) on_ws(F&& f) {
+        return std::visit(std::forward<F>(f), ws_);
+    }
+    void close_transport();  // the TCP socket under it all, at once
+
+    std::variant<boost::beast::websocket::stream<PlainStream>,
+                 boost::beast::websocket::stream<TlsStream>>
+        ws_;
     boost::beast::flat_buffer buffer_;
     std::shared_ptr<Hub> hub_;
     const WireProtocol protocol_;
     const std::int64_t id_;
     RateLimiter rate_;
     RateLimiter refusals_;  // how many rate-limited messages are tolerated
+    boost::asio::steady_timer greeting_deadline_;
+    ConnectionLimits::Hold hold_;
     std::atomic<std::int64_t>* role_gauge_ = nullptr;
 
     OutboundQueue queue_;

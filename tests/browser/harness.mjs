@@ -68,7 +68,7 @@ export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {
     const timer = setTimeout(() => reject(new Error(`server did not start: ${output}`)), 20000);
     child.stdout.on('data', (chunk) => {
       output += chunk;
-      const match = output.match(/console: (http:\/\/\S+)/);
+      const match = output.match(/console: (https?:\/\/\S+)/);
       if (match) {
         clearTimeout(timer);
         resolve(match[1]);

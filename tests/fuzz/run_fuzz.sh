@@ -4,16 +4,37 @@
 # golden vectors in proto/vectors, and fuzzes for SECONDS. Fails on any crash.
 set -euo pipefail
 clangxx=$1 src=$2 work=$3 target=$4 seconds=$5
-mkdir -p "$work/corpus-$target"
+mkdir -p "$work/corpus-$target" "$work/obj"
 binary="$work/fuzz_$target"
-sources=("$src/tests/fuzz/fuzz_$target.cpp" "$src"/proto/src/*.cpp "$src"/sim/src/*.cpp)
-newest=$(ls -t "${sources[@]}" "$src"/proto/include/proto/*.hpp "$src"/sim/include/sim/*.hpp | head -1)
-if [ ! -x "$binary" ] || [ "$newest" -nt "$binary" ]; then
-  echo "building $binary"
-  "$clangxx" -std=c++20 -O1 -g -ffp-contract=off -fsanitize=fuzzer,address,undefined \
-    -I"$src/proto/include" -I"$src/sim/include" -I/usr/include/eigen3 \
-    -DSWARM_SCENARIO_DIR="\"$src/sim/scenarios\"" "${sources[@]}" -o "$binary"
+flags=(-std=c++20 -O1 -g -ffp-contract=off -fsanitize=fuzzer-no-link,address,undefined
+       -I"$src/proto/include" -I"$src/sim/include" -I/usr/include/eigen3
+       -DSWARM_SCENARIO_DIR="\"$src/sim/scenarios\"")
+# proto and sim are compiled once for both targets (the other fuzz test waits on the lock), each
+# file again only when it or a header changed, two at a time.
+exec 9>"$work/build.lock"
+flock 9
+newest_header=$(ls -t "$src"/proto/include/proto/*.hpp "$src"/sim/include/sim/*.hpp | head -1)
+stale=()
+objects=()
+for source in "$src"/proto/src/*.cpp "$src"/sim/src/*.cpp; do
+  module=$(basename "$(dirname "$(dirname "$source")")")
+  object="$work/obj/${module}_$(basename "$source" .cpp).o"
+  objects+=("$object")
+  if [ ! -f "$object" ] || [ "$source" -nt "$object" ] || [ "$newest_header" -nt "$object" ]; then
+    stale+=("$source:$object")
+  fi
+done
+if [ ${#stale[@]} -gt 0 ]; then
+  echo "compiling ${#stale[@]} proto/sim source(s) for the fuzz targets"
+  printf '%s\n' "${stale[@]}" | xargs -P "$(nproc)" -I{} sh -c \
+    'src_obj="{}"; exec "$0" "$@" -c "${src_obj%%:*}" -o "${src_obj#*:}"' "$clangxx" "${flags[@]}"
 fi
+target_source="$src/tests/fuzz/fuzz_$target.cpp"
+if [ ! -x "$binary" ] || [ "$target_source" -nt "$binary" ] || [ -n "$(find "$work/obj" -newer "$binary" -name '*.o')" ]; then
+  echo "linking $binary"
+  "$clangxx" "${flags[@]}" -fsanitize=fuzzer "$target_source" "${objects[@]}" -o "$binary"
+fi
+flock -u 9
 if [ "$target" = messages ]; then
   python3 - "$src/proto/vectors/messages.json" "$work/corpus-$target" <<'PY'
 import json, sys, hashlib

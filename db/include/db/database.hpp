@@ -27,6 +27,9 @@ public:
     void set_user_version(int version);
     // The raw connection, for db::Statement.
     sqlite3* handle() const { return handle_; }
+    // SQLite's message for the last error, with the system's reason when there is one ("disk I/O
+    // error (File too large)"), so that a full disk says so.
+    std::string last_error() const;
 
 private:
     sqlite3* handle_ = nullptr;

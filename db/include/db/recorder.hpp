@@ -5,17 +5,27 @@
 // with synchronous=NORMAL: a crashed process loses at most the last batch. Commands, events and
 // hashes are never dropped; when the disk falls behind, keyframes are refused (deferred: the
 // caller offers the next one later) until the backlog drains.
+//
+// A write that fails (disk full, file size limit, I/O error) stops the recording of the sessions in
+// that batch, never the caller: the batch is rolled back, so what was committed before stays
+// whole; those sessions are marked ended with reason "incomplete" (retried every batch interval
+// until the mark itself fits) and their later rows are dropped. A session begun afterwards is
+// recorded again once writes succeed, without a restart.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <variant>
 #include <vector>
 
 #include "db/recorded_inputs.hpp"
+#include "db/retention.hpp"
 #include "sim/manual_command.hpp"
 
 namespace db {
@@ -31,9 +41,23 @@ struct SessionStart {
     int robots = 0;
 };
 
+// A session whose recording stopped because a write failed.
+struct RecordingFailure {
+    std::int64_t session = 0;
+    std::uint64_t last_stored_tick = 0;  // the last tick whose hash was committed (0: none)
+    std::string error;                   // SQLite's message
+};
+
 struct RecorderOptions {
     std::chrono::milliseconds batch_interval{250};   // at most this much data per transaction
     std::size_t keyframe_backlog_bytes = 32u << 20;  // unwritten keyframe bytes before deferring
+    // Called on the writer thread once per stopped session, e.g. to log it. May be empty.
+    std::function<void(const RecordingFailure&)> on_failure;
+    // Applied by the writer at start, when a session ends and at least every prune_interval.
+    RetentionRule retention;
+    std::chrono::seconds prune_interval{60};
+    // Called on the writer thread with the sessions retention deleted. May be empty.
+    std::function<void(const std::vector<std::int64_t>&)> on_pruned;
 };
 
 struct RecorderStats {
@@ -43,7 +67,12 @@ struct RecorderStats {
     std::uint64_t keyframes_deferred = 0;  // keyframes refused while the writer was behind
     std::uint64_t queued_rows = 0;         // waiting for the writer now
     double last_commit_s = 0, max_commit_s = 0;
-    int sessions_marked_crashed = 0;  // at open: sessions a crash had left open
+    int sessions_marked_crashed = 0;     // at open: sessions a crash had left open
+    std::uint64_t write_errors = 0;      // batches that failed and were rolled back
+    std::uint64_t sessions_stopped = 0;  // sessions whose recording a failed write stopped
+    std::uint64_t rows_dropped = 0;      // rows lost with a failed batch or after it
+    std::uint64_t sessions_pruned = 0;   // deleted by the retention rule
+    bool writing = true;                 // false from a failed write until one succeeds
 };
 
 class Recorder {
@@ -118,7 +147,15 @@ private:
 
     void enqueue(Row row);
     void writer_loop();
-    void write_batch(Database& database, const std::vector<Row>& rows);
+    // Writes `rows` in one transaction; false (rolled back, the sessions stopped) on an error.
+    bool commit_batch(Database& database, const std::vector<Row>& rows);
+    // The batch's statements; returns each session's last hashed tick in it.
+    std::map<std::int64_t, std::uint64_t> write_batch(Database& database,
+                                                      const std::vector<Row>& rows);
+    void stop_sessions(const std::vector<Row>& rows, const std::string& error);
+    // Writes the "incomplete" marks still owed; keeps those that do not fit yet.
+    void mark_incomplete(Database& database);
+    void apply_retention(Database& database);
     static std::size_t keyframe_bytes(const Row& row);
 
     const std::string path_;
@@ -131,6 +168,11 @@ private:
     bool stopping_ = false;
     std::int64_t next_session_ = 1;
     RecorderStats stats_;
+    // The writer's own: sessions it no longer records, the marks it still owes, and each
+    // session's last committed hash tick.
+    std::set<std::int64_t> stopped_;
+    std::set<std::int64_t> unmarked_;
+    std::map<std::int64_t, std::uint64_t> committed_tick_;
     std::thread writer_;
 };
 

@@ -40,3 +40,9 @@ TEST(LoopbackHost, OneAnswerForEverySpellingOfLoopback) {
     EXPECT_EQ(host_for_url("::1"), "[::1]");
     EXPECT_EQ(host_for_url("127.0.0.1"), "127.0.0.1");
 }
+
+TEST(OriginPolicy, ATlsServersOwnOriginIsHttps) {
+    const OriginPolicy policy("192.168.1.20", 8443, {}, "https");
+    EXPECT_TRUE(policy.allows("https://192.168.1.20:8443"));
+    EXPECT_FALSE(policy.allows("http://192.168.1.20:8443"));
+}
