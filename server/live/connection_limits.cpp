@@ -21,12 +21,9 @@ ConnectionLimits::Admission ConnectionLimits::admit(const std::string& address) 
         std::lock_guard lock(mutex_);
         if (http_ >= max_http_)
             return {nullptr, Refusal::http_full};
-        auto& from_address = per_address_[address];
-        if (from_address >= max_per_ip_) {
-            if (from_address == 0)
-                per_address_.erase(address);
+        auto& from_address = per_address_[address];  // max_per_ip_ >= 1: never left at 0
+        if (from_address >= max_per_ip_)
             return {nullptr, Refusal::per_ip};
-        }
         ++from_address;
         http_gauge_.store(static_cast<std::int64_t>(++http_));
     }

@@ -38,7 +38,8 @@ public:
         Refusal refusal = Refusal::none;
     };
 
-    // `http_gauge` mirrors the HTTP count for /metrics and must outlive the limits.
+    // Both limits at least 1. `http_gauge` mirrors the HTTP count for /metrics and must outlive
+    // the limits.
     ConnectionLimits(std::size_t max_http, std::size_t max_per_ip,
                      std::atomic<std::int64_t>& http_gauge)
         : max_http_(max_http), max_per_ip_(max_per_ip), http_gauge_(http_gauge) {}
