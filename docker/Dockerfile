@@ -26,7 +26,8 @@ RUN cmake --preset release && cmake --build --preset release
 
 FROM debian:bookworm-slim AS run
 RUN apt-get update \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libsqlite3-0 \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+    libsqlite3-0 libssl3 libzstd1 zlib1g libnats3.4 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --home-dir /var/lib/swarmpilot --create-home swarmpilot
 COPY --from=build /src/build/release/server/swarmpilot /usr/local/bin/swarmpilot

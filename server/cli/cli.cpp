@@ -18,6 +18,7 @@ int run_cli(int argc, char** argv) {
     app.set_version_flag("--version", std::string(build_id()));
     std::function<int()> run;
     add_serve_command(app, run);
+    add_edge_command(app, run);
     add_run_command(app, run);
     add_fuzzy_command(app, run);
     add_lab_command(app, run);

@@ -1,8 +1,10 @@
 #include "cli/serve_command.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -10,6 +12,7 @@
 #include "db/database.hpp"
 #include "db/schema.hpp"
 #include "live/http_server.hpp"
+#include "live/nats_link.hpp"
 #include "live/operator_token.hpp"
 #include "live/origin_policy.hpp"
 #include "sim/scenario.hpp"
@@ -70,6 +73,67 @@ void ensure_descriptors(const ServerOptions& options) {
               << "); connections beyond it wait until others close\n";
 }
 
+// The host's name as one NATS subject token: characters other than [A-Za-z0-9_-] become '-'.
+std::string default_cluster_name() {
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) != 0 || host[0] == 0)
+        return "swarmpilot";
+    std::string name(host);
+    for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-')
+            c = '-';
+    }
+    return name.substr(0, 64);
+}
+
+CLI::Validator cluster_name_validator() {
+    return CLI::Validator(
+        [](const std::string& name) { return cluster_name_problem(name).value_or(""); }, "NAME");
+}
+
+std::string url_of(const ServerOptions& options, std::uint16_t port) {
+    return std::string(options.tls_cert.empty() ? "http" : "https") + "://" +
+           host_for_url(options.host) + ":" + std::to_string(port) + "/";
+}
+
+void warn_beyond_loopback(const ServerOptions& options, std::uint16_t port) {
+    if (is_loopback_host(options.host))
+        return;
+    if (options.tls_cert.empty()) {
+        std::cout << "warning: listening beyond loopback without TLS: the operator token and "
+                     "every command cross the network in clear; use --tls-cert/--tls-key or "
+                     "a TLS proxy in front (README, Security)\n";
+    }
+    std::cout << "note: listening beyond loopback; browsers that reach this server by a "
+                 "name other than "
+              << options.host << " need --allow-origin http://NAME:" << port << "\n";
+}
+
+// `swarmpilot edge`: the console and /ws for the cluster's missions; no store, no token.
+int serve_edge(ServerOptions options) {
+    if (!std::filesystem::is_regular_file(options.web_dir / "index.html")) {
+        std::cerr << "swarmpilot edge: no index.html in --web " << options.web_dir << "\n";
+        return 2;
+    }
+    try {
+        ensure_descriptors(options);
+        HttpServer http(options);
+        std::cout << "swarmpilot edge serving " << options.web_dir.string()
+                  << " for the missions announced on " << options.nats_url << "\n";
+        warn_beyond_loopback(options, http.port());
+        std::cout << "console: " << url_of(options, http.port()) << "\n"
+                  << "operator: " << url_of(options, http.port())
+                  << "?token=<the node's operator token> (the node checks it)\n"
+                  << std::flush;
+        http.run();
+        std::cout << "swarmpilot: stopped\n";
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot edge: " << e.what() << "\n";
+        return 1;
+    }
+}
+
 int serve(ServerOptions options) {
     if (!std::filesystem::is_regular_file(options.web_dir / "index.html")) {
         std::cerr << "swarmpilot serve: no index.html in --web " << options.web_dir << "\n";
@@ -86,9 +150,7 @@ int serve(ServerOptions options) {
         }
         ensure_descriptors(options);
         HttpServer http(options);
-        const std::string url = std::string(options.tls_cert.empty() ? "http" : "https") + "://" +
-                                host_for_url(options.host) + ":" + std::to_string(http.port()) +
-                                "/";
+        const std::string url = url_of(options, http.port());
         std::cout << "swarmpilot serving " << options.web_dir.string() << ", sessions in "
                   << options.db_path << "\n";
         if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
@@ -98,16 +160,11 @@ int serve(ServerOptions options) {
         if (!options.tls_cert.empty())
             std::cout << "TLS: https:// and wss:// only (TLS 1.2 and newer), " << options.tls_cert
                       << "\n";
-        if (!is_loopback_host(options.host) && options.tls_cert.empty()) {
-            std::cout << "warning: listening beyond loopback without TLS: the operator token and "
-                         "every command cross the network in clear; use --tls-cert/--tls-key or "
-                         "a TLS proxy in front (README, Security)\n";
+        if (!options.nats_url.empty()) {
+            std::cout << "cluster: node " << options.cluster_name << ", missions published on "
+                      << options.nats_url << "\n";
         }
-        if (!is_loopback_host(options.host)) {
-            std::cout << "note: listening beyond loopback; browsers that reach this server by a "
-                         "name other than "
-                      << options.host << " need --allow-origin http://NAME:" << http.port() << "\n";
-        }
+        warn_beyond_loopback(options, http.port());
         std::cout << "console: " << url << "\n"
                   << "operator: " << operator_url(url, chosen) << "\n"
                   << std::flush;
@@ -120,31 +177,12 @@ int serve(ServerOptions options) {
     }
 }
 
-}  // namespace
-
-void add_serve_command(CLI::App& app, std::function<int()>& run) {
-    auto options = std::make_shared<ServerOptions>();
-    ServerOptions& o = *options;
-    o.web_dir = default_web_dir();
-    auto* cmd = app.add_subcommand("serve", "Run the real-time server and the browser console");
+// What serves browsers, alike for a node (`serve`) and an edge: address, TLS, the console's
+// files, threads, and the limits on connections and messages.
+void add_socket_options(CLI::App* cmd, ServerOptions& o) {
     cmd->add_option("--host", o.host, "Address to bind (loopback by default)")
         ->capture_default_str();
     cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
-    cmd->add_option("--db", o.db_path, "SQLite session store")->capture_default_str();
-    cmd->add_option("--keep-sessions", o.keep_sessions,
-                    "Keep the newest N sessions, deleting older finished ones (0: keep all)")
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
-        ->capture_default_str();
-    cmd->add_option("--max-db-size", o.max_db_bytes,
-                    "Delete the oldest finished sessions while the store holds more than this, "
-                    "e.g. 500MB or 2GiB (0: no cap)")
-        ->transform(CLI::AsSizeValue(false))
-        ->capture_default_str();
-    cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
-        ->capture_default_str();
-    cmd->add_option("--operator-token", o.operator_token,
-                    "Operator token, 16-128 of [A-Za-z0-9-._~] (default: "
-                    "$SWARMPILOT_OPERATOR_TOKEN, else a new random one)");
     cmd->add_option("--allow-origin", o.allowed_origins,
                     "A further web origin allowed to connect, e.g. http://console.example:8080 "
                     "(loopback and the server's own origin always are)");
@@ -152,17 +190,8 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
                                  "Serve https:// and wss:// (TLS 1.2+) with this certificate "
                                  "chain (PEM); needs --tls-key");
     auto* key = cmd->add_option("--tls-key", o.tls_key, "The certificate's private key (PEM)");
-    cert->needs(key);
-    key->needs(cert);
     cmd->add_option("--web", o.web_dir, "Folder with the console's files")->capture_default_str();
     cmd->add_option("--io-threads", o.io_threads, "Threads for sockets and mission ticks")
-        ->check(CLI::Range(1, 64))
-        ->capture_default_str();
-    cmd->add_option("--sim-threads", o.sim_threads, "Threads for each mission's simulation step")
-        ->check(CLI::Range(1, 64))
-        ->capture_default_str();
-    cmd->add_option("--work-threads", o.work_threads,
-                    "Threads for replays, session series and exports")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     cmd->add_option("--max-clients", o.max_clients, "WebSocket connections; more get close 1013")
@@ -179,12 +208,6 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--send-buffer", o.send_buffer_bytes,
                     "Kernel send buffer per connection, bytes")
         ->check(CLI::Range(4096, 64 * 1024 * 1024))
-        ->capture_default_str();
-    cmd->add_option("--max-missions", o.max_missions, "Missions running at once")
-        ->check(CLI::Range(1, 1000))
-        ->capture_default_str();
-    cmd->add_option("--max-robots", o.max_robots, "Robots in a mission created over the API")
-        ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
     cmd->add_option("--stall-timeout", o.stall_timeout_s,
                     "Seconds a write may stay unfinished before the client is dropped")
@@ -207,10 +230,80 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
                     "Client messages a second allowed per connection (bursts of twice that)")
         ->check(CLI::Range(1.0, 10000.0))
         ->capture_default_str();
-    cmd->callback([&run, options] {
+    cmd->add_option("--work-threads", o.work_threads,
+                    "Threads for replays, session series and exports")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cert->needs(key);
+    key->needs(cert);
+}
+
+// The options a serving subcommand starts from; `run` runs `serving` with them once parsed.
+std::shared_ptr<ServerOptions> serving_options(CLI::App* cmd, std::function<int()>& run,
+                                               int (*serving)(ServerOptions)) {
+    auto options = std::make_shared<ServerOptions>();
+    options->web_dir = default_web_dir();
+    options->cluster_name = default_cluster_name();
+    cmd->callback([&run, options, serving] {
         options->message_burst = 2 * options->message_rate;
-        run = [options] { return serve(*options); };
+        run = [options, serving] { return serving(*options); };
     });
+    return options;
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, std::function<int()>& run) {
+    auto* cmd = app.add_subcommand("serve", "Run the real-time server and the browser console");
+    ServerOptions& o = *serving_options(cmd, run, serve);
+    cmd->add_option("--db", o.db_path, "SQLite session store")->capture_default_str();
+    cmd->add_option("--keep-sessions", o.keep_sessions,
+                    "Keep the newest N sessions, deleting older finished ones (0: keep all)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
+        ->capture_default_str();
+    cmd->add_option("--max-db-size", o.max_db_bytes,
+                    "Delete the oldest finished sessions while the store holds more than this, "
+                    "e.g. 500MB or 2GiB (0: no cap)")
+        ->transform(CLI::AsSizeValue(false))
+        ->capture_default_str();
+    cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")
+        ->capture_default_str();
+    cmd->add_option("--operator-token", o.operator_token,
+                    "Operator token, 16-128 of [A-Za-z0-9-._~] (default: "
+                    "$SWARMPILOT_OPERATOR_TOKEN, else a new random one)");
+    cmd->add_option("--sim-threads", o.sim_threads, "Threads for each mission's simulation step")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--max-missions", o.max_missions, "Missions running at once")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--max-robots", o.max_robots, "Robots in a mission created over the API")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--nats", o.nats_url,
+                    "Also publish the missions on this NATS server for edges, e.g. "
+                    "nats://127.0.0.1:4222 (credentials: SWARMPILOT_NATS_* variables)");
+    cmd->add_option("--node-name", o.cluster_name,
+                    "This node's name in the cluster, unique among its nodes")
+        ->check(cluster_name_validator())
+        ->capture_default_str();
+    add_socket_options(cmd, o);
+}
+
+void add_edge_command(CLI::App& app, std::function<int()>& run) {
+    auto* cmd = app.add_subcommand(
+        "edge", "Serve the console and /ws for the missions of a cluster's nodes, over NATS");
+    ServerOptions& o = *serving_options(cmd, run, serve_edge);
+    o.edge = true;
+    cmd->add_option("--nats", o.nats_url,
+                    "The cluster's NATS server, e.g. nats://127.0.0.1:4222 (credentials: "
+                    "SWARMPILOT_NATS_* variables)")
+        ->required();
+    cmd->add_option("--edge-name", o.cluster_name,
+                    "This edge's name in the nodes' view (a random suffix is added)")
+        ->check(cluster_name_validator())
+        ->capture_default_str();
+    add_socket_options(cmd, o);
 }
 
 }  // namespace server

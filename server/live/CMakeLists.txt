@@ -14,9 +14,14 @@ add_library(swarm_live STATIC ${LIVE_SOURCES} ${BUILD_ID_CPP})
 add_dependencies(swarm_live swarm_build_id)
 target_include_directories(swarm_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(OpenSSL REQUIRED)  # TLS (--tls-cert), Debian's libssl-dev
+# The cluster's NATS client (--nats, `swarmpilot edge`), Debian's libnats-dev. Found by hand: its
+# CMake package names a static library that Debian does not ship.
+find_path(NATS_INCLUDE_DIR nats/nats.h REQUIRED)
+find_library(NATS_LIBRARY nats REQUIRED)
 target_link_libraries(swarm_live PUBLIC swarm_review swarm_proto Boost::headers Threads::Threads
                                         OpenSSL::SSL OpenSSL::Crypto
-                                 PRIVATE nlohmann_json::nlohmann_json)
+                                 PRIVATE nlohmann_json::nlohmann_json ${NATS_LIBRARY})
+target_include_directories(swarm_live PRIVATE ${NATS_INCLUDE_DIR})
 target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
                                              BOOST_ASIO_SEPARATE_COMPILATION
                                              BOOST_ASIO_NO_DEPRECATED)

@@ -8,6 +8,7 @@
 
 #include "db/session_store.hpp"
 #include "live/build_id.hpp"
+#include "live/cluster_edge.hpp"
 #include "live/operator_token.hpp"
 #include "live/request_target.hpp"
 #include "review/mcap_export.hpp"
@@ -40,7 +41,9 @@ ApiReply method_not_allowed(const std::string& allow) {
     return reply;
 }
 
-json status_json(const MissionStatus& s) {
+}  // namespace
+
+json mission_status_json(const MissionStatus& s) {
     return {{"id", s.info.id},
             {"name", s.info.name},
             {"scenario", s.info.scenario},
@@ -53,6 +56,8 @@ json status_json(const MissionStatus& s) {
             {"clients", s.clients},
             {"pilot", s.pilot ? json(*s.pilot) : json(nullptr)}};
 }
+
+namespace {
 
 // The integer value of `key` in the target's query, or `fallback` when absent or malformed.
 std::int64_t query_integer(const std::string& target, std::string_view key, std::int64_t fallback) {
@@ -104,7 +109,7 @@ ApiReply create_mission(const ApiRequest& request, Hub& hub) {
             scenario.seed = body["seed"].get<std::uint64_t>();
         auto mission =
             hub.missions().create(std::move(scenario), body.value("name", std::string()));
-        return json_reply(201, status_json(mission->status()));
+        return json_reply(201, mission_status_json(mission->status()));
     } catch (const sim::ScenarioError& e) {
         return error_reply(400, e.what());
     } catch (const MissionRefused& e) {
@@ -117,7 +122,7 @@ ApiReply mission_detail(const std::string& id_text, Hub& hub) {
     const auto mission = id ? hub.missions().find(*id) : nullptr;
     if (!mission)
         return error_reply(404, "no mission " + id_text);
-    json reply = status_json(mission->status());
+    json reply = mission_status_json(mission->status());
     reply["scenario_json"] = json::parse(mission->scenario().source_json, nullptr, false);
     return json_reply(200, reply);
 }
@@ -209,14 +214,29 @@ ApiReply session_route(const std::string& path, const std::string& target,
     return error_reply(404, "no API route " + path);
 }
 
+// An edge lists the missions its nodes announce; they are created on a node.
+ApiReply edge_missions(const ApiRequest& request, ClusterEdge& edge) {
+    if (request.method != "GET" && request.method != "HEAD") {
+        return error_reply(405, "an edge creates no mission; POST /api/missions to a node");
+    }
+    return json_reply(200, edge.missions_json());
+}
+
 }  // namespace
 
 std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
     const std::string path = path_of(request.target);
+    ClusterEdge* edge = hub.edge();
+    // An edge asks the node for a mission's scenario document too: it has only the list.
+    if (edge && path.starts_with("/api/missions/") &&
+        (request.method == "GET" || request.method == "HEAD"))
+        return [edge, request] { return edge->relay_api(request); };
     if (path != "/api/sessions" && !path.starts_with("/api/sessions/"))
         return std::nullopt;
     if (request.method != "GET" && request.method != "HEAD")
         return [] { return method_not_allowed("GET, HEAD"); };
+    if (edge)
+        return [edge, request] { return edge->relay_api(request); };
     return [path, target = request.target, db_path = hub.options().db_path] {
         try {
             db::SessionStore store(db_path);
@@ -255,9 +275,12 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
                                        r.rows_dropped,
                                        r.sessions_pruned,
                                        r.writing};
-        return plain_reply(200, "text/plain; version=0.0.4; charset=utf-8",
-                           render_metrics(hub.metrics(), missions, recorder));
+        return plain_reply(
+            200, "text/plain; version=0.0.4; charset=utf-8",
+            render_metrics(hub.metrics(), missions, recorder) + hub.cluster_metrics());
     }
+    if (hub.edge() && path == "/api/missions")
+        return edge_missions(request, *hub.edge());
     if (path == "/api/missions") {
         if (request.method == "POST")
             return create_mission(request, hub);
@@ -265,7 +288,7 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
             return method_not_allowed("GET, HEAD, POST");
         json list = json::array();
         for (const auto& m : hub.missions().all())
-            list.push_back(status_json(m->status()));
+            list.push_back(mission_status_json(m->status()));
         return json_reply(200, list);
     }
     static constexpr std::string_view kMissionPrefix = "/api/missions/";

@@ -4,6 +4,7 @@
 // response.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 
@@ -27,6 +28,9 @@ struct ApiReply {
     std::filesystem::path file;  // when set, the body is this file's contents (deleted once open)
     std::string download_name;   // Content-Disposition: attachment; filename=...
 };
+
+// A mission as GET /api/missions lists it (and as a cluster node announces it).
+nlohmann::json mission_status_json(const MissionStatus& status);
 
 // nullopt when the target is not an API route (the static files answer it).
 std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub);

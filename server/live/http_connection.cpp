@@ -121,6 +121,12 @@ private:
         }
         const auto subprotocol =
             proto::foxglove::choose_subprotocol(request[http::field::sec_websocket_protocol]);
+        if (subprotocol && hub_->edge()) {
+            return write(text_response(asked, http::status::not_implemented,
+                                       "an edge speaks the native protocol only; connect a "
+                                       "Foxglove client to a node\n"),
+                         false);
+        }
         if (subprotocol)
             return upgrade_to_foxglove(std::move(request), asked, *subprotocol);
         tcp().expires_never();

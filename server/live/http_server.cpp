@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "live/cluster_edge.hpp"
+#include "live/cluster_node.hpp"
 #include "live/http_connection.hpp"
 #include "live/hub.hpp"
 #include "live/listener.hpp"
@@ -27,7 +29,17 @@ struct HttpServer::Impl {
           shutdown_timer(io),
           listener(io, options.host, options.port) {
         hub = std::make_shared<Hub>(io, options, listener.port());
+        if (options.edge) {
+            auto edge = std::make_shared<ClusterEdge>(io, options.nats_url, options.cluster_name);
+            hub->set_cluster_metrics([edge] { return edge->metrics_text(); });
+            hub->set_edge(std::move(edge));
+            return;
+        }
         hub->missions().create(sim::load_scenario(options.scenario), "", false);
+        if (!options.nats_url.empty()) {
+            node = std::make_unique<ClusterNode>(io, hub, options.nats_url, options.cluster_name);
+            hub->set_cluster_metrics([n = node.get()] { return n->metrics_text(); });
+        }
     }
 
     void accept() {
@@ -60,6 +72,8 @@ struct HttpServer::Impl {
             listener.close();
             boost::system::error_code ignored;
             signals.cancel(ignored);
+            if (node)
+                node->stop();  // the edges drop this node's missions at once
             hub->begin_shutdown();
             shutdown_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
             wait_for_connections();
@@ -82,6 +96,7 @@ struct HttpServer::Impl {
     asio::steady_timer shutdown_timer;
     Listener listener;         // bound before the hub exists: its Origin policy needs the port
     std::shared_ptr<Hub> hub;  // connections share it, so it outlives the last of them
+    std::unique_ptr<ClusterNode> node;  // with --nats
     std::atomic<bool> stopping{false};
     std::chrono::steady_clock::time_point shutdown_deadline;
 };

@@ -32,8 +32,10 @@ Hub::Hub(boost::asio::io_context& io, ServerOptions options, std::uint16_t bound
                                      : make_tls_context(options_.tls_cert, options_.tls_key)),
       origins_(options_.host, bound_port, options_.allowed_origins,
                options_.tls_cert.empty() ? "http" : "https"),
-      recorder_(options_.db_path, recorder_options(options_)),
-      missions_(io, metrics_, recorder_, options_),
+      recorder_(options_.edge
+                    ? nullptr
+                    : std::make_unique<db::Recorder>(options_.db_path, recorder_options(options_))),
+      missions_(io, metrics_, recorder_.get(), options_),
       connections_(options_.max_clients),
       limits_(options_.max_http_connections, options_.max_per_ip, metrics_.http_connections),
       jobs_(options_.work_threads) {}

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "db/recorder.hpp"
@@ -23,6 +24,8 @@ class context;
 }
 
 namespace server {
+
+class ClusterEdge;
 
 class Hub {
 public:
@@ -45,7 +48,19 @@ public:
     ConnectionLimits& limits() { return limits_; }
     // The TLS settings when the server speaks TLS (--tls-cert), else null.
     boost::asio::ssl::context* tls() const { return tls_.get(); }
-    db::RecorderStats recorder_stats() const { return recorder_.stats(); }
+    db::RecorderStats recorder_stats() const {
+        return recorder_ ? recorder_->stats() : db::RecorderStats{};
+    }
+    // On an edge (`swarmpilot edge`): the cluster's routing; else null.
+    ClusterEdge* edge() const { return edge_.get(); }
+    // Lines for /metrics about the cluster link ("" outside a cluster).
+    std::string cluster_metrics() const { return cluster_metrics_ ? cluster_metrics_() : ""; }
+
+    // --- for the owner, before serving ---
+    void set_edge(std::shared_ptr<ClusterEdge> edge) { edge_ = std::move(edge); }
+    void set_cluster_metrics(std::function<std::string()> lines) {
+        cluster_metrics_ = std::move(lines);
+    }
 
     // --- for the owner ---
     // Stops every mission and asks every WebSocket to close (1001); admits nobody after.
@@ -59,8 +74,10 @@ private:
     std::shared_ptr<boost::asio::ssl::context> tls_;
     ServerMetrics metrics_;
     OriginPolicy origins_;
-    db::Recorder recorder_;
+    std::unique_ptr<db::Recorder> recorder_;  // null on an edge, which has no store
     MissionRegistry missions_;
+    std::shared_ptr<ClusterEdge> edge_;
+    std::function<std::string()> cluster_metrics_;
     ConnectionSet connections_;
     ConnectionLimits limits_;
     BackgroundJobs jobs_;

@@ -182,21 +182,16 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         return extras;
     }
 
-    // The latest frame as `to` wants it: whole, or through its view.
+    // The latest frame as `to` wants it: whole, or through its view. A relayed member's frames
+    // go through the relay.
     void send_frame(const MissionMember& to) {
+        if (to.relayed)
+            return;
         auto client = to.client.lock();
         if (client && to.view)
             client->send_view_frame(last, *to.view);
         else if (client)
             client->send_frame(last);
-    }
-
-    template <class Send>
-    void for_each_client(Send&& send) {
-        for (const auto& member : members) {
-            if (auto client = member.client.lock())
-                send(*client);
-        }
     }
 
     void broadcast_frame() {
@@ -205,6 +200,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             if (member.focus)
                 send_telemetry(member);
         }
+        if (relay && relayed_members > 0)
+            relay->relay_frame(last);
     }
 
     void send_telemetry(const MissionMember& to) {
@@ -214,7 +211,13 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void broadcast_control(const std::string& text) {
         const SharedBytes message = make_shared_bytes(text);
-        for_each_client([&](MissionClient& c) { c.send_control(message); });
+        for (const auto& member : members) {
+            auto client = member.client.lock();
+            if (client && !member.relayed)
+                client->send_control(message);
+        }
+        if (relay && relayed_members > 0)
+            relay->relay_broadcast(message);
     }
 
     void broadcast_presence() {
@@ -281,20 +284,25 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         members.push_back(member);
         if (member.foxglove && foxglove_members++ == 0)
             last.foxglove = make_foxglove_tick();
+        relayed_members += member.relayed ? 1 : 0;
         record_event("join", {{"client", member.id},
                               {"name", member.name},
                               {"role", proto::role_name(member.role)}});
         reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
         send_frame(member);
+        if (member.relayed && relay)
+            relay->relay_frame(last);  // the newest frame again, for a paused mission too
         presence_changed();
         update_status();
     }
 
     void leave(std::int64_t id) {
         std::erase_if(members, [&](const MissionMember& m) {
-            if (m.id == id && m.foxglove)
-                --foxglove_members;
-            return m.id == id;
+            if (m.id != id)
+                return false;
+            foxglove_members -= m.foxglove ? 1 : 0;
+            relayed_members -= m.relayed ? 1 : 0;
+            return true;
         });
         record_event("leave", {{"client", id}});
         if (seat.leave(id)) {
@@ -483,6 +491,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     PilotSeat seat;
     LiveFrame last;            // the latest frame, with its bytes and Foxglove extras
     int foxglove_members = 0;  // members that want LiveFrame::foxglove
+    int relayed_members = 0;   // members served through `relay`
+    std::shared_ptr<MissionRelay> relay;
     std::optional<std::uint64_t> group_tick;  // when group_fraction was computed
     double group_fraction = 0;
     bool presence_dirty = false;
@@ -572,6 +582,10 @@ void Mission::receive_teleop(std::int64_t client_id, proto::Command command) {
         if (MissionMember* member = impl->find(client_id))
             impl->teleop(*member, command);
     });
+}
+
+void Mission::set_relay(std::shared_ptr<MissionRelay> relay) {
+    asio::post(impl_->strand, [impl = impl_, relay = std::move(relay)] { impl->relay = relay; });
 }
 
 }  // namespace server

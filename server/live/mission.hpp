@@ -66,6 +66,16 @@ public:
     virtual void send_view_frame(const LiveFrame& frame, const proto::ViewRequest& view) = 0;
 };
 
+// What a cluster node (cluster_node.hpp) puts on NATS for its edges: every frame and every
+// message meant for all members, once, whatever number of remote clients there are. Called on the
+// mission's strand while the mission has relayed members.
+class MissionRelay {
+public:
+    virtual ~MissionRelay() = default;
+    virtual void relay_frame(const LiveFrame& frame) = 0;
+    virtual void relay_broadcast(const SharedBytes& message) = 0;
+};
+
 struct MissionMember {
     std::int64_t id = 0;
     std::string name;
@@ -74,6 +84,9 @@ struct MissionMember {
     std::optional<std::int64_t> focus;       // the robot whose telemetry follows each frame
     std::optional<proto::ViewRequest> view;  // what of each frame it receives; none: all
     bool foxglove = false;                   // wants LiveFrame::foxglove
+    // A client of an edge: frames and broadcasts reach it through the mission's relay, so the
+    // mission sends it only what is its alone (welcome, acks, errors, telemetry).
+    bool relayed = false;
 };
 
 struct MissionConfig {
@@ -129,6 +142,8 @@ public:
     // A command published by a Foxglove operator (PROTOCOL.md "Foxglove", teleop): it takes
     // the pilot seat when the seat is free, and is refused while another client holds it.
     void receive_teleop(std::int64_t client_id, proto::Command command);
+    // The relay for relayed members (nullptr: none). Thread-safe.
+    void set_relay(std::shared_ptr<MissionRelay> relay);
 
 private:
     struct Impl;

@@ -5,7 +5,7 @@
 namespace server {
 
 MissionRegistry::MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics,
-                                 db::Recorder& recorder, const ServerOptions& options)
+                                 db::Recorder* recorder, const ServerOptions& options)
     : io_(io), metrics_(metrics), recorder_(recorder), options_(options) {}
 
 std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::string name,
@@ -25,7 +25,7 @@ std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::st
     config.name = name.empty() ? scenario.name : std::move(name);
     config.scenario = std::move(scenario);
     config.sim_threads = options_.sim_threads;
-    config.recorder = &recorder_;
+    config.recorder = recorder_;
     config.keyframe_every_ticks = options_.keyframe_every_ticks;
     std::shared_ptr<Mission> mission;
     try {

@@ -22,8 +22,8 @@ public:
 
 class MissionRegistry {
 public:
-    // Every mission records into `recorder`.
-    MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics, db::Recorder& recorder,
+    // Every mission records into `recorder` (nullptr: none records).
+    MissionRegistry(boost::asio::io_context& io, ServerMetrics& metrics, db::Recorder* recorder,
                     const ServerOptions& options);
 
     // Creates and starts a mission. `enforce_robot_limit` is false for the server's own default
@@ -38,7 +38,7 @@ public:
 private:
     boost::asio::io_context& io_;
     ServerMetrics& metrics_;
-    db::Recorder& recorder_;
+    db::Recorder* recorder_;
     const ServerOptions& options_;
     mutable std::mutex mutex_;
     std::vector<std::shared_ptr<Mission>> missions_;

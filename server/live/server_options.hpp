@@ -22,6 +22,12 @@ struct ServerOptions {
     std::int64_t keep_sessions = 0;
     std::uint64_t max_db_bytes = 0;
 
+    // Cluster (PROTOCOL.md "Cluster"): the NATS server(s), this member's name (a node's must be
+    // unique in the cluster), and whether this is an edge (no simulation, no store).
+    std::string nats_url;  // "" outside a cluster
+    std::string cluster_name;
+    bool edge = false;
+
     int io_threads = 2;    // threads serving sockets and ticking missions, 1 .. 64
     int sim_threads = 1;   // threads for each mission's simulation step, 1 .. 64
     int work_threads = 1;  // threads for replays, series and exports, 1 .. 64

@@ -1,8 +1,7 @@
 #include "live/websocket_connection.hpp"
 
-#include "db/session_store.hpp"
-#include "live/operator_token.hpp"
-#include "live/replay_viewer.hpp"
+#include "live/cluster_edge.hpp"
+#include "live/native_session.hpp"
 #include "live/wall_clock.hpp"
 #include "live/websocket_session.hpp"
 #include "proto/view_frame.hpp"
@@ -13,10 +12,10 @@ namespace http = boost::beast::http;
 
 namespace {
 
-// The native protocol (PROTOCOL.md): hello, roles, JSON messages to the mission, binary frames.
-class WebSocketConnection : public WebSocketSession {
+// A WebSocket of the native protocol (PROTOCOL.md): JSON text from the client, frames to it.
+class NativeSocket : public WebSocketSession {
 public:
-    WebSocketConnection(Transport&& transport, std::shared_ptr<Hub> hub)
+    NativeSocket(Transport&& transport, std::shared_ptr<Hub> hub)
         : WebSocketSession(std::move(transport), std::move(hub), WireProtocol::native) {}
 
     // MissionClient: any thread.
@@ -33,114 +32,131 @@ public:
         });
     }
 
-private:
-    std::shared_ptr<WebSocketConnection> self() {
-        return std::static_pointer_cast<WebSocketConnection>(shared_from_this());
+protected:
+    std::shared_ptr<NativeSocket> self() {
+        return std::static_pointer_cast<NativeSocket>(shared_from_this());
     }
-
-    void on_open() override {}
     bool accepts_binary() const override { return false; }
     bool needs_greeting() const override { return true; }  // the hello
 
-    void on_finish() override {
-        if (mission_)
-            mission_->leave(id());
-        replay_.reset();
+    void count_role(proto::Role role) {
+        count_as(role == proto::Role::replay      ? &hub().metrics().replay_viewers
+                 : role == proto::Role::operator_ ? &wire().operators
+                                                  : &wire().observers);
     }
+};
+
+// A client of this server's own missions and recordings.
+class WebSocketConnection : public NativeSocket {
+public:
+    using NativeSocket::NativeSocket;
+
+private:
+    void on_open() override {
+        native_ = std::make_unique<NativeSession>(
+            hub(), id(), weak_from_this(), [this](SharedBytes message) { queue_control(message); },
+            [this](proto::Role role) {
+                count_role(role);
+                greeted();
+            },
+            false);
+    }
+
+    void on_finish() override { native_.reset(); }
 
     void refuse(proto::ErrorCode code, const std::string& message) override {
-        refuse(code, message, std::nullopt);
+        native_->refuse(code, message);
     }
 
-    void refuse(proto::ErrorCode code, const std::string& message,
-                std::optional<std::int64_t> ref_seq) {
+    void on_message(std::string text, bool) override { native_->on_text(text); }
+
+    std::unique_ptr<NativeSession> native_;
+};
+
+// A client of an edge: its messages go to the node that owns its mission, which answers as it
+// would its own socket. The edge itself answers only what needs no node: a malformed message, a
+// message before the hello, a ping, and a live client's view (applied here, to the frames this
+// edge fans out).
+class EdgeConnection : public NativeSocket {
+public:
+    using NativeSocket::NativeSocket;
+
+private:
+    ClusterEdge& edge() { return *hub().edge(); }
+
+    void on_open() override {}
+    void on_finish() override { edge().forget(id()); }
+
+    void refuse(proto::ErrorCode code, const std::string& message) override {
         hub().metrics().count_rejection(code);
-        queue_control(make_shared_bytes(proto::make_error_message(code, message, ref_seq)));
+        queue_control(make_shared_bytes(proto::make_error_message(code, message, std::nullopt)));
     }
 
     void on_message(std::string text, bool) override {
         auto parsed = proto::parse_client_message(text);
-        if (auto* error = std::get_if<proto::ParseError>(&parsed))
-            return refuse(error->code, error->message, error->ref_seq);
+        if (auto* error = std::get_if<proto::ParseError>(&parsed)) {
+            hub().metrics().count_rejection(error->code);
+            return queue_control(make_shared_bytes(
+                proto::make_error_message(error->code, error->message, error->ref_seq)));
+        }
         auto& message = std::get<proto::ClientMessage>(parsed);
         if (auto* hello = std::get_if<proto::Hello>(&message))
-            return on_hello(*hello);
-        if (!mission_ && !replay_)
+            return on_hello(*hello, text);
+        if (!route_)
             return refuse(proto::ErrorCode::forbidden, "send hello first");
-        if (auto* ping = std::get_if<proto::Ping>(&message)) {
+        if (auto* ping = std::get_if<proto::Ping>(&message))
             return queue_control(make_shared_bytes(proto::make_pong(ping->t, unix_now())));
-        }
-        if (auto* control = std::get_if<proto::ReplayControl>(&message)) {
-            if (!replay_) {
-                return refuse(proto::ErrorCode::forbidden,
-                              "replay: this connection watches a live mission, not a recording");
-            }
-            return replay_->control(*control);
-        }
-        if (auto* focus = std::get_if<proto::Focus>(&message); focus && replay_)
-            return replay_->focus(*focus);
-        if (auto* view = std::get_if<proto::View>(&message); view && replay_)
-            return replay_->view(*view);
-        if (replay_) {
-            return refuse(
-                proto::ErrorCode::forbidden,
-                "this connection watches a recording; only replay, focus, view and ping apply");
-        }
-        mission_->receive(id(), std::move(message));
+        if (auto* view = std::get_if<proto::View>(&message); view && live_)
+            edge().set_view(id(), view->view);
+        edge().forward(id(), *route_, weak_from_this(), gone_callback(), text);
     }
 
-    void on_hello(const proto::Hello& hello) {
-        if (mission_ || replay_)
-            return refuse(proto::ErrorCode::bad_value, "hello: already sent on this connection");
-        if (hello.replay)
-            return open_replay(*hello.replay);
-        if (hello.role == proto::Role::operator_ &&
-            !tokens_equal(hello.token.value_or(""), hub().options().operator_token)) {
-            return refuse(proto::ErrorCode::forbidden, "hello.token: not the operator token");
+    void on_hello(const proto::Hello& hello, const std::string& text) {
+        auto route = edge().joined_route(id());
+        std::string problem;
+        if (!route)
+            route = edge().route(hello, problem);
+        if (!route) {
+            hub().metrics().count_rejection(proto::ErrorCode::not_found);
+            return queue_control(make_shared_bytes(problem));
         }
-        auto mission = hello.mission ? hub().missions().find(*hello.mission)
-                                     : hub().missions().default_mission();
-        if (!mission) {
-            return refuse(proto::ErrorCode::not_found,
-                          "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
+        if (!route_) {
+            count_role(hello.role);
+            greeted();
+            live_ = !hello.replay;
         }
-        const bool operator_role = hello.role == proto::Role::operator_;
-        const std::string name = hello.name.value_or(
-            std::string(operator_role ? "operator " : "observer ") + std::to_string(id()));
-        count_as(operator_role ? &wire().operators : &wire().observers);
-        greeted();
-        mission_ = std::move(mission);
-        mission_->join(
-            {id(), name, hello.role, weak_from_this(), std::nullopt, std::nullopt, false});
+        route_ = route;
+        edge().forward(id(), *route_, weak_from_this(), gone_callback(), text);
     }
 
-    void open_replay(std::int64_t session) {
-        bool exists = false;
-        try {
-            exists = db::SessionStore(hub().options().db_path).find(session).has_value();
-        } catch (const std::exception&) {
-            exists = false;  // an unreadable store has no session to show
-        }
-        if (!exists) {
-            return refuse(proto::ErrorCode::not_found,
-                          "hello.replay: no recorded session " + std::to_string(session));
-        }
-        count_as(&hub().metrics().replay_viewers);
-        greeted();
-        replay_ = std::make_unique<ReplayViewer>(hub().jobs(), hub().options().db_path, session,
-                                                 id(), weak_from_this());
+    // The node has gone: what the client had from it is over.
+    std::function<void(const std::string&)> gone_callback() {
+        return [weak = weak_from_this()](const std::string& why) {
+            auto session = weak.lock();
+            if (!session)
+                return;
+            auto self = std::static_pointer_cast<EdgeConnection>(session);
+            self->post_to_strand([self, why] {
+                self->refuse(proto::ErrorCode::not_found, why + "; reconnect to continue");
+                self->close_with(CloseCode::going_away);
+            });
+        };
     }
 
-    std::shared_ptr<Mission> mission_;
-    std::unique_ptr<ReplayViewer> replay_;
+    std::optional<EdgeRoute> route_;
+    bool live_ = false;
 };
 
 }  // namespace
 
 void serve_websocket(Transport transport, http::request<http::string_body> request,
                      std::shared_ptr<Hub> hub, ConnectionLimits::Hold hold) {
-    std::make_shared<WebSocketConnection>(std::move(transport), std::move(hub))
-        ->start(std::move(request), std::nullopt, std::move(hold));
+    std::shared_ptr<WebSocketSession> session;
+    if (hub->edge())
+        session = std::make_shared<EdgeConnection>(std::move(transport), std::move(hub));
+    else
+        session = std::make_shared<WebSocketConnection>(std::move(transport), std::move(hub));
+    session->start(std::move(request), std::nullopt, std::move(hold));
 }
 
 }  // namespace server

@@ -56,10 +56,20 @@ export function steeringScenario() {
 // `swarmpilot serve` with the test token. `dir` keeps the database in a folder of the caller's
 // (for a restart); by default a fresh folder is made and removed by stop().
 export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {}) {
-  const bin = process.env.SWARMPILOT_BIN;
-  if (!bin) throw new Error('SWARMPILOT_BIN is not set');
   const dir = keptDir ?? mkdtempSync(join(tmpdir(), 'swarmpilot-browser-'));
   const args = ['serve', '--port', String(port), '--db', join(dir, 'test.db'), '--operator-token', TEST_TOKEN, ...extraArgs];
+  return spawnServing(args, () => { if (!keptDir) rmSync(dir, { recursive: true, force: true }); });
+}
+
+// `swarmpilot edge` on the cluster of NATS server `natsUrl` (startNats).
+export async function startEdge(natsUrl, extraArgs = []) {
+  return spawnServing(['edge', '--port', '0', '--nats', natsUrl, ...extraArgs], () => {});
+}
+
+// Runs a serving subcommand until it prints its console URL; stop() ends it with SIGTERM.
+async function spawnServing(args, cleanup) {
+  const bin = process.env.SWARMPILOT_BIN;
+  if (!bin) throw new Error('SWARMPILOT_BIN is not set');
   const child = spawn(bin, args, {
     stdio: ['ignore', 'pipe', 'inherit'],
   });
@@ -87,7 +97,37 @@ export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {
         child.kill('SIGTERM');
         await exited;
       }
-      if (!keptDir) rmSync(dir, { recursive: true, force: true });
+      cleanup();
+    },
+  };
+}
+
+// Debian's nats-server on a free loopback port (it picks one and logs which); stop() ends it.
+export async function startNats() {
+  const child = spawn('/usr/sbin/nats-server', ['-a', '127.0.0.1', '-p', '-1'], {
+    stdio: ['ignore', 'ignore', 'pipe'],
+  });
+  let log = '';
+  const port = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`nats-server did not start: ${log}`)), 10000);
+    child.stderr.on('data', (chunk) => {
+      log += chunk;
+      const match = log.match(/Listening for client connections on 127\.0\.0\.1:(\d+)[\s\S]*Server is ready/);
+      if (match) {
+        clearTimeout(timer);
+        resolve(Number(match[1]));
+      }
+    });
+    child.on('exit', (code) => reject(new Error(`nats-server exited (${code}): ${log}`)));
+  });
+  return {
+    url: `nats://127.0.0.1:${port}`,
+    async stop() {
+      if (child.exitCode === null) {
+        const exited = new Promise((resolve) => child.once('exit', resolve));
+        child.kill('SIGTERM');
+        await exited;
+      }
     },
   };
 }

@@ -1,18 +1,19 @@
 # Fails when a module includes what ARCHITECTURE.md section 1 forbids it:
-#   sim:           Boost, SQLite, sockets, CLI11, proto/db/server headers
-#   proto:         Boost, SQLite, sockets, CLI11, db/server headers
-#   db:            Boost, sockets, CLI11, server headers
-#   server/review: Boost, sockets, CLI11, the live server's and the command line's headers
+#   sim:           Boost, SQLite, sockets, NATS, CLI11, proto/db/server headers
+#   proto:         Boost, SQLite, sockets, NATS, CLI11, db/server headers
+#   db:            Boost, sockets, NATS, CLI11, server headers
+#   server/review: Boost, sockets, NATS, CLI11, the live server's and the command line's headers
 #   server/live:   CLI11, the command line's headers
-#   server/cli:    Beast and Asio (it starts the live server through live/http_server.hpp only)
+#   server/cli:    Beast, Asio and the NATS client (it starts the live server through
+#                  live/http_server.hpp only)
 # Run as: cmake -DSOURCE_DIR=<repo> -P check_includes.cmake
 set(rules
-  "sim|boost/|sqlite3|sys/socket|proto/|db/|CLI/|live/|review/|cli/"
-  "proto|boost/|sqlite3|sys/socket|db/|CLI/|live/|review/|cli/"
-  "db|boost/|sys/socket|CLI/|live/|review/|cli/"
-  "server/review|boost/|sys/socket|CLI/|live/|cli/"
+  "sim|boost/|sqlite3|sys/socket|nats/|proto/|db/|CLI/|live/|review/|cli/"
+  "proto|boost/|sqlite3|sys/socket|nats/|db/|CLI/|live/|review/|cli/"
+  "db|boost/|sys/socket|nats/|CLI/|live/|review/|cli/"
+  "server/review|boost/|sys/socket|nats/|CLI/|live/|cli/"
   "server/live|CLI/|cli/"
-  "server/cli|boost/beast|boost/asio")
+  "server/cli|boost/beast|boost/asio|nats/")
 set(violations "")
 foreach(rule IN LISTS rules)
   string(REPLACE "|" ";" parts "${rule}")

@@ -10,18 +10,7 @@ bin=${SWARMPILOT_BUILD:-$root/build/bench}
 work=$(mktemp -d)
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 
-node -e '
-  const fs = require("fs");
-  const [src, out, n] = process.argv.slice(1);
-  const s = JSON.parse(fs.readFileSync(src, "utf8"));
-  const side = Math.sqrt(Number(n) / 0.3) + 2;
-  s.name = `open_field_${n}`;
-  s.world.bounds = [0, 0, side, side];
-  s.swarm.count = Number(n);
-  s.swarm.spawn.box = [1, 1, side - 1, side - 1];
-  delete s.route; delete s.goal;
-  fs.writeFileSync(out, JSON.stringify(s));
-' "$root/sim/scenarios/open_field.json" "$work/scenario.json" "$robots"
+node "$root/tests/load/make_field.mjs" "$robots" "$work/scenario.json"
 
 "$bin/server/swarmpilot" serve --port 0 --db "$work/load.db" --scenario "$work/scenario.json" \
   --max-clients $((observers + 16)) "$@" > "$work/serve.out" 2>&1 &

@@ -43,8 +43,12 @@ std::string swarmpilot_binary() {
 }
 
 ServerProcess::ServerProcess(std::vector<std::string> extra_args,
+                             std::chrono::seconds startup_timeout)
+    : ServerProcess("serve", std::move(extra_args), startup_timeout) {}
+
+ServerProcess::ServerProcess(const std::string& subcommand, std::vector<std::string> extra_args,
                              std::chrono::seconds startup_timeout) {
-    std::vector<std::string> args = {swarmpilot_binary(), "serve", "--port", "0"};
+    std::vector<std::string> args = {swarmpilot_binary(), subcommand, "--port", "0"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     std::vector<char*> argv;
     for (auto& a : args)

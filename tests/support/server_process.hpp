@@ -17,6 +17,9 @@ public:
     // Runs `swarmpilot serve --port 0 <extra>` and waits for it to print its console URL.
     explicit ServerProcess(std::vector<std::string> extra_args,
                            std::chrono::seconds startup_timeout = std::chrono::seconds(20));
+    // The same with another subcommand that serves (`edge`).
+    ServerProcess(const std::string& subcommand, std::vector<std::string> extra_args,
+                  std::chrono::seconds startup_timeout);
     ~ServerProcess();
     ServerProcess(const ServerProcess&) = delete;
     ServerProcess& operator=(const ServerProcess&) = delete;

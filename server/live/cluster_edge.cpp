@@ -1,0 +1,438 @@
+#include "live/cluster_edge.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "live/cluster_subjects.hpp"
+#include "live/nats_link.hpp"
+#include "live/relayed_api.hpp"
+#include "live/request_target.hpp"
+#include "proto/frame.hpp"
+
+namespace server {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr auto kAliveEvery = std::chrono::seconds(1);
+// A node announces every second; three missed announcements and its missions are gone.
+constexpr auto kNodeSilence = std::chrono::seconds(3);
+
+std::string error_text(proto::ErrorCode code, const std::string& message) {
+    return proto::make_error_message(code, message, std::nullopt);
+}
+
+}  // namespace
+
+struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
+    struct Client {
+        EdgeRoute route;
+        std::weak_ptr<MissionClient> to;
+        std::function<void(const std::string&)> gone;
+        bool joined = false;  // the node accepted its hello
+        bool live = false;    // joined a live mission: gets that mission's frames from here
+        std::optional<proto::ViewRequest> view;
+    };
+    struct Node {
+        std::string instance;
+        Clock::time_point seen;
+        json missions;  // as announced, in the node's order
+    };
+
+    Impl(asio::io_context& io, const std::string& url, const std::string& name)
+        : id(name + "-" + subjects::random_hex().substr(0, 8)),
+          timer(io),
+          link(url, "swarmpilot edge " + id, [this] { on_connected(); }) {}
+
+    void start() {
+        link.start();
+        auto weak = weak_from_this();
+        const auto handle = [weak](auto member) {
+            return
+                [weak, member](std::string_view subject, std::string_view data, std::string_view) {
+                    if (auto self = weak.lock())
+                        ((*self).*member)(subject, data);
+                };
+        };
+        link.subscribe("swarmpilot.node.*.announce", handle(&Impl::on_announce));
+        link.subscribe("swarmpilot.node.*.bye", handle(&Impl::on_bye));
+        link.subscribe("swarmpilot.node.*.m.>", handle(&Impl::on_mission_message));
+        link.subscribe(subjects::edge(id) + ".>", handle(&Impl::on_client_message));
+        every_second();
+    }
+
+    // --- nodes -----------------------------------------------------------------------------------
+
+    void on_connected() {
+        std::lock_guard lock(mutex);
+        for (auto& [name, node] : nodes)
+            node.seen = Clock::now();
+    }
+
+    void on_announce(std::string_view subject, std::string_view data) {
+        const std::string name(subjects::token(subject, 2));
+        json announced = json::parse(data, nullptr, false);
+        if (announced.is_discarded() || !announced.is_object() ||
+            !announced.value("instance", json()).is_string() ||
+            !announced.value("missions", json()).is_array())
+            return;
+        std::vector<std::function<void()>> notices;
+        {
+            std::lock_guard lock(mutex);
+            auto& node = nodes[name];
+            const std::string instance = announced["instance"];
+            if (!node.instance.empty() && node.instance != instance)
+                notices = drop_clients_of(name, "node " + name + " restarted");
+            node = {instance, Clock::now(), std::move(announced["missions"])};
+        }
+        for (auto& notice : notices)
+            notice();
+    }
+
+    void on_bye(std::string_view subject, std::string_view) {
+        node_gone(std::string(subjects::token(subject, 2)), "stopped");
+    }
+
+    void node_gone(const std::string& name, const std::string& how) {
+        std::vector<std::function<void()>> notices;
+        {
+            std::lock_guard lock(mutex);
+            nodes.erase(name);
+            std::erase_if(last_frames, [&](const auto& f) { return f.first.first == name; });
+            notices = drop_clients_of(name, "node " + name + " " + how);
+        }
+        for (auto& notice : notices)
+            notice();
+    }
+
+    // Under the lock; the notices run after it.
+    std::vector<std::function<void()>> drop_clients_of(const std::string& node,
+                                                       const std::string& why) {
+        std::vector<std::function<void()>> notices;
+        std::erase_if(clients, [&](const auto& entry) {
+            if (entry.second.route.node != node)
+                return false;
+            notices.push_back([gone = entry.second.gone, why] { gone(why); });
+            return true;
+        });
+        return notices;
+    }
+
+    void every_second() {
+        link.publish(subjects::edge(id) + ".alive", "");
+        if (link.connected()) {
+            std::vector<std::string> silent;
+            {
+                std::lock_guard lock(mutex);
+                for (const auto& [name, node] : nodes) {
+                    if (Clock::now() - node.seen > kNodeSilence)
+                        silent.push_back(name);
+                }
+            }
+            for (const auto& name : silent)
+                node_gone(name, "stopped answering");
+        }
+        timer.expires_after(kAliveEvery);
+        timer.async_wait([weak = weak_from_this()](boost::system::error_code ec) {
+            if (auto self = weak.lock(); self && !ec)
+                self->every_second();
+        });
+    }
+
+    // --- what nodes send ------------------------------------------------------------------------
+
+    // swarmpilot.node.NODE.m.ID.frame | .ctl: for every live client of that mission.
+    void on_mission_message(std::string_view subject, std::string_view data) {
+        const std::string_view node = subjects::token(subject, 2);
+        const std::string_view what = subjects::token(subject, 5);
+        const auto id = subjects::id_token(subject, 4);
+        if (!id)
+            return;
+        const std::int64_t mission = *id;
+        std::lock_guard lock(mutex);
+        const auto is_member = [&](const Client& c) {
+            return c.live && c.route.mission == mission && c.route.node == node;
+        };
+        if (what == "ctl") {
+            const SharedBytes message = make_shared_bytes(std::string(data));
+            for (const auto& [client, c] : clients) {
+                if (auto to = c.to.lock(); to && is_member(c))
+                    to->send_control(message);
+            }
+            return;
+        }
+        if (what != "frame")
+            return;
+        LiveFrame& frame = last_frames[{std::string(node), mission}];
+        frame = {nullptr, make_shared_bytes(std::string(data)), nullptr};
+        for (const auto& [client, c] : clients) {
+            if (is_member(c))
+                send_frame(c, frame);
+        }
+    }
+
+    // Under the lock: the frame as the client wants it, whole or through its view.
+    static void send_frame(const Client& c, LiveFrame& frame) {
+        auto to = c.to.lock();
+        if (!to)
+            return;
+        if (c.view && !frame.state)
+            frame.state = decode(*frame.bytes);
+        if (c.view && frame.state)
+            to->send_view_frame(frame, *c.view);
+        else
+            to->send_frame(frame);
+    }
+
+    static std::shared_ptr<const proto::StateFrame> decode(std::string_view bytes) {
+        auto decoded = proto::decode_frame(bytes);
+        if (auto* state = std::get_if<proto::StateFrame>(&decoded))
+            return std::make_shared<proto::StateFrame>(std::move(*state));
+        return nullptr;
+    }
+
+    // swarmpilot.edge.EDGE.CLIENT.joined | .ctl | .frame: what is that client's alone.
+    void on_client_message(std::string_view subject, std::string_view data) {
+        const std::string_view what = subjects::token(subject, 4);
+        const auto client = subjects::id_token(subject, 3);
+        if (!client)
+            return;
+        std::lock_guard lock(mutex);
+        const auto found = clients.find(*client);
+        if (found == clients.end())
+            return;
+        Client& c = found->second;
+        if (what == "joined") {
+            c.joined = true;
+            c.live = data != proto::role_name(proto::Role::replay);
+            return;
+        }
+        auto to = c.to.lock();
+        if (!to)
+            return;
+        if (what == "ctl")
+            to->send_control(make_shared_bytes(std::string(data)));
+        else if (what == "frame")
+            to->send_frame({nullptr, make_shared_bytes(std::string(data)), nullptr});
+    }
+
+    // --- what clients send ----------------------------------------------------------------------
+
+    std::optional<EdgeRoute> route(const proto::Hello& hello, std::string& problem) const {
+        std::lock_guard lock(mutex);
+        if (nodes.empty()) {
+            problem = error_text(proto::ErrorCode::not_found,
+                                 "hello: no node of the cluster has announced itself yet");
+            return std::nullopt;
+        }
+        if (hello.replay)
+            return EdgeRoute{nodes.begin()->first, 0};
+        std::vector<EdgeRoute> found;
+        for (const auto& [name, node] : nodes) {
+            for (const auto& mission : node.missions) {
+                const auto id = mission.value("id", std::int64_t{0});
+                if (!hello.mission || id == *hello.mission)
+                    found.push_back({name, id});
+                if (!hello.mission)
+                    return found.front();
+            }
+        }
+        if (found.size() == 1)
+            return found.front();
+        if (found.empty()) {
+            problem = error_text(
+                proto::ErrorCode::not_found,
+                "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
+        } else {
+            problem = error_text(proto::ErrorCode::bad_value,
+                                 "hello.mission: mission " + std::to_string(*hello.mission) +
+                                     " runs on several nodes (" + found[0].node + ", " +
+                                     found[1].node + "); connect to one of them");
+        }
+        return std::nullopt;
+    }
+
+    std::optional<EdgeRoute> joined_route(std::int64_t client) const {
+        std::lock_guard lock(mutex);
+        const auto found = clients.find(client);
+        if (found == clients.end() || !found->second.joined)
+            return std::nullopt;
+        return found->second.route;
+    }
+
+    void forward(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
+                 std::function<void(const std::string&)> gone, std::string_view text) {
+        std::lock_guard lock(mutex);
+        auto& c = clients[client];
+        if (!c.route.node.empty() && c.route.node != route.node)
+            leave(client, c.route.node);  // a hello refused there, now for another node
+        c.route = route;
+        c.to = std::move(to);
+        c.gone = std::move(gone);
+        send(client, route.node, text);
+    }
+
+    void send(std::int64_t client, const std::string& node, std::string_view text) {
+        std::string payload = std::to_string(client);
+        payload += ' ';
+        payload += text;
+        link.publish(subjects::node(node) + ".edge." + id + ".in", payload);
+    }
+
+    void leave(std::int64_t client, const std::string& node) {
+        link.publish(subjects::node(node) + ".edge." + id + ".leave", std::to_string(client));
+    }
+
+    void forget(std::int64_t client) {
+        std::lock_guard lock(mutex);
+        const auto found = clients.find(client);
+        if (found == clients.end())
+            return;
+        leave(client, found->second.route.node);
+        clients.erase(found);
+    }
+
+    // As on a node, the newest frame goes again at once through the new view, also while paused.
+    void set_view(std::int64_t client, std::optional<proto::ViewRequest> view) {
+        std::lock_guard lock(mutex);
+        const auto found = clients.find(client);
+        if (found == clients.end())
+            return;
+        Client& c = found->second;
+        c.view = std::move(view);
+        const auto last = last_frames.find({c.route.node, c.route.mission});
+        if (c.live && last != last_frames.end())
+            send_frame(c, last->second);
+    }
+
+    ApiReply relay_api(const ApiRequest& request) {
+        const auto target = RequestTarget::parse(request.target);
+        std::optional<std::string> node = target ? target->query_value("node") : std::nullopt;
+        if (!node)
+            node = node_for(request.target);
+        ApiReply reply;
+        reply.status = 503;
+        if (!node || cluster_name_problem(*node)) {
+            reply.body = json{{"error", "no node of the cluster is known"}}.dump() + "\n";
+            return reply;
+        }
+        const auto answer =
+            link.request(subjects::node(*node) + ".api", encode_relayed_request(request), 10000);
+        if (!answer) {
+            reply.status = 504;
+            reply.body =
+                json{{"error", "node " + *node + " did not answer within 10 s"}}.dump() + "\n";
+            return reply;
+        }
+        return decode_relayed_reply(*answer);
+    }
+
+    // The node that answers a target without ?node=: a mission's own node, else the first node.
+    std::optional<std::string> node_for(const std::string& target) const {
+        static constexpr std::string_view kMissions = "/api/missions/";
+        std::lock_guard lock(mutex);
+        if (target.starts_with(kMissions)) {
+            const auto id = parse_id(path_of(target).substr(kMissions.size()));
+            for (const auto& [name, node] : nodes) {
+                for (const auto& mission : node.missions) {
+                    if (id && mission.value("id", std::int64_t{0}) == *id)
+                        return name;
+                }
+            }
+        }
+        if (nodes.empty())
+            return std::nullopt;
+        return nodes.begin()->first;
+    }
+
+    json missions_json() const {
+        std::lock_guard lock(mutex);
+        json list = json::array();
+        for (const auto& [name, node] : nodes) {
+            for (json mission : node.missions) {
+                mission["node"] = name;
+                list.push_back(std::move(mission));
+            }
+        }
+        return list;
+    }
+
+    std::string metrics_text() const {
+        std::size_t node_count = 0, client_count = 0;
+        {
+            std::lock_guard lock(mutex);
+            node_count = nodes.size();
+            client_count = clients.size();
+        }
+        return nats_metrics_text(link, "edge") +
+               "# HELP swarmpilot_edge_nodes Nodes whose announcements this edge hears\n"
+               "# TYPE swarmpilot_edge_nodes gauge\nswarmpilot_edge_nodes " +
+               std::to_string(node_count) +
+               "\n# HELP swarmpilot_edge_routed_clients Clients routed to a node\n"
+               "# TYPE swarmpilot_edge_routed_clients gauge\nswarmpilot_edge_routed_clients " +
+               std::to_string(client_count) + "\n";
+    }
+
+    void stop() { timer.cancel(); }
+
+    const std::string id;
+    asio::steady_timer timer;
+    mutable std::mutex mutex;  // what follows, up to the link
+    std::map<std::string, Node> nodes;
+    std::map<std::int64_t, Client> clients;
+    // Each mission's newest frame, for a view that changes between frames.
+    std::map<std::pair<std::string, std::int64_t>, LiveFrame> last_frames;
+    NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses
+};
+
+ClusterEdge::ClusterEdge(asio::io_context& io, const std::string& url, const std::string& name)
+    : impl_(std::make_shared<Impl>(io, url, name)) {
+    impl_->start();
+}
+
+ClusterEdge::~ClusterEdge() {
+    impl_->stop();
+}
+
+std::optional<EdgeRoute> ClusterEdge::route(const proto::Hello& hello, std::string& problem) const {
+    return impl_->route(hello, problem);
+}
+std::optional<EdgeRoute> ClusterEdge::joined_route(std::int64_t client) const {
+    return impl_->joined_route(client);
+}
+void ClusterEdge::forward(std::int64_t client, const EdgeRoute& route,
+                          std::weak_ptr<MissionClient> to,
+                          std::function<void(const std::string&)> gone, std::string_view text) {
+    impl_->forward(client, route, std::move(to), std::move(gone), text);
+}
+void ClusterEdge::forget(std::int64_t client) {
+    impl_->forget(client);
+}
+void ClusterEdge::set_view(std::int64_t client, std::optional<proto::ViewRequest> view) {
+    impl_->set_view(client, std::move(view));
+}
+ApiReply ClusterEdge::relay_api(const ApiRequest& request) {
+    return impl_->relay_api(request);
+}
+nlohmann::json ClusterEdge::missions_json() const {
+    return impl_->missions_json();
+}
+std::string ClusterEdge::metrics_text() const {
+    return impl_->metrics_text();
+}
+const std::string& ClusterEdge::id() const {
+    return impl_->id;
+}
+void ClusterEdge::stop() {
+    impl_->stop();
+}
+
+}  // namespace server

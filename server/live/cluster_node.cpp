@@ -1,0 +1,302 @@
+#include "live/cluster_node.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <charconv>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "live/api_routes.hpp"
+#include "live/cluster_subjects.hpp"
+#include "live/native_session.hpp"
+#include "live/nats_link.hpp"
+#include "live/relayed_api.hpp"
+#include "live/wall_clock.hpp"
+#include "proto/frame.hpp"
+#include "proto/view_frame.hpp"
+
+namespace server {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr auto kAnnounceEvery = std::chrono::seconds(1);
+constexpr auto kEdgeSilence = std::chrono::seconds(5);  // then its clients leave
+constexpr std::size_t kMaxRemoteClients = 100000;
+
+}  // namespace
+
+struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
+    // One client of an edge: what the mission and the replay viewer send it goes to its own
+    // subjects on the edge.
+    class RemoteClient : public MissionClient {
+    public:
+        RemoteClient(std::weak_ptr<Impl> node, std::string subjects)
+            : node_(std::move(node)), subjects_(std::move(subjects)) {}
+
+        void send_control(SharedBytes message) override { publish("ctl", *message); }
+        // Replays only: a live mission sends a relayed member no frames.
+        void send_frame(const LiveFrame& frame) override { publish("frame", *frame.bytes); }
+        void send_view_frame(const LiveFrame& frame, const proto::ViewRequest& view) override {
+            const auto bytes = proto::encode_view_of(*frame.state, view);
+            publish("frame", bytes ? *bytes : *frame.bytes);
+        }
+        void publish(const char* what, std::string_view data) {
+            if (auto node = node_.lock())
+                node->link.publish(subjects_ + "." + what, data);
+        }
+
+        std::unique_ptr<NativeSession> session;
+
+    private:
+        std::weak_ptr<Impl> node_;
+        const std::string subjects_;  // swarmpilot.edge.EDGE.CLIENT
+    };
+
+    // A mission's frames and broadcasts, once for every edge.
+    class Relay : public MissionRelay {
+    public:
+        Relay(std::weak_ptr<Impl> node, std::int64_t mission)
+            : node_(std::move(node)),
+              frame_(subjects::mission(node_.lock()->name, mission, "frame")),
+              ctl_(subjects::mission(node_.lock()->name, mission, "ctl")) {}
+
+        void relay_frame(const LiveFrame& frame) override {
+            auto node = node_.lock();
+            if (node && node->link.connected())
+                node->link.publish(frame_, *frame.bytes);
+        }
+        void relay_broadcast(const SharedBytes& message) override {
+            if (auto node = node_.lock())
+                node->link.publish(ctl_, *message);
+        }
+
+    private:
+        std::weak_ptr<Impl> node_;
+        const std::string frame_, ctl_;
+    };
+
+    Impl(asio::io_context& io, std::shared_ptr<Hub> h, const std::string& url, std::string n)
+        : hub(std::move(h)),
+          name(std::move(n)),
+          instance(subjects::random_hex()),
+          timer(io),
+          link(url, "swarmpilot node " + name, [this] { on_connected(); }) {}
+
+    void start() {
+        link.start();
+        auto weak = weak_from_this();
+        link.subscribe(subjects::node(name) + ".edge.>",
+                       [weak](std::string_view subject, std::string_view data, std::string_view) {
+                           if (auto self = weak.lock())
+                               self->on_edge_message(subject, data);
+                       });
+        link.subscribe(subjects::node(name) + ".api",
+                       [weak](std::string_view, std::string_view data, std::string_view reply) {
+                           if (auto self = weak.lock(); self && !reply.empty())
+                               self->answer_api(data, std::string(reply));
+                       });
+        link.subscribe("swarmpilot.edge.*.alive",
+                       [weak](std::string_view subject, std::string_view, std::string_view) {
+                           if (auto self = weak.lock())
+                               self->seen(subjects::token(subject, 2));
+                       });
+        every_second();
+    }
+
+    // --- edges and their clients ----------------------------------------------------------------
+
+    void on_connected() {
+        // Whatever the edges said while this node was cut off is lost: the silence starts now.
+        std::lock_guard lock(mutex);
+        for (auto& [edge, at] : edges_seen)
+            at = Clock::now();
+    }
+
+    void seen(std::string_view edge) {
+        if (edge.empty())
+            return;
+        std::lock_guard lock(mutex);
+        edges_seen[std::string(edge)] = Clock::now();
+    }
+
+    // swarmpilot.node.NODE.edge.EDGE.VERB, "CLIENT[ TEXT]"
+    void on_edge_message(std::string_view subject, std::string_view data) {
+        const std::string edge(subjects::token(subject, 4));
+        const std::string_view verb = subjects::token(subject, 5);
+        std::int64_t client = 0;
+        const auto [end, error] = std::from_chars(data.data(), data.data() + data.size(), client);
+        if (edge.empty() || error != std::errc() || client <= 0)
+            return;  // not from an edge of ours: nothing to answer to
+        const std::string_view text =
+            end < data.data() + data.size() ? data.substr(end - data.data() + 1) : "";
+        std::lock_guard lock(mutex);
+        if (stopped)
+            return;
+        edges_seen[edge] = Clock::now();
+        const auto key = std::make_pair(edge, client);
+        if (verb == "leave") {
+            clients.erase(key);
+            return;
+        }
+        if (verb != "in")
+            return;
+        auto& entry = clients[key];
+        if (!entry && !(entry = make_client(edge, client))) {
+            clients.erase(key);
+            return;
+        }
+        if (text.size() > hub->options().max_message_bytes) {
+            return entry->session->refuse(proto::ErrorCode::too_large,
+                                          "message larger than " +
+                                              std::to_string(hub->options().max_message_bytes) +
+                                              " bytes");
+        }
+        entry->session->on_text(text);
+    }
+
+    // An edge's /api/sessions... request, answered on the subscription's own thread (a series
+    // or an export may take a while; it holds up nothing else).
+    void answer_api(std::string_view data, const std::string& reply_to) {
+        const auto request = decode_relayed_request(data);
+        std::optional<ApiJob> job;
+        if (request)
+            job = session_api_job(*request, *hub);
+        std::optional<ApiReply> mission;  // /api/missions/ID
+        if (request && !job && request->target.starts_with("/api/missions/"))
+            mission = handle_api(*request, *hub);
+        ApiReply reply;
+        if (job) {
+            reply = (*job)();
+        } else if (mission) {
+            reply = std::move(*mission);
+        } else {
+            reply.status = 404;
+            reply.body = json{{"error", "no such API route on a node"}}.dump() + "\n";
+        }
+        link.publish(reply_to, encode_relayed_reply(std::move(reply)));
+    }
+
+    std::shared_ptr<RemoteClient> make_client(const std::string& edge, std::int64_t client) {
+        if (clients.size() > kMaxRemoteClients)
+            return nullptr;
+        const std::string subjects = subjects::edge_client(edge, client);
+        auto remote = std::make_shared<RemoteClient>(weak_from_this(), subjects);
+        std::weak_ptr<RemoteClient> weak = remote;
+        remote->session = std::make_unique<NativeSession>(
+            *hub, hub->new_client_id(), weak,
+            [weak](SharedBytes message) {
+                if (auto r = weak.lock())
+                    r->send_control(std::move(message));
+            },
+            [weak](proto::Role role) {
+                if (auto r = weak.lock())
+                    r->publish("joined", proto::role_name(role));
+            },
+            true);
+        return remote;
+    }
+
+    void drop_silent_edges() {
+        if (!link.connected())
+            return;  // a cut-off node hears nobody; that says nothing about the edges
+        std::lock_guard lock(mutex);
+        const auto now = Clock::now();
+        for (auto it = edges_seen.begin(); it != edges_seen.end();) {
+            if (now - it->second < kEdgeSilence) {
+                ++it;
+                continue;
+            }
+            std::erase_if(clients, [&](const auto& c) { return c.first.first == it->first; });
+            it = edges_seen.erase(it);
+        }
+    }
+
+    // --- missions
+    // ----------------------------------------------------------------------------------
+
+    void every_second() {
+        relay_new_missions();
+        announce();
+        drop_silent_edges();
+        timer.expires_after(kAnnounceEvery);
+        timer.async_wait([weak = weak_from_this()](boost::system::error_code ec) {
+            auto self = weak.lock();
+            if (!ec && self && !self->stopping())
+                self->every_second();
+        });
+    }
+
+    void relay_new_missions() {
+        for (const auto& mission : hub->missions().all()) {
+            if (relayed.insert(mission->info().id).second)
+                mission->set_relay(std::make_shared<Relay>(weak_from_this(), mission->info().id));
+        }
+    }
+
+    void announce() {
+        json missions = json::array();
+        for (const auto& mission : hub->missions().all())
+            missions.push_back(mission_status_json(mission->status()));
+        link.publish(subjects::node(name) + ".announce",
+                     json{{"node", name}, {"instance", instance}, {"missions", missions}}.dump());
+    }
+
+    bool stopping() {
+        std::lock_guard lock(mutex);
+        return stopped;
+    }
+
+    void stop() {
+        {
+            std::lock_guard lock(mutex);
+            if (stopped)
+                return;
+            stopped = true;
+            clients.clear();
+        }
+        timer.cancel();
+        for (const auto& mission : hub->missions().all())
+            mission->set_relay(nullptr);
+        link.publish(subjects::node(name) + ".bye",
+                     json{{"node", name}, {"instance", instance}}.dump());
+    }
+
+    std::shared_ptr<Hub> hub;
+    const std::string name, instance;
+    asio::steady_timer timer;
+    std::set<std::int64_t> relayed;  // missions with a relay (timer only)
+
+    std::mutex mutex;  // what follows, up to the link
+    std::map<std::pair<std::string, std::int64_t>, std::shared_ptr<RemoteClient>> clients;
+    std::map<std::string, Clock::time_point> edges_seen;
+    bool stopped = false;
+
+    NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses
+};
+
+ClusterNode::ClusterNode(asio::io_context& io, std::shared_ptr<Hub> hub, const std::string& url,
+                         const std::string& name)
+    : impl_(std::make_shared<Impl>(io, std::move(hub), url, name)) {
+    impl_->start();
+}
+
+ClusterNode::~ClusterNode() {
+    impl_->stop();
+}
+
+void ClusterNode::stop() {
+    impl_->stop();
+}
+
+std::string ClusterNode::metrics_text() const {
+    return nats_metrics_text(impl_->link, "node");
+}
+
+}  // namespace server
