@@ -218,8 +218,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         }
     }
 
-    // --- missions
-    // ----------------------------------------------------------------------------------
+    // --- missions --------------------------------------------------------------------------------
 
     void every_second() {
         relay_new_missions();
