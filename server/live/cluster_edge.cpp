@@ -239,10 +239,10 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         for (const auto& [name, node] : nodes) {
             for (const auto& mission : node.missions) {
                 const auto id = mission.value("id", std::int64_t{0});
-                if (!hello.mission || id == *hello.mission)
-                    found.push_back({name, id});
                 if (!hello.mission)
-                    return found.front();
+                    return EdgeRoute{name, id};
+                if (id == *hello.mission)
+                    found.push_back({name, id});
             }
         }
         if (found.size() == 1)
@@ -268,8 +268,8 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         return found->second.route;
     }
 
-    void forward(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
-                 std::function<void(const std::string&)> gone, std::string_view text) {
+    void forward_hello(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
+                       std::function<void(const std::string&)> gone, std::string_view hello) {
         std::lock_guard lock(mutex);
         auto& c = clients[client];
         if (!c.route.node.empty() && c.route.node != route.node)
@@ -277,7 +277,13 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         c.route = route;
         c.to = std::move(to);
         c.gone = std::move(gone);
-        send(client, route.node, text);
+        send(client, route.node, hello);
+    }
+
+    void forward(std::int64_t client, std::string_view text) {
+        std::lock_guard lock(mutex);
+        if (const auto found = clients.find(client); found != clients.end())
+            send(client, found->second.route.node, text);
     }
 
     void send(std::int64_t client, const std::string& node, std::string_view text) {
@@ -408,10 +414,14 @@ std::optional<EdgeRoute> ClusterEdge::route(const proto::Hello& hello, std::stri
 std::optional<EdgeRoute> ClusterEdge::joined_route(std::int64_t client) const {
     return impl_->joined_route(client);
 }
-void ClusterEdge::forward(std::int64_t client, const EdgeRoute& route,
-                          std::weak_ptr<MissionClient> to,
-                          std::function<void(const std::string&)> gone, std::string_view text) {
-    impl_->forward(client, route, std::move(to), std::move(gone), text);
+void ClusterEdge::forward_hello(std::int64_t client, const EdgeRoute& route,
+                                std::weak_ptr<MissionClient> to,
+                                std::function<void(const std::string&)> gone,
+                                std::string_view hello) {
+    impl_->forward_hello(client, route, std::move(to), std::move(gone), hello);
+}
+void ClusterEdge::forward(std::int64_t client, std::string_view text) {
+    impl_->forward(client, text);
 }
 void ClusterEdge::forget(std::int64_t client) {
     impl_->forget(client);

@@ -46,11 +46,14 @@ public:
     // The route of a client whose hello a node has accepted, else nullopt: its later hellos go
     // there too (and are refused there, as on a node's own socket).
     std::optional<EdgeRoute> joined_route(std::int64_t client) const;
-    // Sends `text` (the hello first) for `client` to the route's node. What the node answers goes
-    // to `to`; `gone` (any thread) runs when that node has gone (stopped, restarted or silent),
-    // with the reason, and nothing more comes.
-    void forward(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
-                 std::function<void(const std::string&)> gone, std::string_view text);
+    // Sends a client's `hello` to the route's node. What the node answers goes to `to`; `gone`
+    // (any thread) runs when that node has gone (stopped, restarted or silent), with the reason,
+    // and nothing more comes.
+    void forward_hello(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
+                       std::function<void(const std::string&)> gone, std::string_view hello);
+    // Sends a later message of the client to the node its hello went to; nothing when the
+    // client has no node (none yet, or it has gone).
+    void forward(std::int64_t client, std::string_view text);
     // The client has gone: its node is told and nothing more is sent to it.
     void forget(std::int64_t client);
     // The view a live client wants of its frames (nullopt: all of them).

@@ -102,13 +102,13 @@ private:
         auto& message = std::get<proto::ClientMessage>(parsed);
         if (auto* hello = std::get_if<proto::Hello>(&message))
             return on_hello(*hello, text);
-        if (!route_)
+        if (!said_hello_)
             return refuse(proto::ErrorCode::forbidden, "send hello first");
         if (auto* ping = std::get_if<proto::Ping>(&message))
             return queue_control(make_shared_bytes(proto::make_pong(ping->t, unix_now())));
         if (auto* view = std::get_if<proto::View>(&message); view && live_)
             edge().set_view(id(), view->view);
-        edge().forward(id(), *route_, weak_from_this(), gone_callback(), text);
+        edge().forward(id(), text);
     }
 
     void on_hello(const proto::Hello& hello, const std::string& text) {
@@ -120,13 +120,13 @@ private:
             hub().metrics().count_rejection(proto::ErrorCode::not_found);
             return queue_control(make_shared_bytes(problem));
         }
-        if (!route_) {
+        if (!said_hello_) {
             count_role(hello.role);
             greeted();
             live_ = !hello.replay;
+            said_hello_ = true;
         }
-        route_ = route;
-        edge().forward(id(), *route_, weak_from_this(), gone_callback(), text);
+        edge().forward_hello(id(), *route, weak_from_this(), gone_callback(), text);
     }
 
     // The node has gone: what the client had from it is over.
@@ -143,7 +143,7 @@ private:
         };
     }
 
-    std::optional<EdgeRoute> route_;
+    bool said_hello_ = false;  // to a node; whether it accepted is the node's to say
     bool live_ = false;
 };
 
