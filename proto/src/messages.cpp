@@ -97,6 +97,8 @@ Hello parse_hello(Fields& f) {
     Hello h;
     if (f.has("name"))
         h.name = f.string("name", kMaxNameBytes);
+    if (f.has("node"))
+        h.node = f.string("node", kMaxNameBytes);
     if (f.has("replay")) {
         h.replay = f.integer("replay", 1);
         h.role = Role::replay;
@@ -319,6 +321,8 @@ std::string encode_client_message(const ClientMessage& message) {
                 j["type"] = "hello";
                 if (m.name)
                     j["name"] = *m.name;
+                if (m.node)
+                    j["node"] = *m.node;
                 if (m.replay) {
                     j["replay"] = *m.replay;
                 } else {

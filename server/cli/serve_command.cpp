@@ -91,9 +91,15 @@ CLI::Validator cluster_name_validator() {
         [](const std::string& name) { return cluster_name_problem(name).value_or(""); }, "NAME");
 }
 
-std::string url_of(const ServerOptions& options, std::uint16_t port) {
-    return std::string(options.tls_cert.empty() ? "http" : "https") + "://" +
-           host_for_url(options.host) + ":" + std::to_string(port) + "/";
+// --advertise: a URL, given a final "/" when it lacks one.
+CLI::Validator advertised_url_validator() {
+    return CLI::Validator(
+        [](std::string& url) {
+            if (!url.empty() && !url.ends_with('/'))
+                url += '/';
+            return advertised_url_problem(url).value_or("");
+        },
+        "URL");
 }
 
 void warn_beyond_loopback(const ServerOptions& options, std::uint16_t port) {
@@ -121,8 +127,8 @@ int serve_edge(ServerOptions options) {
         std::cout << "swarmpilot edge serving " << options.web_dir.string()
                   << " for the missions announced on " << options.nats_url << "\n";
         warn_beyond_loopback(options, http.port());
-        std::cout << "console: " << url_of(options, http.port()) << "\n"
-                  << "operator: " << url_of(options, http.port())
+        std::cout << "console: " << console_url(options, http.port()) << "\n"
+                  << "operator: " << console_url(options, http.port())
                   << "?token=<the node's operator token> (the node checks it)\n"
                   << std::flush;
         http.run();
@@ -150,7 +156,7 @@ int serve(ServerOptions options) {
         }
         ensure_descriptors(options);
         HttpServer http(options);
-        const std::string url = url_of(options, http.port());
+        const std::string url = console_url(options, http.port());
         std::cout << "swarmpilot serving " << options.web_dir.string() << ", sessions in "
                   << options.db_path << "\n";
         if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
@@ -303,6 +309,11 @@ void add_edge_command(CLI::App& app, std::function<int()>& run) {
                     "This edge's name in the nodes' view (a random suffix is added)")
         ->check(cluster_name_validator())
         ->capture_default_str();
+    cmd->add_option("--advertise", o.advertise_url,
+                    "The URL browsers reach this edge at, e.g. https://edge1.example.org:8443/, "
+                    "told to the other edges so that a console whose edge goes away moves to "
+                    "another (default: the console URL, none with --host 0.0.0.0 or ::)")
+        ->transform(advertised_url_validator());
     add_socket_options(cmd, o);
 }
 

@@ -222,6 +222,13 @@ ApiReply edge_missions(const ApiRequest& request, ClusterEdge& edge) {
     return json_reply(200, edge.missions_json());
 }
 
+// The edges a console may reconnect to when its own goes: every edge that advertises a URL.
+ApiReply edge_list(const ApiRequest& request, ClusterEdge& edge) {
+    if (request.method != "GET" && request.method != "HEAD")
+        return method_not_allowed("GET, HEAD");
+    return json_reply(200, edge.edges_json());
+}
+
 }  // namespace
 
 std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
@@ -281,6 +288,8 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     }
     if (hub.edge() && path == "/api/missions")
         return edge_missions(request, *hub.edge());
+    if (hub.edge() && path == "/api/edges")
+        return edge_list(request, *hub.edge());
     if (path == "/api/missions") {
         if (request.method == "POST")
             return create_mission(request, hub);

@@ -1,11 +1,14 @@
 #include "live/cluster_edge.hpp"
 
+#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <cctype>
 #include <chrono>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <vector>
 
 #include "live/cluster_subjects.hpp"
@@ -23,8 +26,24 @@ using json = nlohmann::json;
 namespace {
 
 constexpr auto kAliveEvery = std::chrono::seconds(1);
-// A node announces every second; three missed announcements and its missions are gone.
-constexpr auto kNodeSilence = std::chrono::seconds(3);
+// Nodes announce themselves and edges say they are alive every second; three seconds without a
+// word and a node's missions, or an edge's URL, are gone.
+constexpr auto kSilence = std::chrono::seconds(3);
+constexpr std::size_t kMaxPeerOrigins = 1024;
+
+// The origin of a URL as a browser sends it: scheme://host[:port] in lower case, without the
+// scheme's default port.
+std::string origin_of(std::string_view url) {
+    const auto host = url.find("://");
+    std::string origin(url.substr(0, url.find('/', host == url.npos ? 0 : host + 3)));
+    std::transform(origin.begin(), origin.end(), origin.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (origin.starts_with("http://") && origin.ends_with(":80"))
+        origin.resize(origin.size() - 3);
+    if (origin.starts_with("https://") && origin.ends_with(":443"))
+        origin.resize(origin.size() - 4);
+    return origin;
+}
 
 std::string error_text(proto::ErrorCode code, const std::string& message) {
     return proto::make_error_message(code, message, std::nullopt);
@@ -46,6 +65,10 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         Clock::time_point seen;
         json missions;  // as announced, in the node's order
     };
+    struct Peer {
+        std::string url;
+        Clock::time_point seen;
+    };
 
     Impl(asio::io_context& io, const std::string& url, const std::string& name)
         : id(name + "-" + subjects::random_hex().substr(0, 8)),
@@ -66,6 +89,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         link.subscribe("swarmpilot.node.*.bye", handle(&Impl::on_bye));
         link.subscribe("swarmpilot.node.*.m.>", handle(&Impl::on_mission_message));
         link.subscribe(subjects::edge(id) + ".>", handle(&Impl::on_client_message));
+        link.subscribe("swarmpilot.edge.*.alive", handle(&Impl::on_edge_alive));
         every_second();
     }
 
@@ -75,6 +99,50 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         std::lock_guard lock(mutex);
         for (auto& [name, node] : nodes)
             node.seen = Clock::now();
+        for (auto& [name, peer] : peers)
+            peer.seen = Clock::now();
+    }
+
+    // --- other edges ----------------------------------------------------------------------------
+
+    // swarmpilot.edge.EDGE.alive: {"url": URL} from an edge that advertises one, else empty.
+    void on_edge_alive(std::string_view subject, std::string_view data) {
+        const std::string edge(subjects::token(subject, 2));
+        if (edge == id)
+            return;
+        const json alive = json::parse(data, nullptr, false);
+        const json url = alive.is_object() ? alive.value("url", json()) : json();
+        std::lock_guard lock(mutex);
+        if (url.is_string() && !advertised_url_problem(url.get<std::string>())) {
+            peers[edge] = {url.get<std::string>(), Clock::now()};
+            if (peer_origins.size() < kMaxPeerOrigins)
+                peer_origins.insert(origin_of(url.get<std::string>()));
+        } else {
+            peers.erase(edge);
+        }
+    }
+
+    void advertise(std::string url) {
+        std::lock_guard lock(mutex);
+        own_url = std::move(url);
+    }
+
+    bool peer_origin(std::string_view origin) const {
+        std::lock_guard lock(mutex);
+        return peer_origins.contains(origin_of(origin));
+    }
+
+    json edges_json() const {
+        std::lock_guard lock(mutex);
+        std::map<std::string, std::pair<std::string, bool>> all;
+        for (const auto& [edge, peer] : peers)
+            all[edge] = {peer.url, false};
+        if (!own_url.empty())
+            all[id] = {own_url, true};
+        json list = json::array();
+        for (const auto& [edge, entry] : all)
+            list.push_back({{"edge", edge}, {"url", entry.first}, {"self", entry.second}});
+        return list;
     }
 
     void on_announce(std::string_view subject, std::string_view data) {
@@ -127,15 +195,17 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void every_second() {
-        link.publish(subjects::edge(id) + ".alive", "");
+        link.publish(subjects::edge(id) + ".alive", alive_payload());
         if (link.connected()) {
             std::vector<std::string> silent;
             {
                 std::lock_guard lock(mutex);
                 for (const auto& [name, node] : nodes) {
-                    if (Clock::now() - node.seen > kNodeSilence)
+                    if (Clock::now() - node.seen > kSilence)
                         silent.push_back(name);
                 }
+                std::erase_if(
+                    peers, [](const auto& p) { return Clock::now() - p.second.seen > kSilence; });
             }
             for (const auto& name : silent)
                 node_gone(name, "stopped answering");
@@ -145,6 +215,11 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             if (auto self = weak.lock(); self && !ec)
                 self->every_second();
         });
+    }
+
+    std::string alive_payload() const {
+        std::lock_guard lock(mutex);
+        return own_url.empty() ? std::string() : json{{"url", own_url}}.dump();
     }
 
     // --- what nodes send ------------------------------------------------------------------------
@@ -233,29 +308,37 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
                                  "hello: no node of the cluster has announced itself yet");
             return std::nullopt;
         }
+        if (hello.node && !nodes.contains(*hello.node)) {
+            problem = error_text(proto::ErrorCode::not_found,
+                                 "hello.node: no node " + *hello.node + " in the cluster");
+            return std::nullopt;
+        }
+        const auto named = [&](const std::string& name) {
+            return !hello.node || *hello.node == name;
+        };
         if (hello.replay)
-            return EdgeRoute{nodes.begin()->first, 0};
+            return EdgeRoute{hello.node.value_or(nodes.begin()->first), 0};
         std::vector<EdgeRoute> found;
         for (const auto& [name, node] : nodes) {
             for (const auto& mission : node.missions) {
                 const auto id = mission.value("id", std::int64_t{0});
-                if (!hello.mission)
-                    return EdgeRoute{name, id};
-                if (id == *hello.mission)
+                if (named(name) && (!hello.mission || id == *hello.mission))
                     found.push_back({name, id});
             }
         }
-        if (found.size() == 1)
+        if (found.size() == 1 || (!found.empty() && !hello.mission))
             return found.front();
         if (found.empty()) {
-            problem = error_text(
-                proto::ErrorCode::not_found,
-                "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
+            const std::string where = hello.node ? " on node " + *hello.node : "";
+            problem = error_text(proto::ErrorCode::not_found,
+                                 hello.mission ? "hello.mission: no mission " +
+                                                     std::to_string(*hello.mission) + where
+                                               : "hello: no mission runs" + where);
         } else {
             problem = error_text(proto::ErrorCode::bad_value,
                                  "hello.mission: mission " + std::to_string(*hello.mission) +
                                      " runs on several nodes (" + found[0].node + ", " +
-                                     found[1].node + "); connect to one of them");
+                                     found[1].node + "); name one in hello.node");
         }
         return std::nullopt;
     }
@@ -394,6 +477,11 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     mutable std::mutex mutex;  // what follows, up to the link
     std::map<std::string, Node> nodes;
     std::map<std::int64_t, Client> clients;
+    std::string own_url;                // advertised to the other edges; "" for none
+    std::map<std::string, Peer> peers;  // the other edges that advertise a URL
+    // The origins of every URL an edge advertised in this run, kept after the edge has gone: its
+    // pages are still open in browsers, and their consoles reconnect here.
+    std::set<std::string> peer_origins;
     // Each mission's newest frame, for a view that changes between frames.
     std::map<std::pair<std::string, std::int64_t>, LiveFrame> last_frames;
     NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses
@@ -434,6 +522,15 @@ ApiReply ClusterEdge::relay_api(const ApiRequest& request) {
 }
 nlohmann::json ClusterEdge::missions_json() const {
     return impl_->missions_json();
+}
+void ClusterEdge::advertise(std::string url) {
+    impl_->advertise(std::move(url));
+}
+nlohmann::json ClusterEdge::edges_json() const {
+    return impl_->edges_json();
+}
+bool ClusterEdge::peer_origin(std::string_view origin) const {
+    return impl_->peer_origin(origin);
 }
 std::string ClusterEdge::metrics_text() const {
     return impl_->metrics_text();

@@ -4,8 +4,9 @@
 // node that owns their mission and fans that mission's frames, received once over NATS, out to
 // them (edge_connection.cpp). The node decides everything a message means; the edge only routes,
 // applies a client's view to the frames, and tells clients when their node has gone (stopped, or
-// silent for 3 s while the edge is connected). Subjects: cluster_node.hpp. Thread-safe; Asio and
-// nats.h stay in the .cpp file.
+// silent for 3 s while the edge is connected). Edges tell each other the URL browsers reach them
+// at, so that a console can move to another edge when its own goes away. Subjects:
+// cluster_node.hpp. Thread-safe; Asio and nats.h stay in the .cpp file.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -65,6 +66,14 @@ public:
     ApiReply relay_api(const ApiRequest& request);
     // GET /api/missions on an edge: every announced mission, with its node.
     nlohmann::json missions_json() const;
+    // The URL browsers reach this edge at ("" for none), told to the other edges every second.
+    void advertise(std::string url);
+    // GET /api/edges: this edge and every other one heard within 3 s that advertises a URL, as
+    // [{"edge": ID, "url": URL, "self": bool}] by edge id.
+    nlohmann::json edges_json() const;
+    // Whether `origin` (an Origin header) is that of a URL another edge advertised in this run
+    // (also one that has gone since: its pages are open still).
+    bool peer_origin(std::string_view origin) const;
     std::string metrics_text() const;
     const std::string& id() const;
     void stop();  // no more routing; every client is told its node has gone

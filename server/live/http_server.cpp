@@ -15,11 +15,31 @@
 #include "live/http_connection.hpp"
 #include "live/hub.hpp"
 #include "live/listener.hpp"
+#include "live/origin_policy.hpp"
 
 namespace server {
 
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
+
+std::string console_url(const ServerOptions& options, std::uint16_t port) {
+    return std::string(options.tls_cert.empty() ? "http" : "https") + "://" +
+           host_for_url(options.host) + ":" + std::to_string(port) + "/";
+}
+
+namespace {
+
+// What an edge tells the other edges browsers reach it at: --advertise, else its console URL
+// when that names one address (not 0.0.0.0 or ::, which no browser can open).
+std::string advertised_url(const ServerOptions& options, std::uint16_t port) {
+    if (!options.advertise_url.empty())
+        return options.advertise_url;
+    if (options.host == "0.0.0.0" || options.host == "::")
+        return "";
+    return console_url(options, port);
+}
+
+}  // namespace
 
 struct HttpServer::Impl {
     // The signals are caught from construction on, before the URL is printed, so that a SIGTERM
@@ -31,6 +51,7 @@ struct HttpServer::Impl {
         hub = std::make_shared<Hub>(io, options, listener.port());
         if (options.edge) {
             auto edge = std::make_shared<ClusterEdge>(io, options.nats_url, options.cluster_name);
+            edge->advertise(advertised_url(options, listener.port()));
             hub->set_cluster_metrics([edge] { return edge->metrics_text(); });
             hub->set_edge(std::move(edge));
             return;

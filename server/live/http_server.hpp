@@ -8,6 +8,9 @@
 
 namespace server {
 
+// The URL the console is served at: scheme (https with TLS), --host and `port`, ending in "/".
+std::string console_url(const ServerOptions& options, std::uint16_t port);
+
 class HttpServer {
 public:
     // Binds, listens and starts the default mission (options.scenario). Throws std::runtime_error

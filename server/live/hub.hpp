@@ -36,7 +36,9 @@ public:
     // --- for connections (all thread-safe) ---
     const ServerOptions& options() const { return options_; }
     ServerMetrics& metrics() { return metrics_; }
-    bool allows_origin(std::string_view origin) const { return origins_.allows(origin); }
+    // The Origin policy; on an edge, also the origins the cluster's other edges advertise (a
+    // console served by one of them moves here when its own edge goes away).
+    bool allows_origin(std::string_view origin) const;
     std::int64_t new_client_id() { return next_client_id_.fetch_add(1); }
     // False when the server is full (--max-clients) or shutting down: the caller closes.
     bool admit(std::int64_t client, std::weak_ptr<Closable> connection) {

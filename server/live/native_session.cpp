@@ -61,6 +61,12 @@ void NativeSession::on_text(std::string_view text) {
 void NativeSession::on_hello(const proto::Hello& hello) {
     if (greeted())
         return refuse(proto::ErrorCode::bad_value, "hello: already sent on this connection");
+    const bool in_cluster = !hub_.options().nats_url.empty();
+    if (hello.node && (!in_cluster || *hello.node != hub_.options().cluster_name)) {
+        return refuse(proto::ErrorCode::not_found,
+                      !in_cluster ? "hello.node: this server is not part of a cluster"
+                                  : "hello.node: this is node " + hub_.options().cluster_name);
+    }
     if (hello.replay)
         return open_replay(*hello.replay);
     if (hello.role == proto::Role::operator_ &&

@@ -266,4 +266,21 @@ std::optional<std::string> cluster_name_problem(std::string_view name) {
     return std::nullopt;
 }
 
+std::optional<std::string> advertised_url_problem(std::string_view url) {
+    if (url.size() > 256)
+        return "longer than 256 characters";
+    const std::size_t scheme = url.starts_with("https://") ? 8 : url.starts_with("http://") ? 7 : 0;
+    if (scheme == 0)
+        return "must start with http:// or https://";
+    if (url.size() == scheme || url[scheme] == '/' || url[scheme] == ':')
+        return "has no host";
+    for (const char c : url) {
+        if (c <= ' ' || c > '~' || std::string_view("?#@\\\"<>").find(c) != std::string_view::npos)
+            return std::string("'") + c + "' has no place in it";
+    }
+    if (!url.ends_with('/'))
+        return "must end in /";
+    return std::nullopt;
+}
+
 }  // namespace server

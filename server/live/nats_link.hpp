@@ -65,4 +65,9 @@ std::string nats_metrics_text(const NatsLink& link, std::string_view role);
 // [A-Za-z0-9_-], since it is one token of a NATS subject.
 std::optional<std::string> cluster_name_problem(std::string_view name);
 
+// Why `url` cannot be an edge's advertised address (edge --advertise), nullopt when it can: an
+// http:// or https:// URL of at most 256 printable characters, ending in "/", with a host and
+// no credentials, query or fragment.
+std::optional<std::string> advertised_url_problem(std::string_view url);
+
 }  // namespace server

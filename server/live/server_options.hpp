@@ -27,6 +27,9 @@ struct ServerOptions {
     std::string nats_url;  // "" outside a cluster
     std::string cluster_name;
     bool edge = false;
+    // The URL browsers reach an edge at, told to the other edges for consoles that lose theirs
+    // ("": the console URL, unless the edge listens on every address).
+    std::string advertise_url;
 
     int io_threads = 2;    // threads serving sockets and ticking missions, 1 .. 64
     int sim_threads = 1;   // threads for each mission's simulation step, 1 .. 64

@@ -66,7 +66,8 @@ export async function startEdge(natsUrl, extraArgs = []) {
   return spawnServing(['edge', '--port', '0', '--nats', natsUrl, ...extraArgs], () => {});
 }
 
-// Runs a serving subcommand until it prints its console URL; stop() ends it with SIGTERM.
+// Runs a serving subcommand until it prints its console URL; stop() ends it with SIGTERM (or
+// the signal given).
 async function spawnServing(args, cleanup) {
   const bin = process.env.SWARMPILOT_BIN;
   if (!bin) throw new Error('SWARMPILOT_BIN is not set');
@@ -91,10 +92,10 @@ async function spawnServing(args, cleanup) {
     port: Number(new URL(url).port),
     operatorUrl: (hash = '') => `${url}?token=${TEST_TOKEN}${hash}`,
     output: () => output,
-    async stop() {
-      if (child.exitCode === null) {
+    async stop(signal = 'SIGTERM') {
+      if (child.exitCode === null && child.signalCode === null) {
         const exited = new Promise((resolve) => child.once('exit', resolve));
-        child.kill('SIGTERM');
+        child.kill(signal);
         await exited;
       }
       cleanup();

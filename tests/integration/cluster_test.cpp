@@ -35,20 +35,29 @@ json missions_of(std::uint16_t port) {
 }
 
 std::vector<std::string> node_args(const NatsServer& nats, const std::string& db,
-                                   std::vector<std::string> extra = {}) {
+                                   std::vector<std::string> extra = {},
+                                   const std::string& name = "node-a") {
     std::vector<std::string> args = {"--db",   db,         "--operator-token", kTestToken,
-                                     "--nats", nats.url(), "--node-name",      "node-a"};
+                                     "--nats", nats.url(), "--node-name",      name};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
 }
 
-std::unique_ptr<ServerProcess> start_edge(const NatsServer& nats, const std::string& name) {
-    auto edge = std::make_unique<ServerProcess>(
-        "edge", std::vector<std::string>{"--nats", nats.url(), "--edge-name", name}, 20s);
+std::unique_ptr<ServerProcess> start_edge(const NatsServer& nats, const std::string& name,
+                                          std::size_t missions = 1,
+                                          std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"--nats", nats.url(), "--edge-name", name};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto edge = std::make_unique<ServerProcess>("edge", args, 20s);
     // Discovery: the node announces every second.
-    EXPECT_TRUE(within(5s, [&] { return missions_of(edge->port()).size() == 1; }))
+    EXPECT_TRUE(within(5s, [&] { return missions_of(edge->port()).size() == missions; }))
         << edge->output();
     return edge;
+}
+
+json edges_of(std::uint16_t port) {
+    const auto reply = http_get(port, "/api/edges");
+    return reply.status == 200 ? json::parse(reply.body) : json::array();
 }
 
 std::uint64_t tick_of(const std::string& frame) {
@@ -165,7 +174,11 @@ TEST(Cluster, AKilledEdgeLosesOnlyItsClientsAndARestartedNatsServerIsResumedWith
     ASSERT_TRUE(within(3s, [&] { return clients() == 2; }));
 
     c.edge1->stop(SIGKILL);
-    EXPECT_TRUE(tally_frames(on_two, 2s).kept_at_least(99));
+    // Five seconds, 150 ticks: one frame that a busy machine coalesces (latest frame wins) is
+    // within 99 %; an edge held up by the other's death would lose dozens.
+    const auto tally = tally_frames(on_two, 5s);
+    EXPECT_TRUE(tally.kept_at_least(99)) << tally.received << " frames over " << tally.span
+                                         << " ticks, " << tally.missed.size() << " missed";
     // The node notices the silent edge and lets its client go.
     EXPECT_TRUE(within(8s, [&] { return clients() == 1; })) << clients();
 
@@ -332,4 +345,87 @@ TEST(Cluster, AViewOnAnEdgeGivesTheViewFrameANodeGivesAtOnceAlsoWhilePaused) {
     EXPECT_TRUE(decode(from_edge).flags & 2) << "not a view frame";
     EXPECT_LT(from_edge.size(), 88u + 8u * 1000u);
     EXPECT_EQ(without_sent_at(from_edge), without_sent_at(from_node));
+}
+
+TEST(Cluster, TwoNodesRunningMissionOneAreToldApartByTheHellosNode) {
+    NatsServer nats;
+    const std::string dir = fresh_temp_dir("cluster-two-nodes");
+    ServerProcess a(node_args(nats, dir + "/a.db", {"--scenario", "open_field"}, "node-a"));
+    ServerProcess b(node_args(nats, dir + "/b.db", {"--scenario", "zigzag"}, "node-b"));
+    auto edge = start_edge(nats, "edge-one", 2);
+    const json missions = missions_of(edge->port());
+    ASSERT_EQ(missions.size(), 2u);
+    EXPECT_EQ(missions[0]["node"], "node-a");
+    EXPECT_EQ(missions[1]["node"], "node-b");
+    const std::string scenario_b = missions[1]["scenario"];
+    ASSERT_NE(missions[0]["scenario"], scenario_b);
+
+    WsClient client(edge->port());
+    client.send_text(R"({"type":"hello","mission":1})");
+    EXPECT_EQ(error_message(client),
+              "hello.mission: mission 1 runs on several nodes (node-a, node-b); name one in "
+              "hello.node");
+    client.send_text(R"({"type":"hello","mission":1,"node":"node-c"})");
+    EXPECT_EQ(error_message(client), "hello.node: no node node-c in the cluster");
+    client.send_text(R"({"type":"hello","mission":2,"node":"node-b"})");
+    EXPECT_EQ(error_message(client), "hello.mission: no mission 2 on node node-b");
+    client.send_text(R"({"type":"hello","mission":1,"node":"node-b"})");
+    EXPECT_EQ(client.read_type("welcome")["mission"]["scenario"], scenario_b);
+    client.read_frame();
+
+    // A replay and the session API go to the node named, each node's own store.
+    WsClient viewer(edge->port());
+    viewer.send_text(R"({"type":"hello","replay":1,"node":"node-b"})");
+    EXPECT_EQ(viewer.read_type("welcome")["mission"]["scenario"], scenario_b);
+    const auto relayed = http_get(edge->port(), "/api/sessions/1?node=node-b");
+    EXPECT_EQ(relayed.status, 200);
+    EXPECT_EQ(json::parse(relayed.body)["scenario"], scenario_b);
+    EXPECT_EQ(json::parse(http_get(edge->port(), "/api/missions/1?node=node-b").body)["scenario"],
+              scenario_b);
+
+    // A node refuses a hello meant for another, and a server outside a cluster any.
+    WsClient direct(a.port());
+    direct.send_text(R"({"type":"hello","node":"node-b"})");
+    EXPECT_EQ(error_message(direct), "hello.node: this is node node-a");
+    direct.send_text(R"({"type":"hello","node":"node-a"})");
+    EXPECT_EQ(direct.read_type("welcome")["mission"]["scenario"], missions[0]["scenario"]);
+    ServerProcess alone({"--db", dir + "/alone.db"});
+    WsClient outside(alone.port());
+    outside.send_text(R"({"type":"hello","node":"node-a"})");
+    EXPECT_EQ(error_message(outside), "hello.node: this server is not part of a cluster");
+}
+
+TEST(Cluster, EdgesListEachOtherForConsolesAndAcceptEachOthersPagesAfterTheyGo) {
+    Cluster c;
+    auto far = start_edge(c.nats, "edge-far", 1, {"--advertise", "https://Edge3.example.org:8443"});
+    const auto listed = [&](std::size_t count) {
+        return within(5s, [&] { return edges_of(c.edge1->port()).size() == count; });
+    };
+    ASSERT_TRUE(listed(3)) << edges_of(c.edge1->port()).dump();
+    const json edges = edges_of(c.edge1->port());
+    int own = 0;
+    for (const auto& e : edges) {
+        const std::string url = e["url"];
+        if (e["self"] == true) {
+            ++own;
+            EXPECT_EQ(url, "http://127.0.0.1:" + std::to_string(c.edge1->port()) + "/");
+        }
+        EXPECT_TRUE(url == "https://Edge3.example.org:8443/" ||
+                    url.starts_with("http://127.0.0.1:"))
+            << url;
+    }
+    EXPECT_EQ(own, 1);
+    // A page of the far edge may open a socket here; a page of another site may not.
+    EXPECT_EQ(websocket_upgrade_status(c.edge1->port(), "https://edge3.example.org:8443"), 101);
+    EXPECT_EQ(websocket_upgrade_status(c.edge1->port(), "https://edge4.example.org:8443"), 403);
+    far->stop(SIGKILL);
+    EXPECT_TRUE(listed(2)) << edges_of(c.edge1->port()).dump();
+    EXPECT_EQ(websocket_upgrade_status(c.edge1->port(), "https://edge3.example.org:8443"), 101);
+    // A node lists no edges; a bad --advertise stops the edge with the reason.
+    EXPECT_EQ(http_get(c.node->port(), "/api/edges").status, 404);
+    const auto bad = run_swarmpilot("edge --nats " + c.nats.url() + " --advertise ftp://x/");
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.output.find("--advertise: must start with http:// or https://"),
+              std::string::npos)
+        << bad.output;
 }

@@ -1,5 +1,5 @@
 // The console's entry point. Routes: #/ (home), #/live/ID (a live mission), #/review/ID (a
-// recorded session). Each route change reloads the page, so that a view never inherits another's
+// recorded session); in a cluster either may name the node that owns it, #/live/ID@NODE. Each route change reloads the page, so that a view never inherits another's
 // state. The operator token comes from ?token= in the URL; it is kept in this tab's
 // sessionStorage and taken out of the address bar, so that it does not end up in bookmarks,
 // screenshots or the history.
@@ -8,6 +8,7 @@ import { HomeView } from './home_view.js';
 import { LiveView } from './live_view.js';
 import { ReviewView } from './review_view.js';
 import { $ } from './dom.js';
+import { nodeQuery } from './cluster.js';
 
 
 function takeToken() {
@@ -30,7 +31,7 @@ function defaultName(token) {
 async function main() {
   const token = takeToken();
   const name = defaultName(token);
-  const [, kind, id] = location.hash.match(/^#\/(live|review)\/(\d+)/) ?? [];
+  const [, kind, id, node] = location.hash.match(/^#\/(live|review)\/(\d+)(?:@([A-Za-z0-9_-]{1,64}))?/) ?? [];
   window.addEventListener('hashchange', () => location.reload());
   if (!kind) {
     new HomeView({ token }).start();
@@ -38,13 +39,13 @@ async function main() {
   }
   $('mission-view').hidden = false;
   if (kind === 'live') {
-    const view = new LiveView({ missionId: Number(id), token, name });
+    const view = new LiveView({ missionId: Number(id), node, token, name });
     view.start();
-    const response = await fetch(`/api/missions/${id}`);
+    const response = await fetch(`/api/missions/${id}${nodeQuery(node)}`);
     if (response.ok) view.setWorld((await response.json()).scenario_json);
     else view.showError(`mission ${id}: ${(await response.json()).error}`);
   } else {
-    const view = new ReviewView({ sessionId: Number(id), name });
+    const view = new ReviewView({ sessionId: Number(id), node, name });
     try {
       await view.load();
       view.start();

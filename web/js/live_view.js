@@ -10,9 +10,10 @@ import { $ } from './dom.js';
 const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
 
 export class LiveView extends MissionView {
-  constructor({ missionId, token, name }) {
+  constructor({ missionId, node, token, name }) {
     super({ name });
     this.missionId = missionId;
+    this.node = node;
     this.token = token;
     this.seq = 0;
     this.paused = false;
@@ -44,8 +45,9 @@ export class LiveView extends MissionView {
 
   hello() {
     const name = this.name || undefined;
-    if (this.token) return buildHello({ role: 'operator', token: this.token, name, mission: this.missionId });
-    return buildHello({ role: 'observer', name, mission: this.missionId });
+    const where = { name, mission: this.missionId, node: this.node };
+    if (this.token) return buildHello({ role: 'operator', token: this.token, ...where });
+    return buildHello({ role: 'observer', ...where });
   }
 
   isPilot() {

@@ -167,9 +167,9 @@ function canonical(fields) {
   return JSON.stringify(out);
 }
 
-export function buildHello({ role = 'observer', token, name, mission, replay } = {}) {
-  if (replay !== undefined) return canonical({ type: 'hello', name, replay });
-  return canonical({ type: 'hello', role, token, name, mission });
+export function buildHello({ role = 'observer', token, name, mission, replay, node } = {}) {
+  if (replay !== undefined) return canonical({ type: 'hello', name, node, replay });
+  return canonical({ type: 'hello', role, token, name, node, mission });
 }
 
 export function buildCommand(seq, { dSpeed = 0, dZones = 0, dAngleDeg = 0 } = {}) {

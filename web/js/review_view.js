@@ -6,12 +6,14 @@ import { buildHello, buildReplay } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { Timeline } from './timeline.js';
 import { $ } from './dom.js';
+import { nodeQuery } from './cluster.js';
 
 
 export class ReviewView extends MissionView {
-  constructor({ sessionId, name }) {
+  constructor({ sessionId, node, name }) {
     super({ name });
     this.sessionId = sessionId;
+    this.node = node;
     this.status = null;
     this.timeline = null;
     this.divergence = null;
@@ -19,7 +21,7 @@ export class ReviewView extends MissionView {
     $('review-panel').hidden = false;
     $('timeline-box').hidden = false;
     for (const el of document.querySelectorAll('.pilot-only')) el.hidden = true;
-    $('export-csv').href = `/api/sessions/${sessionId}/export.csv?every=30`;
+    $('export-csv').href = `/api/sessions/${sessionId}/export.csv?every=30${node ? `&node=${node}` : ''}`;
     $('export-csv').download = `session-${sessionId}.csv`;
     $('replay-play').onclick = () => this.replay(this.status?.playing ? 'pause' : 'play');
     $('replay-back').onclick = () => this.replay('step', { ticks: -1 });
@@ -38,7 +40,7 @@ export class ReviewView extends MissionView {
   }
 
   hello() {
-    return buildHello({ replay: this.sessionId, name: this.name || undefined });
+    return buildHello({ replay: this.sessionId, name: this.name || undefined, node: this.node });
   }
 
   joinedLabel() {
@@ -52,7 +54,7 @@ export class ReviewView extends MissionView {
   // The session's record and its series (the series re-simulates the session on the server the
   // first time, which can take a while for a long one).
   async load() {
-    const response = await fetch(`/api/sessions/${this.sessionId}`);
+    const response = await fetch(`/api/sessions/${this.sessionId}${nodeQuery(this.node)}`);
     if (!response.ok) throw new Error(`session ${this.sessionId}: ${(await response.json()).error ?? response.status}`);
     const session = await response.json();
     this.session = session;
@@ -71,7 +73,7 @@ export class ReviewView extends MissionView {
   }
 
   async loadSeries() {
-    const response = await fetch(`/api/sessions/${this.sessionId}/series`);
+    const response = await fetch(`/api/sessions/${this.sessionId}/series${nodeQuery(this.node)}`);
     if (!response.ok) {
       this.showVerification(null, 'series unavailable');
       return;

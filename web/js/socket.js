@@ -1,8 +1,10 @@
 // The console's WebSocket to /ws: sends `hello` on every (re)connect, reconnects after a server
-// restart or a lost link with a growing delay (0.5 s doubling to 5 s), measures the round trip
-// with a `ping` every 2 s, and hands JSON messages and binary state frames to its owner.
+// restart or a lost link with a growing delay (0.5 s doubling to 5 s), on an edge of a cluster
+// through the next edge of its ring, measures the round trip with a `ping` every 2 s, and hands
+// JSON messages and binary state frames to its owner.
 
 import { buildPing, PROTOCOL_VERSION } from './proto.js';
+import { EdgeRing } from './cluster.js';
 
 const PING_EVERY_MS = 2000;
 const FIRST_RETRY_MS = 500;
@@ -19,19 +21,18 @@ export class SwarmSocket {
     this.rttMs = null;
     this.pingTimer = null;
     this.retryTimer = null;
-  }
-
-  url() {
-    return `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+    this.edges = new EdgeRing();
   }
 
   start() {
     this.stopped = false;
+    this.edges.start();
     this.connect();
   }
 
   stop() {
     this.stopped = true;
+    this.edges.stop();
     clearTimeout(this.retryTimer);
     clearInterval(this.pingTimer);
     if (this.ws) this.ws.close(1000);
@@ -46,8 +47,8 @@ export class SwarmSocket {
   }
 
   connect() {
-    this.onState('connecting');
-    const ws = new WebSocket(this.url());
+    this.onState('connecting', this.edges.name() ? `via ${this.edges.name()}` : undefined);
+    const ws = new WebSocket(this.edges.socketUrl());
     ws.binaryType = 'arraybuffer';
     this.ws = ws;
     ws.onopen = () => {
@@ -67,8 +68,11 @@ export class SwarmSocket {
       }
       if (message.type === 'welcome') {
         this.retryMs = FIRST_RETRY_MS;
-        if (message.protocol > PROTOCOL_VERSION) this.onState('joined', 'the server speaks a newer protocol');
-        else this.onState('joined');
+        const notes = [
+          message.protocol > PROTOCOL_VERSION ? 'the server speaks a newer protocol' : '',
+          this.edges.name() ? `via ${this.edges.name()}` : '',
+        ].filter(Boolean);
+        this.onState('joined', notes.join('; '));
       }
       if (message.type === 'pong') this.rttMs = performance.now() - message.t;
       this.onMessage(message);
@@ -77,7 +81,8 @@ export class SwarmSocket {
       clearInterval(this.pingTimer);
       if (this.ws !== ws || this.stopped) return;
       const why = event.code === 1013 ? 'the server is full' : event.code === 1001 ? 'the server shut down' : `closed (${event.code})`;
-      this.onState('reconnecting', `${why}; retrying in ${(this.retryMs / 1000).toFixed(1)} s`);
+      const via = this.edges.advance() ? ` via ${this.edges.name() || 'this page\'s edge'}` : '';
+      this.onState('reconnecting', `${why}; retrying${via} in ${(this.retryMs / 1000).toFixed(1)} s`);
       this.retryTimer = setTimeout(() => this.connect(), this.retryMs);
       this.retryMs = Math.min(LAST_RETRY_MS, this.retryMs * 2);
     };

@@ -34,6 +34,9 @@ struct Hello {
     std::optional<std::string> name;
     std::optional<std::int64_t> mission;
     std::optional<std::int64_t> replay;  // set: a replay viewer
+    // In a cluster, the node that owns the mission or the session (names as --node-name takes
+    // them); a node refuses a hello meant for another, a server outside a cluster any.
+    std::optional<std::string> node;
 };
 struct Command {
     std::int64_t seq = 0;

@@ -27,9 +27,13 @@ proto::ClientMessage ok(const std::string& text) {
 
 TEST(Messages, EveryClientMessageRoundTrips) {
     const std::vector<proto::ClientMessage> messages = {
-        proto::Hello{proto::Role::observer, std::nullopt, "Ana", std::nullopt, std::nullopt},
-        proto::Hello{proto::Role::operator_, "tok", std::nullopt, 2, std::nullopt},
-        proto::Hello{proto::Role::replay, std::nullopt, std::nullopt, std::nullopt, 9},
+        proto::Hello{proto::Role::observer, std::nullopt, "Ana", std::nullopt, std::nullopt,
+                     std::nullopt},
+        proto::Hello{proto::Role::operator_, "tok", std::nullopt, 2, std::nullopt, std::nullopt},
+        proto::Hello{proto::Role::replay, std::nullopt, std::nullopt, std::nullopt, 9,
+                     std::nullopt},
+        proto::Hello{proto::Role::observer, std::nullopt, std::nullopt, 1, std::nullopt, "b-2"},
+        proto::Hello{proto::Role::replay, std::nullopt, std::nullopt, std::nullopt, 4, "b-2"},
         proto::Command{7, {0.02, -0.05, -3.5}},
         proto::TakeControl{},
         proto::ReleaseControl{},
@@ -115,6 +119,8 @@ TEST(Messages, MalformedInputsGetTheirDocumentedErrors) {
         {"{\"type\": \"hello\", \"role\": \"operator\", \"token\": \"" + std::string(129, 't') +
              "\"}",
          ErrorCode::bad_value, "hello.token: longer than 128 bytes"},
+        {"{\"type\": \"hello\", \"node\": 5}", ErrorCode::bad_value,
+         "hello.node: must be a string"},
         {"{\"type\": \"hello\", \"mission\": 0}", ErrorCode::bad_value,
          "hello.mission: must be >= 1"},
         {"{\"type\": \"hello\", \"replay\": \"x\"}", ErrorCode::bad_value,
