@@ -413,15 +413,16 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             reply.body = json{{"error", "no node of the cluster is known"}}.dump() + "\n";
             return reply;
         }
-        const auto answer =
-            link.request(subjects::node(*node) + ".api", encode_relayed_request(request), 10000);
-        if (!answer) {
+        RelayedReplyReader reader(std::filesystem::temp_directory_path());
+        link.request_parts(subjects::node(*node) + ".api", encode_relayed_request(request), 10000,
+                           [&](std::string_view part) { return reader.add(part); });
+        if (!reader.started()) {
             reply.status = 504;
             reply.body =
                 json{{"error", "node " + *node + " did not answer within 10 s"}}.dump() + "\n";
             return reply;
         }
-        return decode_relayed_reply(*answer);
+        return reader.finish();
     }
 
     // The node that answers a target without ?node=: a mission's own node, else the first node.

@@ -180,7 +180,8 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             reply.status = 404;
             reply.body = json{{"error", "no such API route on a node"}}.dump() + "\n";
         }
-        link.publish(reply_to, encode_relayed_reply(std::move(reply)));
+        send_relayed_reply(std::move(reply),
+                           [&](std::string_view part) { return link.publish(reply_to, part); });
     }
 
     std::shared_ptr<RemoteClient> make_client(const std::string& edge, std::int64_t client) {

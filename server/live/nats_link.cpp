@@ -205,16 +205,31 @@ bool NatsLink::publish(const std::string& subject, std::string_view data,
                                          data.data(), size) == NATS_OK;
 }
 
-std::optional<std::string> NatsLink::request(const std::string& subject, std::string_view data,
-                                             int timeout_ms) {
-    natsMsg* reply = nullptr;
-    if (natsConnection_Request(&reply, impl_->connection, subject.c_str(), data.data(),
-                               static_cast<int>(data.size()), timeout_ms) != NATS_OK)
-        return std::nullopt;
-    std::string answer(natsMsg_GetData(reply),
-                       static_cast<std::size_t>(natsMsg_GetDataLength(reply)));
-    natsMsg_Destroy(reply);
-    return answer;
+bool NatsLink::request_parts(const std::string& subject, std::string_view data, int timeout_ms,
+                             const std::function<bool(std::string_view)>& part) {
+    natsInbox* inbox = nullptr;
+    natsSubscription* inbox_sub = nullptr;
+    bool answered = natsInbox_Create(&inbox) == NATS_OK &&
+                    natsConnection_SubscribeSync(&inbox_sub, impl_->connection, inbox) == NATS_OK;
+    // A long answer arrives faster than it is stored: let the parts wait here, not be dropped.
+    answered =
+        answered && natsSubscription_SetPendingLimits(inbox_sub, 1 << 16, 1 << 30) == NATS_OK;
+    answered = answered &&
+               natsConnection_PublishRequest(impl_->connection, subject.c_str(), inbox, data.data(),
+                                             static_cast<int>(data.size())) == NATS_OK;
+    for (bool more = answered; more;) {
+        natsMsg* message = nullptr;
+        if (natsSubscription_NextMsg(&message, inbox_sub, timeout_ms) != NATS_OK) {
+            answered = false;
+            break;
+        }
+        more = part(std::string_view(natsMsg_GetData(message),
+                                     static_cast<std::size_t>(natsMsg_GetDataLength(message))));
+        natsMsg_Destroy(message);
+    }
+    natsSubscription_Destroy(inbox_sub);
+    natsInbox_Destroy(inbox);
+    return answered;
 }
 
 bool NatsLink::connected() const {

@@ -45,10 +45,12 @@ public:
     // simply lost, which latest-frame-wins allows.
     bool publish(const std::string& subject, std::string_view data,
                  const std::string& reply = std::string());
-    // Sends a request and waits up to `timeout_ms` for the answer; nullopt when none came.
-    // Blocks: call it from a background job, never from a socket thread or a handler.
-    std::optional<std::string> request(const std::string& subject, std::string_view data,
-                                       int timeout_ms);
+    // Sends a request whose answer comes in one or more messages and hands each to `part`, in
+    // order, until it returns false; false when a message did not come within `timeout_ms` of
+    // the request or of the one before. Blocks: call it from a background job, never from a
+    // socket thread or a handler.
+    bool request_parts(const std::string& subject, std::string_view data, int timeout_ms,
+                       const std::function<bool(std::string_view)>& part);
     bool connected() const;
     NatsCounts counts() const;
 

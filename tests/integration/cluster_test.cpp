@@ -429,3 +429,34 @@ TEST(Cluster, EdgesListEachOtherForConsolesAndAcceptEachOthersPagesAfterTheyGo) 
               std::string::npos)
         << bad.output;
 }
+
+TEST(Cluster, AnExportLargerThanOneNatsMessageCrossesAnEdgeWhole) {
+    NatsServer nats;
+    ServerProcess node(node_args(nats, fresh_temp_dir("cluster-export") + "/node.db",
+                                 {"--scenario", temp_scenario("export_field", 1000)}));
+    auto edge = start_edge(nats, "edge-one");
+    {
+        WsClient pilot(node.port());
+        become_pilot(pilot, "pilot");
+        std::this_thread::sleep_for(2s);
+        pilot.send_text(R"({"type":"mission","action":"reset"})");  // session 1 ends
+        pilot.read_type("event");
+    }
+    // The recorder stores the session's last rows and its end together, a moment after the reset.
+    ASSERT_TRUE(within(5s, [&] {
+        const auto session = http_get(node.port(), "/api/sessions/1");
+        return session.status == 200 && !json::parse(session.body)["end_reason"].is_null();
+    }));
+    for (const std::string target :
+         {"/api/sessions/1/export.csv?every=1", "/api/sessions/1/export.mcap"}) {
+        const auto direct = http_get(node.port(), target);
+        const auto relayed = http_get(edge->port(), target);
+        ASSERT_EQ(direct.status, 200) << target;
+        EXPECT_EQ(relayed.status, 200) << target << ": " << relayed.body.substr(0, 200);
+        EXPECT_GT(direct.body.size(), 1'048'576u) << target << ": fits one NATS message";
+        EXPECT_TRUE(relayed.body == direct.body)
+            << target << ": " << relayed.body.size() << " bytes relayed, " << direct.body.size()
+            << " on the node";
+        EXPECT_NE(relayed.headers.find("attachment"), std::string::npos) << relayed.headers;
+    }
+}

@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "live/cluster_subjects.hpp"
 #include "live/nats_link.hpp"
@@ -12,12 +14,34 @@
 
 using namespace server;
 
+namespace {
+
+std::string read_whole(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+}  // namespace
+
 TEST(ClusterNames, AreOneSubjectTokenOfSafeCharacters) {
     EXPECT_FALSE(cluster_name_problem("node-1_a"));
     EXPECT_TRUE(cluster_name_problem(""));
     EXPECT_TRUE(cluster_name_problem(std::string(65, 'a')));
     for (const char* bad : {"a.b", "a*", "a>", "a b", "ä"})
         EXPECT_TRUE(cluster_name_problem(bad)) << bad;
+}
+
+TEST(AdvertisedUrls, AreHttpUrlsWithAHostAndNothingAfterThePath) {
+    EXPECT_FALSE(advertised_url_problem("http://127.0.0.1:8081/"));
+    EXPECT_FALSE(advertised_url_problem("https://edge-1.example.org/swarm/"));
+    EXPECT_EQ(advertised_url_problem("ftp://x/"), "must start with http:// or https://");
+    EXPECT_EQ(advertised_url_problem("http:///"), "has no host");
+    EXPECT_EQ(advertised_url_problem("http://x"), "must end in /");
+    for (const char* bad : {"http://u:p@x/", "http://x/?a=1/", "http://x/#f/", "http://x y/"})
+        EXPECT_TRUE(advertised_url_problem(bad)) << bad;
+    EXPECT_TRUE(advertised_url_problem("http://" + std::string(250, 'a') + "/"));
 }
 
 TEST(ClusterSubjects, AreMadeAndReadInOnePlace) {
@@ -30,6 +54,42 @@ TEST(ClusterSubjects, AreMadeAndReadInOnePlace) {
     EXPECT_EQ(subjects::edge_client("e-1", 7) + ".ctl", "swarmpilot.edge.e-1.7.ctl");
 }
 
+namespace {
+
+// The messages send_relayed_reply makes of `reply`.
+std::vector<std::string> messages_of(ApiReply reply) {
+    std::vector<std::string> messages;
+    send_relayed_reply(std::move(reply), [&](std::string_view m) {
+        messages.emplace_back(m);
+        return true;
+    });
+    return messages;
+}
+
+// The reply a reader puts together from `messages`, its file (if any) read in and deleted.
+ApiReply crossed(const std::vector<std::string>& messages, const std::filesystem::path& spool) {
+    RelayedReplyReader reader(spool);
+    for (const auto& m : messages) {
+        if (!reader.add(m))
+            break;
+    }
+    ApiReply reply = reader.finish();
+    if (!reply.file.empty()) {
+        reply.body = read_whole(reply.file);
+        std::filesystem::remove(reply.file);
+    }
+    return reply;
+}
+
+std::filesystem::path scratch(const std::string& tag) {
+    const auto dir = std::filesystem::temp_directory_path() / ("swarmpilot-relayed-api-" + tag);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+}  // namespace
+
 TEST(RelayedApi, ARequestAndAReplyCrossUnchanged) {
     ApiRequest request;
     request.method = "GET";
@@ -41,37 +101,66 @@ TEST(RelayedApi, ARequestAndAReplyCrossUnchanged) {
     EXPECT_FALSE(decode_relayed_request("{\"method\":1}"));
     EXPECT_FALSE(decode_relayed_request("not json"));
 
+    const auto spool = scratch("small");
     ApiReply reply;
     reply.status = 404;
     reply.content_type = "text/csv";
     reply.download_name = "a.csv";
     reply.body = std::string("line one\nline two\n\0binary", 26);
-    const ApiReply crossed = decode_relayed_reply(encode_relayed_reply(reply));
-    EXPECT_EQ(crossed.status, 404);
-    EXPECT_EQ(crossed.content_type, "text/csv");
-    EXPECT_EQ(crossed.download_name, "a.csv");
-    EXPECT_EQ(crossed.body, reply.body);
-    EXPECT_EQ(decode_relayed_reply("garbage").status, 502);
-    EXPECT_EQ(decode_relayed_reply("{\"status\":\"x\"}\nbody").status, 502);
+    const auto messages = messages_of(reply);
+    ASSERT_EQ(messages.size(), 1u);
+    const ApiReply back_reply = crossed(messages, spool);
+    EXPECT_EQ(back_reply.status, 404);
+    EXPECT_EQ(back_reply.content_type, "text/csv");
+    EXPECT_EQ(back_reply.download_name, "a.csv");
+    EXPECT_EQ(back_reply.body, reply.body);
+    EXPECT_TRUE(back_reply.file.empty()) << "one part stays in memory";
+    EXPECT_EQ(crossed({"garbage"}, spool).status, 502);
+    EXPECT_EQ(crossed({"{\"status\":\"x\"}\nbody"}, spool).status, 502);
+    EXPECT_EQ(crossed({}, spool).status, 502);
+    EXPECT_TRUE(std::filesystem::is_empty(spool));
+    std::filesystem::remove_all(spool);
 }
 
-TEST(RelayedApi, AFileIsReadInAndDeletedAndOneTooLargeBecomesA502) {
-    const auto dir = std::filesystem::temp_directory_path() / "swarmpilot-relayed-api-test";
-    std::filesystem::create_directories(dir);
-    ApiReply small;
-    small.file = dir / "small.mcap";
-    std::ofstream(small.file) << "MCAP bytes";
-    EXPECT_EQ(decode_relayed_reply(encode_relayed_reply(small)).body, "MCAP bytes");
-    EXPECT_FALSE(std::filesystem::exists(small.file));
-
+TEST(RelayedApi, ALargeFileCrossesInPartsToAFileAndAShortAnswerIsA502) {
+    const auto dir = scratch("large");
+    const auto spool = scratch("large-spool");
+    std::string body;
+    for (std::size_t i = 0; body.size() < 2 * kRelayedPartBytes + 12345; ++i)
+        body += std::to_string(i * 7919) + (i % 3 ? "," : "\n");
     ApiReply large;
-    large.file = dir / "large.mcap";
-    std::ofstream(large.file) << std::string(kMaxRelayedBody + 1, 'x');
-    const ApiReply refused = decode_relayed_reply(encode_relayed_reply(large));
-    EXPECT_EQ(refused.status, 502);
-    EXPECT_NE(refused.body.find("larger than the cluster carries"), std::string::npos);
-    EXPECT_FALSE(std::filesystem::exists(large.file));
+    large.file = dir / "large.csv";
+    large.content_type = "text/csv";
+    large.download_name = "session-1.csv";
+    std::ofstream(large.file, std::ios::binary) << body;
+    const auto messages = messages_of(large);
+    EXPECT_FALSE(std::filesystem::exists(large.file)) << "the node's file is deleted once sent";
+    ASSERT_EQ(messages.size(), 3u);
+    for (const auto& m : messages)
+        EXPECT_LE(m.size(), kRelayedPartBytes + 200);
+    {
+        RelayedReplyReader reader(spool);
+        EXPECT_TRUE(reader.add(messages[0]));
+        EXPECT_TRUE(reader.add(messages[1]));
+        EXPECT_FALSE(reader.add(messages[2]));
+        ApiReply whole = reader.finish();
+        ASSERT_FALSE(whole.file.empty());
+        EXPECT_EQ(whole.download_name, "session-1.csv");
+        EXPECT_EQ(read_whole(whole.file), body);
+        std::filesystem::remove(whole.file);
+    }
+    // Two of three parts: a 502 that says so, and no file left behind.
+    const ApiReply shortened = crossed({messages[0], messages[1]}, spool);
+    EXPECT_EQ(shortened.status, 502);
+    EXPECT_NE(shortened.body.find("stopped after 2 of 3 parts"), std::string::npos)
+        << shortened.body;
+    EXPECT_TRUE(std::filesystem::is_empty(spool));
+    // A file that is not there any more is answered, not sent half.
+    ApiReply gone;
+    gone.file = dir / "gone.csv";
+    EXPECT_EQ(crossed(messages_of(gone), spool).status, 502);
     std::filesystem::remove_all(dir);
+    std::filesystem::remove_all(spool);
 }
 
 TEST(NatsLink, RefusesCredentialsInTheUrlAndAMalformedUrl) {
