@@ -3,11 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "proto_vectors.hpp"
+#include "server_process.hpp"
+
+using testing_support::read_file;
 
 namespace {
 
@@ -25,13 +26,6 @@ proto::StateFrame frame_of(std::size_t n) {
                             static_cast<std::uint8_t>(i % 8)});
     }
     return f;
-}
-
-std::string read_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
 }
 
 }  // namespace

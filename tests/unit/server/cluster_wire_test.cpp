@@ -4,26 +4,16 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "live/cluster_subjects.hpp"
 #include "live/nats_link.hpp"
 #include "live/relayed_api.hpp"
+#include "server_process.hpp"
 
 using namespace server;
-
-namespace {
-
-std::string read_whole(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-}  // namespace
+using testing_support::read_file;
 
 TEST(ClusterNames, AreOneSubjectTokenOfSafeCharacters) {
     EXPECT_FALSE(cluster_name_problem("node-1_a"));
@@ -75,7 +65,7 @@ ApiReply crossed(const std::vector<std::string>& messages, const std::filesystem
     }
     ApiReply reply = reader.finish();
     if (!reply.file.empty()) {
-        reply.body = read_whole(reply.file);
+        reply.body = read_file(reply.file);
         std::filesystem::remove(reply.file);
     }
     return reply;
@@ -146,7 +136,7 @@ TEST(RelayedApi, ALargeFileCrossesInPartsToAFileAndAShortAnswerIsA502) {
         ApiReply whole = reader.finish();
         ASSERT_FALSE(whole.file.empty());
         EXPECT_EQ(whole.download_name, "session-1.csv");
-        EXPECT_EQ(read_whole(whole.file), body);
+        EXPECT_EQ(read_file(whole.file), body);
         std::filesystem::remove(whole.file);
     }
     // Two of three parts: a 502 that says so, and no file left behind.
