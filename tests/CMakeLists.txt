@@ -98,7 +98,7 @@ set_tests_properties(browser.console PROPERTIES LABELS browser TIMEOUT 300
 # Interop with the peers' own libraries, from npm and pinned in browser/package-lock.json:
 # Foxglove's FoxgloveClient (@foxglove/ws-protocol) on the live socket, @mcap/core's indexed reader
 # on an exported session. Each starts its own server.
-foreach(peer foxglove_live mcap_export tls)
+foreach(peer foxglove_live foxglove_edge mcap_export tls)
   add_test(NAME interop.${peer}
            COMMAND ${NODE_EXECUTABLE} --test --test-reporter=spec
                    ${CMAKE_CURRENT_SOURCE_DIR}/browser/interop/${peer}.mjs)

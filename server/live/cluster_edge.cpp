@@ -14,6 +14,7 @@
 #include "live/cluster_subjects.hpp"
 #include "live/nats_link.hpp"
 #include "live/relayed_api.hpp"
+#include "live/relayed_foxglove.hpp"
 #include "live/request_target.hpp"
 #include "proto/frame.hpp"
 
@@ -56,8 +57,9 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         EdgeRoute route;
         std::weak_ptr<MissionClient> to;
         std::function<void(const std::string&)> gone;
-        bool joined = false;  // the node accepted its hello
-        bool live = false;    // joined a live mission: gets that mission's frames from here
+        bool joined = false;    // the node accepted its hello
+        bool live = false;      // joined a live mission: gets that mission's frames from here
+        bool foxglove = false;  // a Foxglove client: gets the Foxglove extras, not the frames
         std::optional<proto::ViewRequest> view;
     };
     struct Node {
@@ -236,6 +238,14 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         const auto is_member = [&](const Client& c) {
             return c.live && c.route.mission == mission && c.route.node == node;
         };
+        if (what == "fox") {
+            const LiveFrame extras{nullptr, nullptr, decode_foxglove_tick(data)};
+            for (const auto& [client, c] : clients) {
+                if (auto to = c.to.lock(); to && extras.foxglove && c.foxglove && is_member(c))
+                    to->send_frame(extras);
+            }
+            return;
+        }
         if (what == "ctl") {
             const SharedBytes message = make_shared_bytes(std::string(data));
             for (const auto& [client, c] : clients) {
@@ -249,7 +259,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         LiveFrame& frame = last_frames[{std::string(node), mission}];
         frame = {nullptr, make_shared_bytes(std::string(data)), nullptr};
         for (const auto& [client, c] : clients) {
-            if (is_member(c))
+            if (is_member(c) && !c.foxglove)
                 send_frame(c, frame);
         }
     }
@@ -363,18 +373,105 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         send(client, route.node, hello);
     }
 
-    void forward(std::int64_t client, std::string_view text) {
+    void forward(std::int64_t client, std::string_view text, const char* verb = "in") {
         std::lock_guard lock(mutex);
         if (const auto found = clients.find(client); found != clients.end())
-            send(client, found->second.route.node, text);
+            send(client, found->second.route.node, text, verb);
     }
 
-    void send(std::int64_t client, const std::string& node, std::string_view text) {
+    void send(std::int64_t client, const std::string& node, std::string_view text,
+              const char* verb = "in") {
         std::string payload = std::to_string(client);
         payload += ' ';
         payload += text;
-        link.publish(subjects::node(node) + ".edge." + id + ".in", payload);
+        link.publish(subjects::node(node) + ".edge." + id + "." + verb, payload);
     }
+
+    // --- Foxglove clients -----------------------------------------------------------------------
+
+    FoxgloveAdmission admit_foxglove(const proto::Hello& hello,
+                                     const std::optional<std::string>& token) {
+        FoxgloveAdmission admission;
+        std::string problem;
+        const auto where = route(hello, problem);
+        if (!where) {
+            // The route's reasons name the hello's fields; a Foxglove client gave them in the URL.
+            std::string message = json::parse(problem, nullptr, false).value("message", problem);
+            if (message.starts_with("hello."))
+                message.erase(0, 6);
+            admission.status = 404;
+            admission.error = std::move(message);
+            return admission;
+        }
+        const std::string join = encode_foxglove_join({where->mission, token});
+        std::optional<std::string> answer;
+        link.request_parts(subjects::node(where->node) + ".foxglove", join, 10000,
+                           [&](std::string_view part) {
+                               answer = std::string(part);
+                               return false;
+                           });
+        if (!answer) {
+            admission.status = 504;
+            admission.error = "node " + where->node + " did not answer within 10 s";
+            return admission;
+        }
+        auto relayed = decode_foxglove_admission(*answer);
+        admission.status = relayed.status;
+        admission.error = relayed.error;
+        if (relayed.status != 200)
+            return admission;
+        try {
+            admission.mission = std::make_shared<EdgeFoxgloveMission>(
+                weak_from_this(), *where, join, std::move(relayed.info),
+                sim::parse_scenario(relayed.scenario_json, "the node's scenario"));
+            admission.operator_role = relayed.operator_role;
+        } catch (const std::exception& e) {
+            admission.status = 502;
+            admission.error = std::string("the node's scenario does not load here: ") + e.what();
+        }
+        return admission;
+    }
+
+    void join_foxglove(std::int64_t client, const EdgeRoute& route, std::weak_ptr<MissionClient> to,
+                       std::function<void(const std::string&)> gone, const std::string& join) {
+        std::lock_guard lock(mutex);
+        clients[client] = {route, std::move(to), std::move(gone), false, false, true, std::nullopt};
+        send(client, route.node, join, "fox");
+    }
+
+    // A mission of a node, for a Foxglove client of this edge.
+    class EdgeFoxgloveMission : public FoxgloveMission {
+    public:
+        EdgeFoxgloveMission(std::weak_ptr<Impl> edge, EdgeRoute route, std::string join,
+                            proto::MissionInfo info, sim::Scenario scenario)
+            : edge_(std::move(edge)),
+              route_(std::move(route)),
+              join_(std::move(join)),
+              info_(std::move(info)),
+              scenario_(std::move(scenario)) {}
+
+        const proto::MissionInfo& info() const override { return info_; }
+        const sim::Scenario& scenario() const override { return scenario_; }
+        void join(MissionMember member, std::function<void(const std::string&)> gone) override {
+            if (auto edge = edge_.lock())
+                edge->join_foxglove(member.id, route_, member.client, std::move(gone), join_);
+        }
+        void leave(std::int64_t client) override {
+            if (auto edge = edge_.lock())
+                edge->forget(client);
+        }
+        void teleop(std::int64_t client, const proto::Command& command) override {
+            if (auto edge = edge_.lock())
+                edge->forward(client, proto::encode_client_message(command), "tele");
+        }
+
+    private:
+        std::weak_ptr<Impl> edge_;
+        const EdgeRoute route_;
+        const std::string join_;  // the join the node checks again: the mission and the token
+        const proto::MissionInfo info_;
+        const sim::Scenario scenario_;
+    };
 
     void leave(std::int64_t client, const std::string& node) {
         link.publish(subjects::node(node) + ".edge." + id + ".leave", std::to_string(client));
@@ -517,6 +614,10 @@ void ClusterEdge::forget(std::int64_t client) {
 }
 void ClusterEdge::set_view(std::int64_t client, std::optional<proto::ViewRequest> view) {
     impl_->set_view(client, std::move(view));
+}
+FoxgloveAdmission ClusterEdge::admit_foxglove(const proto::Hello& hello,
+                                              const std::optional<std::string>& token) {
+    return impl_->admit_foxglove(hello, token);
 }
 ApiReply ClusterEdge::relay_api(const ApiRequest& request) {
     return impl_->relay_api(request);

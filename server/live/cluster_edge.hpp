@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "live/api_routes.hpp"
+#include "live/foxglove_mission.hpp"
 #include "live/mission.hpp"
 #include "proto/messages.hpp"
 
@@ -60,6 +61,11 @@ public:
     // The view a live client wants of its frames (nullopt: all of them).
     void set_view(std::int64_t client, std::optional<proto::ViewRequest> view);
 
+    // Whether a Foxglove client may join the mission `hello` names (its `mission` and `node`),
+    // with `token` for the operator role: asked of that node within 10 s (else 504), and with
+    // the mission's scenario, for the client's /world. Blocks: for the work pool.
+    FoxgloveAdmission admit_foxglove(const proto::Hello& hello,
+                                     const std::optional<std::string>& token);
     // A /api/sessions... or /api/missions/ID request, answered by the node in the target's
     // ?node= (default: the mission's node, else the first node) within 10 s, else 504. Blocks:
     // for the work pool.

@@ -11,9 +11,11 @@
 
 #include "live/api_routes.hpp"
 #include "live/cluster_subjects.hpp"
+#include "live/foxglove_mission.hpp"
 #include "live/native_session.hpp"
 #include "live/nats_link.hpp"
 #include "live/relayed_api.hpp"
+#include "live/relayed_foxglove.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
 #include "proto/view_frame.hpp"
@@ -52,7 +54,16 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                 node->link.publish(subjects_ + "." + what, data);
         }
 
+        // A native client has a session; a Foxglove client (verb "fox") its mission instead.
         std::unique_ptr<NativeSession> session;
+        std::shared_ptr<FoxgloveMission> foxglove;
+        std::int64_t foxglove_id = 0;
+        bool foxglove_operator = false;
+
+        ~RemoteClient() override {
+            if (foxglove)
+                foxglove->leave(foxglove_id);
+        }
 
     private:
         std::weak_ptr<Impl> node_;
@@ -65,12 +76,18 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         Relay(std::weak_ptr<Impl> node, std::int64_t mission)
             : node_(std::move(node)),
               frame_(subjects::mission(node_.lock()->name, mission, "frame")),
-              ctl_(subjects::mission(node_.lock()->name, mission, "ctl")) {}
+              ctl_(subjects::mission(node_.lock()->name, mission, "ctl")),
+              fox_(subjects::mission(node_.lock()->name, mission, "fox")) {}
 
+        // The Foxglove extras go too while the mission makes them (a Foxglove member, here or
+        // on an edge).
         void relay_frame(const LiveFrame& frame) override {
             auto node = node_.lock();
-            if (node && node->link.connected())
-                node->link.publish(frame_, *frame.bytes);
+            if (!node || !node->link.connected())
+                return;
+            node->link.publish(frame_, *frame.bytes);
+            if (frame.foxglove)
+                node->link.publish(fox_, encode_foxglove_tick(*frame.foxglove));
         }
         void relay_broadcast(const SharedBytes& message) override {
             if (auto node = node_.lock())
@@ -79,7 +96,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
 
     private:
         std::weak_ptr<Impl> node_;
-        const std::string frame_, ctl_;
+        const std::string frame_, ctl_, fox_;
     };
 
     Impl(asio::io_context& io, std::shared_ptr<Hub> h, const std::string& url, std::string n)
@@ -101,6 +118,11 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                        [weak](std::string_view, std::string_view data, std::string_view reply) {
                            if (auto self = weak.lock(); self && !reply.empty())
                                self->answer_api(data, std::string(reply));
+                       });
+        link.subscribe(subjects::node(name) + ".foxglove",
+                       [weak](std::string_view, std::string_view data, std::string_view reply) {
+                           if (auto self = weak.lock(); self && !reply.empty())
+                               self->answer_foxglove(data, std::string(reply));
                        });
         link.subscribe("swarmpilot.edge.*.alive",
                        [weak](std::string_view subject, std::string_view, std::string_view) {
@@ -145,13 +167,17 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             clients.erase(key);
             return;
         }
-        if (verb != "in")
+        if (verb != "in" && verb != "fox" && verb != "tele")
             return;
         auto& entry = clients[key];
         if (!entry && !(entry = make_client(edge, client))) {
             clients.erase(key);
             return;
         }
+        if (verb == "fox")
+            return join_foxglove(entry, text);
+        if (verb == "tele")
+            return foxglove_command(*entry, text);
         if (text.size() > hub->options().max_message_bytes) {
             return entry->session->refuse(proto::ErrorCode::too_large,
                                           "message larger than " +
@@ -182,6 +208,64 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         }
         send_relayed_reply(std::move(reply),
                            [&](std::string_view part) { return link.publish(reply_to, part); });
+    }
+
+    // An edge asks whether a Foxglove client may join, before it upgrades the client's socket:
+    // the rules of this node's own Foxglove upgrade, and the mission's scenario for /world.
+    void answer_foxglove(std::string_view data, const std::string& reply_to) {
+        const auto request = decode_foxglove_join(data);
+        FoxgloveAdmission admission;
+        if (request) {
+            admission = admit(*request);
+        } else {
+            admission.status = 400;
+            admission.error = "the edge's question does not read";
+        }
+        link.publish(reply_to, encode_foxglove_admission(admission));
+    }
+
+    FoxgloveAdmission admit(const FoxgloveJoinRequest& request) {
+        return admit_foxglove(
+            *hub, request.mission ? std::optional(std::to_string(*request.mission)) : std::nullopt,
+            request.token);
+    }
+
+    // Under the lock. The Foxglove client an edge has upgraded joins as a relayed member whose
+    // ticks carry the Foxglove extras; the token is checked again here.
+    void join_foxglove(const std::shared_ptr<RemoteClient>& remote, std::string_view text) {
+        const auto request = decode_foxglove_join(text);
+        if (remote->foxglove || remote->session->greeted() || !request)
+            return remote->session->refuse(proto::ErrorCode::bad_value, "fox: not a first join");
+        auto admission = admit(*request);
+        if (!admission.mission)
+            return remote->session->refuse(proto::ErrorCode::forbidden, admission.error);
+        remote->foxglove = admission.mission;
+        remote->foxglove_id = hub->new_client_id();
+        remote->foxglove_operator = admission.operator_role;
+        const auto role = admission.operator_role ? proto::Role::operator_ : proto::Role::observer;
+        MissionMember member{remote->foxglove_id,
+                             std::string("foxglove ") + proto::role_name(role) + " " +
+                                 std::to_string(remote->foxglove_id),
+                             role,
+                             std::weak_ptr<RemoteClient>(remote),
+                             std::nullopt,
+                             std::nullopt,
+                             true};
+        member.relayed = true;
+        remote->foxglove->join(std::move(member), {});
+        remote->publish("joined", proto::role_name(role));
+    }
+
+    // Under the lock: a Foxglove operator's /swarm/command, as a native command.
+    void foxglove_command(RemoteClient& remote, std::string_view text) {
+        auto parsed = proto::parse_client_message(text);
+        auto* command = std::get_if<proto::ClientMessage>(&parsed);
+        auto* c = command ? std::get_if<proto::Command>(command) : nullptr;
+        if (!remote.foxglove || !remote.foxglove_operator || !c) {
+            return remote.session->refuse(proto::ErrorCode::forbidden,
+                                          "tele: a command of a Foxglove operator only");
+        }
+        remote.foxglove->teleop(remote.foxglove_id, *c);
     }
 
     std::shared_ptr<RemoteClient> make_client(const std::string& edge, std::int64_t client) {

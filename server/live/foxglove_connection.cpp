@@ -6,7 +6,6 @@
 #include <set>
 
 #include "live/build_id.hpp"
-#include "live/mission.hpp"
 #include "live/websocket_session.hpp"
 #include "proto/foxglove_protocol.hpp"
 #include "proto/foxglove_topics.hpp"
@@ -68,11 +67,25 @@ private:
         status_text(fg::make_advertise(fg::live_channels()));
         const auto role = setup_.operator_role ? proto::Role::operator_ : proto::Role::observer;
         count_as(setup_.operator_role ? &wire().operators : &wire().observers);
-        setup_.mission->join({id(),
-                              std::string("foxglove ") +
-                                  (setup_.operator_role ? "operator " : "observer ") +
-                                  std::to_string(id()),
-                              role, weak_from_this(), std::nullopt, std::nullopt, true});
+        setup_.mission->join(
+            {id(),
+             std::string("foxglove ") + (setup_.operator_role ? "operator " : "observer ") +
+                 std::to_string(id()),
+             role, weak_from_this(), std::nullopt, std::nullopt, true},
+            gone_callback());
+    }
+
+    // The mission's node has gone (on an edge): the client is told why and let go.
+    std::function<void(const std::string&)> gone_callback() {
+        return [weak = std::weak_ptr(self())](const std::string& why) {
+            if (auto self = weak.lock()) {
+                self->post_to_strand([self, why] {
+                    self->status_text(
+                        fg::make_status(fg::StatusLevel::error, why + "; reconnect to continue"));
+                    self->close_with(CloseCode::going_away);
+                });
+            }
+        };
     }
 
     bool accepts_binary() const override { return true; }
@@ -240,8 +253,7 @@ private:
         auto parsed = fg::parse_command_payload(m.payload);
         if (auto* problem = std::get_if<std::string>(&parsed))
             return refuse(proto::ErrorCode::bad_value, *problem);
-        setup_.mission->receive_teleop(id(),
-                                       {++commands_sent_, std::get<sim::ManualCommand>(parsed)});
+        setup_.mission->teleop(id(), {++commands_sent_, std::get<sim::ManualCommand>(parsed)});
     }
 
     void on(const fg::Unsupported& u) {

@@ -2,22 +2,22 @@
 // One Foxglove WebSocket client on /ws (PROTOCOL.md "Foxglove"): a connection whose upgrade
 // offered the subprotocol foxglove.websocket.v1 (or foxglove.sdk.v1). It joins a mission like a
 // native client, as an observer or, with the operator token, as an operator that may publish
-// commands on /swarm/command. Included by http_connection.cpp only.
+// commands on /swarm/command; the mission is this server's or, on an edge, a node's
+// (foxglove_mission.hpp). Included by http_connection.cpp only.
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <memory>
 #include <string>
 
+#include "live/foxglove_mission.hpp"
 #include "live/hub.hpp"
 #include "live/transport.hpp"
 
 namespace server {
 
-class Mission;
-
 struct FoxgloveSetup {
     std::string subprotocol;  // the one offered that the server answers with
-    std::shared_ptr<Mission> mission;
+    std::shared_ptr<FoxgloveMission> mission;
     bool operator_role = false;  // the request carried the operator token
 };
 

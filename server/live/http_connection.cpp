@@ -21,9 +21,9 @@
 #include <optional>
 
 #include "live/api_routes.hpp"
+#include "live/cluster_edge.hpp"
 #include "live/foxglove_connection.hpp"
 #include "live/http_responses.hpp"
-#include "live/operator_token.hpp"
 #include "live/request_target.hpp"
 #include "live/static_files.hpp"
 #include "live/transport.hpp"
@@ -121,12 +121,6 @@ private:
         }
         const auto subprotocol =
             proto::foxglove::choose_subprotocol(request[http::field::sec_websocket_protocol]);
-        if (subprotocol && hub_->edge()) {
-            return write(text_response(asked, http::status::not_implemented,
-                                       "an edge speaks the native protocol only; connect a "
-                                       "Foxglove client to a node\n"),
-                         false);
-        }
         if (subprotocol)
             return upgrade_to_foxglove(std::move(request), asked, *subprotocol);
         tcp().expires_never();
@@ -139,29 +133,53 @@ private:
     // is refused before the upgrade, with the reason in the body.
     void upgrade_to_foxglove(Request request, const Asked& asked, const std::string& subprotocol) {
         const auto target = RequestTarget::parse(request.target());
-        const auto mission_text = target ? target->query_value("mission") : std::nullopt;
-        const auto token = target ? target->query_value("token") : std::nullopt;
-        std::shared_ptr<Mission> mission;
-        if (!mission_text) {
-            mission = hub_->missions().default_mission();
-        } else if (const auto id = parse_id(*mission_text)) {
-            mission = hub_->missions().find(*id);
-        }
-        if (!mission) {
-            return write(text_response(asked, http::status::not_found,
-                                       "mission: no mission " + mission_text.value_or("") + "\n"),
-                         false);
-        }
-        if (token && !tokens_equal(*token, options().operator_token)) {
-            hub_->metrics().refused_token.fetch_add(1);
-            return write(
-                text_response(asked, http::status::forbidden, "token: not the operator token\n"),
-                false);
-        }
+        const auto query = [&](std::string_view key) {
+            return target ? target->query_value(key) : std::nullopt;
+        };
+        if (hub_->edge())
+            return upgrade_to_remote_foxglove(std::move(request), asked, subprotocol, query);
+        auto admission = admit_foxglove(*hub_, query("mission"), query("token"));
+        if (!admission.mission)
+            return refuse_foxglove(asked, admission.status, admission.error);
+        upgrade_foxglove(std::move(request),
+                         {subprotocol, std::move(admission.mission), admission.operator_role});
+    }
+
+    // On an edge, the mission's node admits the client (off the socket threads: it is asked over
+    // NATS) and sends the mission's scenario; ?node=NAME names it where ids repeat.
+    template <typename Query>
+    void upgrade_to_remote_foxglove(Request request, const Asked& asked,
+                                    const std::string& subprotocol, const Query& query) {
+        proto::Hello hello;
+        hello.node = query("node");
+        if (const auto mission = query("mission"))
+            hello.mission = parse_id(*mission);
+        if (query("mission") && !hello.mission)
+            return refuse_foxglove(asked, 404, "mission: no mission " + *query("mission"));
+        auto request_ptr = std::make_shared<Request>(std::move(request));
+        hub_->jobs().post([self = this->shared_from_this(), request_ptr, asked, subprotocol, hello,
+                           token = query("token")] {
+            auto admitted = std::make_shared<FoxgloveAdmission>(
+                self->hub_->edge()->admit_foxglove(hello, token));
+            asio::post(
+                self->stream_.get_executor(), [self, request_ptr, asked, subprotocol, admitted] {
+                    if (!admitted->mission)
+                        return self->refuse_foxglove(asked, admitted->status, admitted->error);
+                    self->upgrade_foxglove(std::move(*request_ptr), {subprotocol, admitted->mission,
+                                                                     admitted->operator_role});
+                });
+        });
+    }
+
+    void refuse_foxglove(const Asked& asked, int status, const std::string& error) {
+        write(text_response(asked, static_cast<http::status>(status), error + "\n"), false);
+    }
+
+    void upgrade_foxglove(Request request, FoxgloveSetup setup) {
         tcp().expires_never();
         hold_->upgraded();
-        serve_foxglove(take_transport(), std::move(request), hub_,
-                       {subprotocol, std::move(mission), token.has_value()}, std::move(hold_));
+        serve_foxglove(take_transport(), std::move(request), hub_, std::move(setup),
+                       std::move(hold_));
     }
 
     http::message_generator respond(const Request& request, const Asked& asked) {

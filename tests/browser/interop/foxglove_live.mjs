@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { decodeFrame } from '../../../web/js/proto.js';
 import { startServer, steeringScenario, TEST_TOKEN } from '../harness.mjs';
-import { connectFoxglove, decodeCloud, nsOf, sleep, waitFor, WebSocket, wsUrl } from './peers.mjs';
+import { circularMeanDeg, connectFoxglove, decodeCloud, nsOf, publishAt15Hz, sleep, waitFor, WebSocket, wsUrl } from './peers.mjs';
 
 // A native observer (the console's protocol over a plain WebSocket): frames by tick, the latest
 // presence, the events.
@@ -28,12 +28,6 @@ async function nativeClient(server, { role = 'observer', name = 'native' } = {})
   ws.send(JSON.stringify({ type: 'hello', role, name, ...(role === 'operator' ? { token: TEST_TOKEN } : {}) }));
   await waitFor('the welcome', () => seen.welcome);
   return { ws, seen, send: (m) => ws.send(JSON.stringify(m)), close: () => ws.close() };
-}
-
-function circularMeanDeg(angles) {
-  const s = angles.reduce((a, h) => a + Math.sin(h), 0);
-  const c = angles.reduce((a, h) => a + Math.cos(h), 0);
-  return (Math.atan2(s, c) * 180) / Math.PI;
 }
 
 function angleGap(a, b) {
@@ -167,10 +161,7 @@ test('an operator steers through clientPublish; an observer that publishes chang
 
     // The observer publishes anyway: told so, and the swarm does not turn.
     const sneaky = observer.client.advertise(command);
-    for (let i = 0; i < 20; i += 1) {
-      observer.client.sendMessage(sneaky, left);
-      await sleep(66);
-    }
+    await publishAt15Hz(observer.client, sneaky, left, 20);
     await waitFor('the observer\'s warnings', () => observer.seen.statuses.length >= 21);
     assert.ok(observer.seen.statuses.every((s) => s.level === 1 && /operator token/.test(s.message)));
     assert.ok(Math.abs(meanHeading()) < 2, `heading ${meanHeading()}`);
@@ -181,10 +172,7 @@ test('an operator steers through clientPublish; an observer that publishes chang
     operator.subscribe('/swarm/robots');
     operator.subscribe('/swarm/metrics');
     const channel = operator.client.advertise(command);
-    for (let i = 0; i < 30; i += 1) {
-      operator.client.sendMessage(channel, left);
-      await sleep(66);
-    }
+    await publishAt15Hz(operator.client, channel, left, 30);
     await sleep(500);
     assert.deepEqual(operator.seen.statuses, []);
     const turned = meanHeading();
@@ -205,10 +193,7 @@ test('an operator steers through clientPublish; an observer that publishes chang
     other.send({ type: 'take_control' });
     await waitFor('the hand-over', () => native.seen.presence.pilot === other.seen.welcome.client_id);
     const before = meanHeading();
-    for (let i = 0; i < 10; i += 1) {
-      operator.client.sendMessage(channel, left);
-      await sleep(66);
-    }
+    await publishAt15Hz(operator.client, channel, left, 10);
     await waitFor('the refusals', () => operator.seen.statuses.length >= 10);
     assert.ok(operator.seen.statuses.every((s) => s.level === 1 && /holds the pilot seat/.test(s.message)));
     await sleep(300);

@@ -27,6 +27,21 @@ export function waitFor(what, predicate, timeoutMs = 10000) {
 
 export const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
+// The circular mean of headings in radians, in degrees.
+export function circularMeanDeg(angles) {
+  const s = angles.reduce((a, h) => a + Math.sin(h), 0);
+  const c = angles.reduce((a, h) => a + Math.cos(h), 0);
+  return (Math.atan2(s, c) * 180) / Math.PI;
+}
+
+// Publishes `payload` on a client channel `count` times at 15 Hz, as a pilot's stick would.
+export async function publishAt15Hz(client, channel, payload, count) {
+  for (let i = 0; i < count; i += 1) {
+    client.sendMessage(channel, payload);
+    await sleep(66);
+  }
+}
+
 // An unmodified FoxgloveClient, recording everything it gets: serverInfo, channels by topic,
 // statuses, time messages and the decoded JSON messages by topic.
 export async function connectFoxglove(url, protocols = [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) {

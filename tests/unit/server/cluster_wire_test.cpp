@@ -10,6 +10,7 @@
 #include "live/cluster_subjects.hpp"
 #include "live/nats_link.hpp"
 #include "live/relayed_api.hpp"
+#include "live/relayed_foxglove.hpp"
 #include "server_process.hpp"
 
 using namespace server;
@@ -159,4 +160,63 @@ TEST(NatsLink, RefusesCredentialsInTheUrlAndAMalformedUrl) {
                  std::invalid_argument);
     EXPECT_THROW(NatsLink("127.0.0.1:4222", "t", [] {}), std::invalid_argument);
     EXPECT_NO_THROW(NatsLink("nats://127.0.0.1:1", "t", [] {}));  // not started: no connection
+}
+
+TEST(RelayedFoxglove, ATicksFiguresAndPointsCrossUnchanged) {
+    FoxgloveTick tick;
+    tick.points = std::string("\x01\x00\xff binary points\n\0end", 23);
+    auto& s = tick.sample;
+    s = {.tick = 77,
+         .time_ns = 2'566'666'667,
+         .mean_mu = 0.1 + 0.2,
+         .min_mu = 1e-300,
+         .polarization = 0.987654321,
+         .largest_group_fraction = 0.7,
+         .largest_group_tick = 70,
+         .robot_contacts = 3,
+         .wall_contacts = 4,
+         .pilot = 12,
+         .paused = true};
+    const auto back = decode_foxglove_tick(encode_foxglove_tick(tick));
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->points, tick.points);
+    EXPECT_EQ(back->sample.tick, 77u);
+    EXPECT_EQ(back->sample.time_ns, 2'566'666'667u);
+    EXPECT_EQ(back->sample.mean_mu, 0.1 + 0.2) << "doubles cross exactly";
+    EXPECT_EQ(back->sample.min_mu, 1e-300);
+    EXPECT_EQ(back->sample.polarization, 0.987654321);
+    EXPECT_EQ(back->sample.largest_group_tick, 70u);
+    EXPECT_EQ(back->sample.robot_contacts, 3u);
+    EXPECT_EQ(back->sample.wall_contacts, 4u);
+    EXPECT_EQ(back->sample.pilot, 12);
+    EXPECT_TRUE(back->sample.paused);
+    // The same figures make the same /swarm/metrics and /swarm/robots messages.
+    EXPECT_EQ(proto::foxglove::metrics_message(back->sample),
+              proto::foxglove::metrics_message(tick.sample));
+    tick.sample.pilot.reset();
+    EXPECT_FALSE(decode_foxglove_tick(encode_foxglove_tick(tick))->sample.pilot);
+    EXPECT_FALSE(decode_foxglove_tick("no newline"));
+    EXPECT_FALSE(decode_foxglove_tick("{\"tick\":1}\npoints"));
+}
+
+TEST(RelayedFoxglove, AJoinAndARefusalCrossAndGarbageIsA502) {
+    const auto join = decode_foxglove_join(encode_foxglove_join({3, "tok"}));
+    ASSERT_TRUE(join);
+    EXPECT_EQ(join->mission, 3);
+    EXPECT_EQ(join->token, "tok");
+    const auto observer = decode_foxglove_join(encode_foxglove_join({std::nullopt, std::nullopt}));
+    ASSERT_TRUE(observer);
+    EXPECT_FALSE(observer->mission);
+    EXPECT_FALSE(observer->token);
+    EXPECT_FALSE(decode_foxglove_join("{\"mission\":\"3\"}"));
+    EXPECT_FALSE(decode_foxglove_join("[]"));
+
+    FoxgloveAdmission refused;
+    refused.status = 403;
+    refused.error = "token: not the operator token";
+    const auto back = decode_foxglove_admission(encode_foxglove_admission(refused));
+    EXPECT_EQ(back.status, 403);
+    EXPECT_EQ(back.error, "token: not the operator token");
+    EXPECT_EQ(decode_foxglove_admission("garbage").status, 502);
+    EXPECT_EQ(decode_foxglove_admission("{\"status\":200}").status, 502);
 }
