@@ -1,9 +1,7 @@
 #include "live/cluster_edge.hpp"
 
-#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <cctype>
 #include <chrono>
 #include <map>
 #include <mutex>
@@ -13,6 +11,7 @@
 
 #include "live/cluster_subjects.hpp"
 #include "live/nats_link.hpp"
+#include "live/origin_policy.hpp"
 #include "live/relayed_api.hpp"
 #include "live/relayed_foxglove.hpp"
 #include "live/request_target.hpp"
@@ -31,20 +30,6 @@ constexpr auto kAliveEvery = std::chrono::seconds(1);
 // word and a node's missions, or an edge's URL, are gone.
 constexpr auto kSilence = std::chrono::seconds(3);
 constexpr std::size_t kMaxPeerOrigins = 1024;
-
-// The origin of a URL as a browser sends it: scheme://host[:port] in lower case, without the
-// scheme's default port.
-std::string origin_of(std::string_view url) {
-    const auto host = url.find("://");
-    std::string origin(url.substr(0, url.find('/', host == url.npos ? 0 : host + 3)));
-    std::transform(origin.begin(), origin.end(), origin.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (origin.starts_with("http://") && origin.ends_with(":80"))
-        origin.resize(origin.size() - 3);
-    if (origin.starts_with("https://") && origin.ends_with(":443"))
-        origin.resize(origin.size() - 4);
-    return origin;
-}
 
 std::string error_text(proto::ErrorCode code, const std::string& message) {
     return proto::make_error_message(code, message, std::nullopt);

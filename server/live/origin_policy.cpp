@@ -50,6 +50,21 @@ OriginPolicy::OriginPolicy(const std::string& bound_host, std::uint16_t port,
         extra_.push_back(lower(origin));
 }
 
+std::string origin_of(std::string_view url) {
+    const auto parsed = boost::urls::parse_absolute_uri(url);
+    if (!parsed)
+        return lower(url);
+    const auto scheme = parsed->scheme_id();
+    std::string origin =
+        lower(std::string(parsed->scheme()) + "://" + std::string(parsed->encoded_host()));
+    const auto port = parsed->port();
+    const bool implied = (scheme == boost::urls::scheme::http && port == "80") ||
+                         (scheme == boost::urls::scheme::https && port == "443");
+    if (parsed->has_port() && !implied)
+        origin += ":" + std::string(port);
+    return origin;
+}
+
 bool OriginPolicy::allows(std::string_view origin) const {
     if (origin.empty())
         return true;

@@ -17,6 +17,10 @@ bool is_loopback_host(std::string_view host);
 // `host` as the host part of a URL: an IPv6 address in brackets, anything else as it is.
 std::string host_for_url(const std::string& host);
 
+// The origin of an http(s) URL as a browser sends it in an Origin header: scheme://host[:port] in
+// lower case, without the scheme's default port; the text in lower case when it is no such URL.
+std::string origin_of(std::string_view url);
+
 class OriginPolicy {
 public:
     // Allowed: pages served from a loopback host (localhost, 127.0.0.0/8, [::1]) on any port,

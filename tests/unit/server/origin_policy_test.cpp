@@ -46,3 +46,13 @@ TEST(OriginPolicy, ATlsServersOwnOriginIsHttps) {
     EXPECT_TRUE(policy.allows("https://192.168.1.20:8443"));
     EXPECT_FALSE(policy.allows("http://192.168.1.20:8443"));
 }
+
+TEST(OriginOf, IsWhatABrowserSendsForAUrl) {
+    EXPECT_EQ(server::origin_of("https://Edge3.example.org:8443/swarm/"),
+              "https://edge3.example.org:8443");
+    EXPECT_EQ(server::origin_of("https://edge.example.org:443/"), "https://edge.example.org");
+    EXPECT_EQ(server::origin_of("http://edge.example.org:80/"), "http://edge.example.org");
+    EXPECT_EQ(server::origin_of("http://edge.example.org:443/"), "http://edge.example.org:443");
+    EXPECT_EQ(server::origin_of("http://[::1]:8081/"), "http://[::1]:8081");
+    EXPECT_EQ(server::origin_of("http://127.0.0.1:8081"), "http://127.0.0.1:8081");
+}
