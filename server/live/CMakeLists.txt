@@ -25,3 +25,11 @@ target_include_directories(swarm_live PRIVATE ${NATS_INCLUDE_DIR})
 target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
                                              BOOST_ASIO_SEPARATE_COMPILATION
                                              BOOST_ASIO_NO_DEPRECATED)
+# The five heaviest Beast/Asio translation units compile in half the time at -O0 than at the dev
+# preset's -O1 (about 105 s of a clean CI build on 2 cores), and the tests spend little time in
+# them. Debug builds only: release keeps its optimisation everywhere.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_source_files_properties(websocket_session.cpp http_connection.cpp boost_sources.cpp
+                              foxglove_connection.cpp websocket_connection.cpp
+                              PROPERTIES COMPILE_OPTIONS -O0)
+endif()
