@@ -5,7 +5,11 @@
 namespace db {
 namespace {
 
+// Version 1: the robots. Version 2 follows them with the link model's state (only for scenarios
+// with control.link, so that keyframes without one stay byte for byte as they were).
 constexpr std::uint8_t kVersion = 1;
+constexpr std::uint8_t kVersionWithLink = 2;
+constexpr std::size_t kPacketBytes = 8 + 4 + 3 * 8;
 constexpr std::size_t kHeaderBytes =
     1 + 8 + 8 + 8 + 8;  // version, tick, wall, robot contacts, count
 constexpr std::size_t kRobotBytes = 5 * 8 + 1;
@@ -24,12 +28,58 @@ T get(std::string_view in, std::size_t& at) {
     return value;
 }
 
+void encode_link(const sim::LinkState& link, std::string& out) {
+    put<std::uint64_t>(out, link.commands_sent);
+    for (std::size_t i = 0; i < link.bursting.size(); ++i) {
+        put<std::uint8_t>(out, link.bursting[i]);
+        put<std::uint8_t>(out, link.recent_losses[i]);
+    }
+    put<std::uint64_t>(out, link.in_flight.size());
+    for (const sim::Packet& p : link.in_flight) {
+        put<std::uint64_t>(out, p.arrives);
+        put<std::uint32_t>(out, p.robot);
+        put<double>(out, p.command.d_speed);
+        put<double>(out, p.command.d_zones);
+        put<double>(out, p.command.d_angle_deg);
+    }
+}
+
+// The link section that starts at `at`, nullopt when it is not whole or names a robot beyond
+// `robots`.
+std::optional<sim::LinkState> decode_link(std::string_view in, std::size_t at, std::size_t robots) {
+    if (in.size() < at + 8 + 2 * robots + 8)
+        return std::nullopt;
+    sim::LinkState link;
+    link.commands_sent = get<std::uint64_t>(in, at);
+    link.bursting.resize(robots);
+    link.recent_losses.resize(robots);
+    for (std::size_t i = 0; i < robots; ++i) {
+        link.bursting[i] = get<std::uint8_t>(in, at);
+        link.recent_losses[i] = get<std::uint8_t>(in, at);
+    }
+    const auto packets = get<std::uint64_t>(in, at);
+    if ((in.size() - at) % kPacketBytes != 0 || (in.size() - at) / kPacketBytes != packets)
+        return std::nullopt;
+    link.in_flight.resize(packets);
+    for (sim::Packet& p : link.in_flight) {
+        p.arrives = get<std::uint64_t>(in, at);
+        p.robot = get<std::uint32_t>(in, at);
+        p.command.d_speed = get<double>(in, at);
+        p.command.d_zones = get<double>(in, at);
+        p.command.d_angle_deg = get<double>(in, at);
+        if (p.robot >= robots)
+            return std::nullopt;
+    }
+    return link;
+}
+
 }  // namespace
 
 std::string encode_keyframe(const sim::SimulationState& state) {
     std::string out;
     out.reserve(kHeaderBytes + kRobotBytes * state.robots.size());
-    put<std::uint8_t>(out, kVersion);
+    const bool link = !state.link.bursting.empty();
+    put<std::uint8_t>(out, link ? kVersionWithLink : kVersion);
     put<std::uint64_t>(out, state.tick);
     put<std::uint64_t>(out, state.contacts.wall);
     put<std::uint64_t>(out, state.contacts.robot);
@@ -43,11 +93,16 @@ std::string encode_keyframe(const sim::SimulationState& state) {
         put<std::uint8_t>(out, static_cast<std::uint8_t>(r.link_up | r.touching_wall << 1 |
                                                          r.touching_robot << 2));
     }
+    if (link)
+        encode_link(state.link, out);
     return out;
 }
 
 std::optional<sim::SimulationState> decode_keyframe(std::string_view in, std::size_t robots) {
-    if (in.size() != kHeaderBytes + kRobotBytes * robots || in[0] != kVersion)
+    const std::size_t robot_end = kHeaderBytes + kRobotBytes * robots;
+    const bool link = !in.empty() && in[0] == kVersionWithLink;
+    if (in.empty() || (in[0] != kVersion && !link) || in.size() < robot_end ||
+        (!link && in.size() != robot_end))
         return std::nullopt;
     std::size_t at = 1;
     sim::SimulationState state;
@@ -68,6 +123,12 @@ std::optional<sim::SimulationState> decode_keyframe(std::string_view in, std::si
         r.link_up = flags & 1;
         r.touching_wall = flags & 2;
         r.touching_robot = flags & 4;
+    }
+    if (link) {
+        auto link_state = decode_link(in, robot_end, robots);
+        if (!link_state)
+            return std::nullopt;
+        state.link = std::move(*link_state);
     }
     return state;
 }

@@ -45,4 +45,21 @@ LinkChange parse_link_change(std::string_view payload) {
     return change;
 }
 
+sim::LinkConditions parse_link_conditions(std::string_view payload) {
+    const auto j = json::parse(payload, nullptr, false);
+    if (!j.is_object())
+        throw RecordingError("link_conditions: the payload is not a JSON object");
+    try {
+        sim::JsonFields fields(j, "link_conditions");
+        fields.get("by");
+        sim::LinkConditions c{sim::read_packet_loss(fields.object("loss")),
+                              sim::read_link_delay(fields.object("uplink")),
+                              sim::read_link_delay(fields.object("downlink"))};
+        fields.finish();
+        return c;
+    } catch (const sim::JsonFieldError& e) {
+        throw RecordingError(e.text());
+    }
+}
+
 }  // namespace db

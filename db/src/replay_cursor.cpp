@@ -60,6 +60,7 @@ bool ReplayCursor::step() {
     if (tick() >= last_tick())
         return false;
     apply_link_changes(tick());
+    apply_link_conditions(tick());
     simulation_->step(command_for(tick() + 1));
     check_hash();
     return true;
@@ -78,6 +79,7 @@ void ReplayCursor::restart_before(std::uint64_t target) {
         --it;
         const auto state = decode_keyframe(load_keyframe_(*it), simulation_->robots().size());
         if (state && state->tick == *it && simulation_->restore(*state)) {
+            restore_link_conditions(*it);
             check_hash();
             return;
         }
@@ -95,6 +97,25 @@ void ReplayCursor::apply_link_changes(std::uint64_t tick) {
         for (const auto robot : it->change.robots)
             simulation_->set_link(static_cast<int>(robot), it->change.up);
     }
+}
+
+void ReplayCursor::apply_link_conditions(std::uint64_t tick) {
+    for (const auto& change : log_.link_conditions) {
+        if (change.tick == tick)
+            simulation_->set_link_conditions(change.conditions);
+    }
+}
+
+void ReplayCursor::restore_link_conditions(std::uint64_t tick) {
+    const auto& link = scenario_.control.link;
+    if (!link)
+        return;
+    sim::LinkConditions conditions{link->loss, link->uplink, link->downlink};
+    for (const auto& change : log_.link_conditions) {
+        if (change.tick < tick)
+            conditions = change.conditions;
+    }
+    simulation_->set_link_conditions(conditions);
 }
 
 sim::ManualCommand ReplayCursor::command_for(std::uint64_t tick) const {

@@ -59,9 +59,11 @@ std::optional<SessionRecord> SessionStore::find(std::int64_t id) {
 
 namespace {
 
-LinkChange link_change_of(std::int64_t session, const RecordedEvent& e) {
+// Reads an event's payload with `parse`, naming the session and tick when it cannot.
+template <class Parse>
+auto typed_event(std::int64_t session, const RecordedEvent& e, Parse parse) {
     try {
-        return parse_link_change(e.payload);
+        return parse(e.payload);
     } catch (const RecordingError& error) {
         throw RecordingError("session " + std::to_string(session) + ", event at tick " +
                              std::to_string(e.tick) + ": " + error.what());
@@ -94,7 +96,9 @@ std::optional<SessionLog> SessionStore::load(std::int64_t id) {
         RecordedEvent e{static_cast<std::uint64_t>(events.int64(0)), events.text(1),
                         events.text(2)};
         if (e.kind == "links")
-            log.link_changes.push_back({e.tick, link_change_of(id, e)});
+            log.link_changes.push_back({e.tick, typed_event(id, e, parse_link_change)});
+        if (e.kind == "link_conditions")
+            log.link_conditions.push_back({e.tick, typed_event(id, e, parse_link_conditions)});
         log.events.push_back(std::move(e));
     }
     Statement hashes(database_, "SELECT tick, hash FROM hashes WHERE session_id = ? ORDER BY tick");

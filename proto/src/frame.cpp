@@ -1,6 +1,7 @@
 #include "proto/frame.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,13 @@ std::uint16_t quantise(double v, double lo, double hi) {
         return 0;
     const double q = std::clamp((v - lo) / (hi - lo) * 65535.0, 0.0, 65535.0);
     return static_cast<std::uint16_t>(q + 0.5);
+}
+
+std::uint8_t link_flags(int hops) {
+    if (hops == sim::kUnreachable)
+        return robot_flags::out_of_reach;
+    return static_cast<std::uint8_t>(std::min(hops, robot_flags::kMaxFlaggedHops)
+                                     << robot_flags::kHopsShift);
 }
 
 }  // namespace
@@ -62,12 +70,25 @@ RobotTelemetry robot_telemetry(const sim::Simulation& simulation, std::size_t ro
     t.zoo = zones.zoo;
     t.zoa = zones.zoa;
     t.link_up = r.link_up;
+    if (const sim::RadioLink* radio = simulation.radio()) {
+        const int hops = radio->hops()[robot];
+        if (hops != sim::kUnreachable)
+            t.hops = hops;
+        const sim::LinkState& link = simulation.state().link;
+        const std::uint64_t window = std::min<std::uint64_t>(8, link.commands_sent);
+        if (window > 0) {
+            const unsigned bits = link.recent_losses[robot] & ((1u << window) - 1u);
+            t.recent_loss = static_cast<double>(std::popcount(bits)) / static_cast<double>(window);
+        }
+        t.has_link_model = true;
+    }
     return t;
 }
 
 StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind kind, bool paused) {
     const auto robots = simulation.robots();
     const auto decisions = simulation.decisions();
+    const sim::RadioLink* radio = simulation.radio();
     const sim::Box& b = simulation.scenario().world.bounds;
     StateFrame f;
     f.kind = kind;
@@ -95,7 +116,8 @@ StateFrame frame_from_simulation(const sim::Simulation& simulation, FrameKind ki
         out.flags = static_cast<std::uint8_t>(
             (r.link_up ? 0 : robot_flags::link_down) |
             (decisions[i].rule == sim::SteeringRule::obstacle ? robot_flags::obstacle_in_zor : 0) |
-            (r.touching_wall || r.touching_robot ? robot_flags::in_contact : 0));
+            (r.touching_wall || r.touching_robot ? robot_flags::in_contact : 0) |
+            (radio ? link_flags(radio->hops()[i]) : 0));
         mu_sum += mu;
         mu_min = std::min(mu_min, mu);
         speed += r.speed;

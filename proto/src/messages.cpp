@@ -159,6 +159,20 @@ SetLinks parse_set_links(Fields& f) {
     return s;
 }
 
+SetLinkConditions parse_set_link_conditions(Fields& f) {
+    SetLinkConditions s;
+    if (f.has("loss"))
+        s.loss = sim::read_packet_loss(f.object("loss"));
+    if (f.has("uplink"))
+        s.uplink = sim::read_link_delay(f.object("uplink"));
+    if (f.has("downlink"))
+        s.downlink = sim::read_link_delay(f.object("downlink"));
+    f.finish();
+    if (!s.loss && !s.uplink && !s.downlink)
+        fail(ErrorCode::bad_value, "set_link_conditions: name loss, uplink or downlink");
+    return s;
+}
+
 ReplayControl parse_replay(Fields& f) {
     ReplayControl r;
     r.action = f.choice("action", {ReplayVerb::play, ReplayVerb::pause, ReplayVerb::seek,
@@ -240,6 +254,8 @@ ClientMessage parse_fields(Fields& f, const std::string& type) {
     }
     if (type == "set_links")
         return parse_set_links(f);
+    if (type == "set_link_conditions")
+        return parse_set_link_conditions(f);
     if (type == "mission") {
         const auto verb =
             f.choice("action", {MissionVerb::pause, MissionVerb::resume, MissionVerb::reset});
@@ -344,6 +360,17 @@ std::string encode_client_message(const ClientMessage& message) {
                 j["type"] = "release_control";
             } else if constexpr (std::is_same_v<T, SetLinks>) {
                 j = {{"type", "set_links"}, {"robots", m.robots}, {"up", m.up}};
+            } else if constexpr (std::is_same_v<T, SetLinkConditions>) {
+                const json all = json::parse(sim::link_conditions_json(
+                    {m.loss.value_or(sim::PacketLoss{}), m.uplink.value_or(sim::LinkDelay{}),
+                     m.downlink.value_or(sim::LinkDelay{})}));
+                j["type"] = "set_link_conditions";
+                if (m.loss)
+                    j["loss"] = all["loss"];
+                if (m.uplink)
+                    j["uplink"] = all["uplink"];
+                if (m.downlink)
+                    j["downlink"] = all["downlink"];
             } else if constexpr (std::is_same_v<T, MissionAction>) {
                 j = {{"type", "mission"}, {"action", m.action}};
             } else if constexpr (std::is_same_v<T, ReplayControl>) {
@@ -420,16 +447,21 @@ std::string make_replay_status(const ReplayStatus& s) {
 
 std::string make_robot_telemetry(const RobotTelemetry& r) {
     const auto decided = [&](double v) { return r.decided ? json(v) : json(nullptr); };
-    return dump({{"type", "robot"},
-                 {"tick", r.tick},
-                 {"robot", r.robot},
-                 {"mu", decided(r.mu)},
-                 {"d_o", decided(r.obstacle_distance)},
-                 {"d_n", decided(r.separation)},
-                 {"speed", r.speed},
-                 {"zone_scale", r.zone_scale},
-                 {"zones", {{"zor", r.zor}, {"zoo", r.zoo}, {"zoa", r.zoa}}},
-                 {"link_up", r.link_up}});
+    json j = {{"type", "robot"},
+              {"tick", r.tick},
+              {"robot", r.robot},
+              {"mu", decided(r.mu)},
+              {"d_o", decided(r.obstacle_distance)},
+              {"d_n", decided(r.separation)},
+              {"speed", r.speed},
+              {"zone_scale", r.zone_scale},
+              {"zones", {{"zor", r.zor}, {"zoo", r.zoo}, {"zoa", r.zoa}}},
+              {"link_up", r.link_up}};
+    if (r.has_link_model) {
+        j["hops"] = r.hops ? json(*r.hops) : json(nullptr);
+        j["recent_loss"] = r.recent_loss ? json(*r.recent_loss) : json(nullptr);
+    }
+    return dump(j);
 }
 
 std::string make_pong(double t, double server_time) {

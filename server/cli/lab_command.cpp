@@ -7,6 +7,8 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/lab_comms.hpp"
+#include "cli/lab_report.hpp"
 #include "cli/run_output.hpp"
 #include "cli/svg_plot.hpp"
 #include "sim/experiments.hpp"
@@ -16,59 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct LabArgs {
-    std::string experiment;
-    int seeds = 10;
-    int first_seed = 1;  // the seeds are first_seed .. first_seed + seeds - 1
-    double couzin_step = 3.0;
-    std::string out = "lab-out";
-};
-
-// "101-130": the seeds a run of the lab uses, for its tables.
-std::string seed_range(const LabArgs& args) {
-    return std::to_string(args.first_seed) + "-" + std::to_string(args.first_seed + args.seeds - 1);
-}
-
-constexpr std::uint64_t kMaxTicks = 12000;  // 400 s at dt 1/30: a run that is not there gave up
-constexpr double kPx = 9;                   // pixels per metre in the maps
-
-std::string fmt(double v, int digits = 2) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-    return buffer;
-}
-
-void progress(const std::string& what, int done, int total) {
-    std::cerr << "swarmpilot lab: " << what << " " << done << "/" << total << "\n";
-}
-
-std::string html_table(const std::vector<std::string>& header,
-                       const std::vector<std::vector<std::string>>& rows) {
-    std::string out = "<table><tr>";
-    for (const auto& h : header)
-        out += "<th>" + h + "</th>";
-    out += "</tr>";
-    for (const auto& row : rows) {
-        out += "<tr>";
-        for (const auto& cell : row)
-            out += "<td>" + cell + "</td>";
-        out += "</tr>";
-    }
-    return out + "</table>";
-}
-
-void print_table(const std::string& title, const std::vector<std::string>& header,
-                 const std::vector<std::vector<std::string>>& rows) {
-    std::cout << "\n" << title << "\n";
-    for (const auto& h : header)
-        std::printf("%-18s", h.c_str());
-    std::printf("\n");
-    for (const auto& row : rows) {
-        for (const auto& cell : row)
-            std::printf("%-18s", cell.c_str());
-        std::printf("\n");
-    }
-}
+constexpr double kPx = 9;  // pixels per metre in the maps
 
 // A map panel of `world` with the robots' paths, optionally the route, at (0, top).
 void draw_map(Svg& svg, double top, const sim::Scenario& scenario,
@@ -445,6 +395,8 @@ int run_lab(const LabArgs& args) {
             sections.push_back(fig7(args, out));
         if (all || args.experiment == "couzin")
             sections.push_back(couzin(args, out));
+        if (all || args.experiment == "comms")
+            sections.push_back(comms_experiment(args, out));
         std::string html =
             "<!doctype html><html><head><meta charset=\"utf-8\"><title>swarmpilot lab</title>"
             "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}"
@@ -471,9 +423,9 @@ void add_lab_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<LabArgs>();
     auto* cmd =
         app.add_subcommand("lab", "Rerun the paper's experiments into CSV, SVG and index.html");
-    cmd->add_option("experiment", args->experiment, "fig5, fig6, fig7, couzin or all")
+    cmd->add_option("experiment", args->experiment, "fig5, fig6, fig7, couzin, comms or all")
         ->required()
-        ->check(CLI::IsMember({"fig5", "fig6", "fig7", "couzin", "all"}));
+        ->check(CLI::IsMember({"fig5", "fig6", "fig7", "couzin", "comms", "all"}));
     cmd->add_option("--seeds", args->seeds,
                     "Seeds per condition (couzin uses one seed per 5 of these)")
         ->check(CLI::Range(1, 1000))

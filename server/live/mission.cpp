@@ -6,6 +6,7 @@
 #include <boost/asio/strand.hpp>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -105,6 +106,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         if (pool)
             options.parallel_for = pool->parallel_for();
         simulation = std::make_unique<sim::Simulation>(config.scenario, options);
+        downlink.clear();
         pending = {};
         group_tick.reset();
     }
@@ -156,9 +158,25 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         state->sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
         proto::encode_frame(*state, *bytes);
-        last.state = std::move(state);
-        last.bytes = std::move(bytes);
-        last.foxglove = foxglove_members > 0 ? make_foxglove_tick() : nullptr;
+        LiveFrame fresh{std::move(state), std::move(bytes),
+                        foxglove_members > 0 ? make_foxglove_tick() : nullptr};
+        last = downlink_picture(std::move(fresh));
+    }
+
+    // What the viewers see: the newest frame, or with a delayed downlink (control.link.downlink)
+    // the newest the radio has brought back by now; the frames on their way wait in `downlink`.
+    // A paused mission shows its newest frame: the radio does not pause with it.
+    LiveFrame downlink_picture(LiveFrame fresh) {
+        const sim::RadioLink* radio = simulation->radio();
+        if (!radio || paused) {
+            downlink.clear();
+            return fresh;
+        }
+        downlink.push_back(std::move(fresh));
+        const std::uint64_t seen = radio->seen_tick(simulation->tick());
+        while (downlink.size() > 1 && downlink.front().state->tick < seen)
+            downlink.pop_front();
+        return downlink.front();
     }
 
     // The largest group is recomputed every kGroupEveryTicks ticks: at 10,000 robots it costs
@@ -289,6 +307,12 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
                               {"name", member.name},
                               {"role", proto::role_name(member.role)}});
         reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
+        // The link panel's last change, which the scenario the console reads does not show.
+        if (const sim::RadioLink* radio = simulation->radio()) {
+            reply(member,
+                  proto::make_event("link_conditions", simulation->tick(),
+                                    json::parse(sim::link_conditions_json(radio->conditions()))));
+        }
         send_frame(member);
         if (member.relayed && relay)
             relay->relay_frame(last);  // the newest frame again, for a paused mission too
@@ -407,6 +431,29 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             show_now();
     }
 
+    // The link panel: the conditions take effect from the next tick, are recorded as the event
+    // "link_conditions" (db/recorded_inputs.hpp) with the complete conditions, and announced.
+    void on(MissionMember& m, const proto::SetLinkConditions& change) {
+        if (!require_pilot(m, "set_link_conditions"))
+            return;
+        const sim::RadioLink* radio = simulation->radio();
+        if (!radio) {
+            refuse(m, proto::ErrorCode::bad_value,
+                   "set_link_conditions: this mission's scenario has no link model (control.link)");
+            return;
+        }
+        sim::LinkConditions conditions = radio->conditions();
+        conditions.loss = change.loss.value_or(conditions.loss);
+        conditions.uplink = change.uplink.value_or(conditions.uplink);
+        conditions.downlink = change.downlink.value_or(conditions.downlink);
+        simulation->set_link_conditions(conditions);
+        json fields = json::parse(sim::link_conditions_json(conditions));
+        fields["by"] = m.id;
+        event("link_conditions", fields);
+        if (paused)
+            show_now();
+    }
+
     void on(MissionMember& m, const proto::MissionAction& a) {
         if (!require_pilot(m, "mission"))
             return;
@@ -489,9 +536,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
     PilotSeat seat;
-    LiveFrame last;            // the latest frame, with its bytes and Foxglove extras
-    int foxglove_members = 0;  // members that want LiveFrame::foxglove
-    int relayed_members = 0;   // members served through `relay`
+    LiveFrame last;                  // the latest frame, with its bytes and Foxglove extras
+    std::deque<LiveFrame> downlink;  // frames still on their way to the viewers, oldest first
+    int foxglove_members = 0;        // members that want LiveFrame::foxglove
+    int relayed_members = 0;         // members served through `relay`
     std::shared_ptr<MissionRelay> relay;
     std::optional<std::uint64_t> group_tick;  // when group_fraction was computed
     double group_fraction = 0;

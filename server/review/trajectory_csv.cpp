@@ -15,11 +15,15 @@ void append_number(std::string& line, double value) {
 
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : file_(path) {
-    file_.write("tick,robot,x,y,heading,speed,mu,link\n");
-}
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : file_(path) {}
 
 void TrajectoryWriter::write(const sim::Simulation& simulation) {
+    const sim::RadioLink* radio = simulation.radio();
+    if (!header_written_) {
+        file_.write(radio ? "tick,robot,x,y,heading,speed,mu,link,hops\n"
+                          : "tick,robot,x,y,heading,speed,mu,link\n");
+        header_written_ = true;
+    }
     const auto robots = simulation.robots();
     const auto decisions = simulation.decisions();
     std::string line;
@@ -32,7 +36,10 @@ void TrajectoryWriter::write(const sim::Simulation& simulation) {
             line += ',';
             append_number(line, v);
         }
-        line += robots[i].link_up ? ",1\n" : ",0\n";
+        line += robots[i].link_up ? ",1" : ",0";
+        if (radio)
+            line += "," + std::to_string(radio->hops()[i]);
+        line += '\n';
         file_.write(line);
     }
 }

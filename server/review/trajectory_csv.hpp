@@ -10,9 +10,10 @@ class Simulation;
 
 namespace server {
 
-// Writes `tick,robot,x,y,heading,speed,mu,link` rows: metres, radians, m/s, link 1 = up.
-// Numbers are the shortest text that reads back to the same double, so equal runs give
-// byte-identical files.
+// Writes `tick,robot,x,y,heading,speed,mu,link` rows: metres, radians, m/s, link 1 = up; a
+// scenario with a link model (control.link) adds `hops`: the robots a command passes through to
+// reach the robot, -1 out of reach. Numbers are the shortest text that reads back to the same
+// double, so equal runs give byte-identical files.
 class TrajectoryWriter {
 public:
     // Throws std::runtime_error naming the path when it cannot be created.
@@ -24,6 +25,7 @@ public:
 
 private:
     OutputFile file_;
+    bool header_written_ = false;
 };
 
 }  // namespace server

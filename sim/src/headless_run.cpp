@@ -13,6 +13,7 @@ SwarmView view_of(const Simulation& simulation) {
     SwarmView view;
     view.tick = simulation.tick();
     view.time = simulation.time();
+    view.picture_tick = view.tick;
     view.centroid = centroid(robots);
     view.mean_direction = mean_direction(robots);
     double speed = 0, scale = 0;
@@ -30,6 +31,21 @@ int robots_in_box(const Simulation& simulation, const Box& box) {
     for (const RobotState& r : simulation.robots())
         inside += box.contains(r.position);
     return inside;
+}
+
+SwarmView OperatorPicture::next(const Simulation& simulation) {
+    SwarmView now = view_of(simulation);
+    const RadioLink* radio = simulation.radio();
+    if (!radio)
+        return now;
+    recent_.push_back(now);
+    const std::uint64_t seen = radio->seen_tick(now.tick);
+    while (recent_.front().tick < seen)
+        recent_.pop_front();
+    SwarmView picture = recent_.front();
+    picture.tick = now.tick;
+    picture.time = now.time;
+    return picture;
 }
 
 RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* pilot,
@@ -69,9 +85,10 @@ RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* p
     const std::uint64_t end =
         limits.until_goal ? std::min(limits.max_ticks, last_goal_tick) : limits.ticks;
     std::optional<ManualCommand> command;
+    OperatorPicture picture;
     while (simulation.tick() < end && !(limits.until_goal && report.goal_tick)) {
         if (pilot)
-            command = pilot->command(view_of(simulation));
+            command = pilot->command(picture.next(simulation));
         simulation.step(command.value_or(ManualCommand{}));
         for (const RobotDecision& d : simulation.decisions())
             mu_sum += d.mu;

@@ -230,7 +230,32 @@ FuzzyDef read_fuzzy(JsonFields fuzzy) {
     return def;
 }
 
-ControlDef read_control(JsonFields control, int robot_count) {
+LinkDef read_link(JsonFields link, const Box& bounds) {
+    LinkDef def;
+    const auto base = numbers(link.get("base"), link.path_of("base"), 2);
+    def.base = {base[0], base[1]};
+    if (!bounds.contains(def.base))
+        link.fail("base", "must lie inside world.bounds");
+    if (link.has("range_m"))
+        def.range_m = link.number("range_m", 1e-3, 1e9);
+    def.wall_loss = link.number_or("wall_loss", 1, 0, 1);
+    if (link.has("loss"))
+        def.loss = read_packet_loss(link.object("loss"));
+    if (link.has("uplink"))
+        def.uplink = read_link_delay(link.object("uplink"));
+    if (link.has("downlink"))
+        def.downlink = read_link_delay(link.object("downlink"));
+    if (link.has("relay")) {
+        JsonFields relay = link.object("relay");
+        def.relay = RelayDef{relay.number("range_m", 1e-3, 1e6),
+                             relay.number_or("hop_latency_ms", 0, 0, 60000)};
+        relay.finish();
+    }
+    link.finish();
+    return def;
+}
+
+ControlDef read_control(JsonFields control, int robot_count, const Box& bounds) {
     ControlDef def;
     if (control.has("lost_channels")) {
         const json& channels = control.array("lost_channels");
@@ -268,6 +293,8 @@ ControlDef read_control(JsonFields control, int robot_count) {
             def.failed_links.push_back(static_cast<int>(robot));
         }
     }
+    if (control.has("link"))
+        def.link = read_link(control.object("link"), bounds);
     control.finish();
     return def;
 }
@@ -307,8 +334,9 @@ Scenario parse_scenario(std::string_view json_text, std::string_view source) {
         s.world = read_world(top.object("world"));
         s.swarm = read_swarm(top.object("swarm"), s.world.bounds);
         s.fuzzy = top.has("fuzzy") ? read_fuzzy(top.object("fuzzy")) : default_fuzzy();
-        s.control =
-            top.has("control") ? read_control(top.object("control"), s.swarm.count) : ControlDef{};
+        s.control = top.has("control")
+                        ? read_control(top.object("control"), s.swarm.count, s.world.bounds)
+                        : ControlDef{};
         if (top.has("sim")) {
             JsonFields simulation = top.object("sim");
             s.dt = simulation.number_or("dt", s.dt, 1e-4, 1.0);

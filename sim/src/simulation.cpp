@@ -108,7 +108,40 @@ Simulation::Simulation(Scenario scenario, SimulationOptions options)
     moved_to_.resize(n);
     wall_touch_.resize(n);
     began_wall_.resize(n);
+    if (scenario_.control.link) {
+        link_.emplace(*scenario_.control.link, scenario_.dt, scenario_.seed);
+        state_.link = RadioLink::initial_state(n);
+    }
     spawn();
+    update_reach();
+}
+
+void Simulation::update_reach() {
+    if (!link_)
+        return;
+    const std::size_t n = state_.robots.size();
+    link_flags_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        positions_[i] = state_.robots[i].position;
+        link_flags_[i] = state_.robots[i].link_up;
+    }
+    link_->update_reach(world_, positions_, link_flags_);
+}
+
+void Simulation::transmit(const ManualCommand& command) {
+    const ControlDef& control = scenario_.control;
+    unheard_ = {control.lost_speed ? 0.0 : command.d_speed,
+                control.lost_zones ? 0.0 : command.d_zones, 0.0};
+    if (!link_)
+        return;
+    link_->transmit(state_.tick, command, state_.link, missed_);
+    link_->deliver(state_.tick, state_.link, heard_, arrived_);
+    if (unheard_.d_speed == 0.0 && unheard_.d_zones == 0.0)
+        return;
+    for (std::size_t i = 0; i < heard_.size(); ++i) {
+        if (missed_[i])
+            heard_[i] = arrived_[i] ? merge_commands(heard_[i], unheard_) : unheard_;
+    }
 }
 
 void Simulation::spawn() {
@@ -205,7 +238,6 @@ void Simulation::sense(std::size_t q, ZoneSums& sums, Perceived& perceived) cons
 
 void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand& command) {
     const SwarmDef& swarm = scenario_.swarm;
-    const double d_angle = deg_to_rad(command.d_angle_deg);
     Perceived perceived;
     // In slot order, reading the slot copies, so that consecutive robots read the same
     // neighbouring cells from cache; each robot's decision depends on the previous state only,
@@ -240,7 +272,10 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         // Eq. 10 weighs the operator's wish against the swarm's, so it acts only on a tick with
         // an angle command that reaches the robot; otherwise the swarm steers alone (eq. 5). The
         // turning rate bounds the result too: no command turns a robot faster than it can.
-        const bool hears_angle = slots_.link_up[q] && d_angle != 0.0;
+        const double d_angle = link_               ? deg_to_rad(heard_[i].d_angle_deg)
+                               : slots_.link_up[q] ? deg_to_rad(command.d_angle_deg)
+                                                   : 0.0;
+        const bool hears_angle = d_angle != 0.0;
         decision.alpha = hears_angle
                              ? std::clamp(final_angle(decision.alpha_s, decision.mu, d_angle),
                                           -max_turn_, max_turn_)
@@ -250,16 +285,16 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
 
 void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& command) {
     const SwarmDef& swarm = scenario_.swarm;
-    const ControlDef& control = scenario_.control;
     for (std::size_t i = begin; i < end; ++i) {
         RobotState& robot = state_.robots[i];
         robot.heading = wrap_angle(robot.heading + decisions_[i].alpha);
-        if (command.d_speed != 0.0 && (robot.link_up || !control.lost_speed)) {
-            robot.speed = std::clamp(robot.speed * (1.0 + command.d_speed), swarm.min_speed,
+        const ManualCommand& heard = link_ ? heard_[i] : robot.link_up ? command : unheard_;
+        if (heard.d_speed != 0.0) {
+            robot.speed = std::clamp(robot.speed * (1.0 + heard.d_speed), swarm.min_speed,
                                      swarm.max_speed);  // eq. 6
         }
-        if (command.d_zones != 0.0 && (robot.link_up || !control.lost_zones)) {
-            robot.zone_scale = std::clamp(robot.zone_scale * (1.0 + command.d_zones),
+        if (heard.d_zones != 0.0) {
+            robot.zone_scale = std::clamp(robot.zone_scale * (1.0 + heard.d_zones),
                                           swarm.zone_scale_min, swarm.zone_scale_max);  // eq. 7-9
         }
         // Phase 1 is over: nobody reads the old direction any more.
@@ -306,6 +341,7 @@ void Simulation::step(const ManualCommand& command) {
         std::iota(slots_.robot.begin(), slots_.robot.end(), 0u);
     }
     slots_.gather(state_.robots, directions_, options_.parallel_for);
+    transmit(command);
     const ParallelFor& parallel = options_.parallel_for;
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e, command); });
@@ -317,20 +353,31 @@ void Simulation::step(const ManualCommand& command) {
     for (std::size_t i = 0; i < n; ++i)
         state_.contacts.wall += began_wall_[i];
     ++state_.tick;
+    update_reach();
 }
 
 bool Simulation::set_link(int robot, bool up) {
     if (robot < 0 || static_cast<std::size_t>(robot) >= state_.robots.size())
         return false;
     state_.robots[static_cast<std::size_t>(robot)].link_up = up;
+    update_reach();
+    return true;
+}
+
+bool Simulation::set_link_conditions(const LinkConditions& conditions) {
+    if (!link_)
+        return false;
+    link_->set_conditions(conditions);
     return true;
 }
 
 bool Simulation::restore(const SimulationState& state) {
-    if (state.robots.size() != state_.robots.size())
+    if (state.robots.size() != state_.robots.size() ||
+        state.link.bursting.size() != state_.link.bursting.size())
         return false;
     state_ = state;
     refresh_directions();
+    update_reach();
     return true;
 }
 
@@ -347,6 +394,22 @@ std::uint64_t Simulation::state_hash() const {
     }
     h.add(state_.contacts.wall);
     h.add(state_.contacts.robot);
+    if (link_) {  // only with a link model, so that the hashes of runs without one stay as they
+                  // were
+        const LinkState& link = state_.link;
+        h.add(link.commands_sent);
+        for (std::size_t i = 0; i < link.bursting.size(); ++i) {
+            h.add(link.bursting[i]);
+            h.add(link.recent_losses[i]);
+        }
+        for (const Packet& p : link.in_flight) {
+            h.add(p.arrives);
+            h.add(p.robot);
+            h.add(p.command.d_speed);
+            h.add(p.command.d_zones);
+            h.add(p.command.d_angle_deg);
+        }
+    }
     return h.value();
 }
 

@@ -200,6 +200,24 @@ bool World::touches_wall(const Vec2& p, double radius) const {
     return nearest_wall_point(p, radius + 2.0 * kSkin).has_value();
 }
 
+bool World::blocks_sight(const Vec2& a, const Vec2& b) const {
+    bool blocked = false;
+    const Vec2 ab = b - a;
+    for_each_segment_near(a.cwiseMin(b), a.cwiseMax(b), [&](const Segment& s) {
+        if (blocked)
+            return;
+        const Vec2 cd = s.b - s.a;
+        const double denom = cross(ab, cd);
+        if (denom == 0.0)
+            return;  // parallel: a wall seen edge-on hides nothing
+        const Vec2 ac = s.a - a;
+        const double t = cross(ac, cd) / denom;  // along a -> b
+        const double u = cross(ac, ab) / denom;  // along the wall
+        blocked = t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
+    });
+    return blocked;
+}
+
 bool World::is_free(const Vec2& p, double radius) const {
     const Box& b = def_.bounds;
     if (p.x() - radius < b.x0 || p.x() + radius > b.x1 || p.y() - radius < b.y0 ||

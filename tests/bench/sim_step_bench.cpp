@@ -1,6 +1,6 @@
 // Step time against swarm size at the open field's spawn density (30 robots in 100 m^2), the
 // grid neighbour search against the all-pairs reference, and with and without resolving the
-// contacts of solid robots. Run with `make bench` (build/bench).
+// contacts of solid robots, and with the radio link model. Run with `make bench` (build/bench).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,8 +23,21 @@ sim::Scenario field_of(int count) {
     return s;
 }
 
-void step_time(benchmark::State& state, sim::NeighborSearch search, int threads,
-               bool solid = true) {
+// The link model at its busiest: a base in the middle reaching a third of the field, every
+// other robot relaying (3 m, BFS over the grid every tick), bursty loss, 300 +- 100 ms, so that
+// about 10 ticks of packets (one per robot and command) are in flight.
+void add_radio(sim::Scenario& s) {
+    sim::LinkDef link;
+    link.base = {s.world.bounds.width() / 2, s.world.bounds.height() / 2};
+    link.range_m = s.world.bounds.width() / 6;
+    link.loss = {0.05, 0.8, 0.05, 0.25};
+    link.uplink = {300, 100};
+    link.relay = sim::RelayDef{3, 20};
+    s.control.link = link;
+}
+
+void step_time(benchmark::State& state, sim::NeighborSearch search, int threads, bool solid = true,
+               bool radio = false) {
     const int count = static_cast<int>(state.range(0));
     sim::WorkerPool pool(threads);
     sim::SimulationOptions options;
@@ -32,7 +45,10 @@ void step_time(benchmark::State& state, sim::NeighborSearch search, int threads,
     options.solid_robots = solid;
     if (threads > 1)
         options.parallel_for = pool.parallel_for();
-    sim::Simulation simulation(field_of(count), options);
+    sim::Scenario scenario = field_of(count);
+    if (radio)
+        add_radio(scenario);
+    sim::Simulation simulation(scenario, options);
     for (int t = 0; t < 10; ++t)
         simulation.step();  // past the spawn transient
     sim::ManualCommand command;
@@ -59,6 +75,10 @@ void BM_StepGridNoContacts(benchmark::State& state) {
 void BM_StepGrid2ThreadsNoContacts(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::grid, 2, false);
 }
+// The difference to BM_StepGrid is the link model: packets, loss, delays and relaying.
+void BM_StepGridRadio(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, 1, true, true);
+}
 void BM_StepAllPairs(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::all_pairs, 1);
 }
@@ -76,6 +96,7 @@ BENCHMARK(BM_StepGrid)->Arg(100)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGrid2Threads)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGridNoContacts)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGrid2ThreadsNoContacts)->Apply(swarm_sizes);
+BENCHMARK(BM_StepGridRadio)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepAllPairs)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -161,6 +161,34 @@ TEST(Lab, HeldOutSeedsAndRobotContactsAreInTheTables) {
     EXPECT_NE(index.find("robot contacts/run (pairs)"), std::string::npos);
 }
 
+// lab comms on a few seeds: every condition runs, and what the radio does costs the route
+// pilot what it must: heavy loss and long latency fail where the perfect link does not.
+TEST(Lab, CommsLossLatencyAndReachAreSweptOverBothManoeuvres) {
+    const auto out = lab("comms", "--seeds 4");
+    const auto rows = read_csv(out + "/comms.csv");
+    ASSERT_EQ(rows.size(), 2u * 12u * 4u);
+    std::map<std::string, int> successes;
+    std::map<std::string, double> deviation;
+    for (const auto& row : rows) {
+        const std::string key = row.at("scenario") + " " + row.at("series") + " " + row.at("x");
+        successes[key] += row.at("success") == "1";
+        deviation[key] += std::stod(row.at("path_deviation_m")) / 4;
+    }
+    for (const std::string scenario : {"two_obstacles", "zigzag"}) {
+        const std::string perfect = scenario + " bernoulli 0.00";
+        EXPECT_EQ(successes.count(scenario + " bursty 0.90"), 1u);
+        EXPECT_EQ(successes.count(scenario + " 20 m relay 6 m 0.00"), 1u);
+        EXPECT_GT(successes[perfect], successes[scenario + " bernoulli 0.90"]) << scenario;
+        EXPECT_GT(deviation[scenario + " bernoulli 0.90"], 2 * deviation[perfect]) << scenario;
+        EXPECT_GT(successes[perfect], successes[scenario + " latency each way 2.00"]) << scenario;
+    }
+    const auto svg = read_file(out + "/comms.svg");
+    EXPECT_NE(svg.find("<polyline"), std::string::npos);
+    EXPECT_NE(svg.find("mean packet loss"), std::string::npos);
+    EXPECT_NE(svg.find("latency each way (s)"), std::string::npos);
+    EXPECT_NE(read_file(out + "/index.html").find("comms.svg"), std::string::npos);
+}
+
 TEST(Lab, UnknownExperimentIsAUsageError) {
     const auto r = run_swarmpilot("lab fig8");
     EXPECT_NE(r.exit_code, 0);

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "server_process.hpp"
 
@@ -94,4 +96,41 @@ TEST(RunCommand, HelpAndUsageErrors) {
     EXPECT_NE(run_help.output.find("--until-goal"), std::string::npos);
     EXPECT_NE(run_swarmpilot("run").exit_code, 0);  // --scenario is required
     EXPECT_NE(run_swarmpilot("run --scenario zigzag --ticks 5 --until-goal").exit_code, 0);
+}
+
+// A scenario with the link model, run as a user runs it: a base of 4 m range in the spawn area
+// reaches some robots directly, others through them, and none once the swarm has moved on; the
+// same seed loses and delays the same packets on any thread count.
+TEST(RunCommand, ALinkModelScenarioRunsAlikeOnAnyThreadCountAndWritesHops) {
+    const auto dir = fresh_temp_dir("link-scenario");
+    auto scenario = nlohmann::json::parse(
+        read_file(std::string(SWARM_SOURCE_DIR) + "/sim/scenarios/zigzag.json"));
+    scenario["control"]["link"] = nlohmann::json::parse(R"({
+        "base": [20, 6], "range_m": 4,
+        "loss": {"model": "gilbert_elliott", "loss_good": 0.05, "loss_bad": 0.8,
+                 "good_to_bad": 0.05, "bad_to_good": 0.25},
+        "uplink": {"latency_ms": 150, "jitter_ms": 60}, "downlink": {"latency_ms": 150},
+        "relay": {"range_m": 3, "hop_latency_ms": 40}})");
+    const std::string file = dir + "/linked.json";
+    std::ofstream(file) << scenario.dump();
+    auto run = [&](const std::string& out, const std::string& extra) {
+        const auto r = run_swarmpilot("run --scenario " + file + " --pilot route --ticks 4000 " +
+                                      "--csv-every 20 --out " + dir + "/" + out + " " + extra);
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return read_file(dir + "/" + out + "/trajectories.csv");
+    };
+    const std::string one = run("one", ""), two = run("two", "--threads 2");
+    EXPECT_EQ(one, two);
+    EXPECT_NE(one, run("other", "--seed 2"));
+    ASSERT_EQ(one.substr(0, one.find('\n')), "tick,robot,x,y,heading,speed,mu,link,hops");
+    std::map<int, int> hops;  // hops -> rows
+    std::istringstream lines(one.substr(one.find('\n') + 1));
+    for (std::string line; std::getline(lines, line);)
+        ++hops[std::stoi(line.substr(line.rfind(',') + 1))];
+    EXPECT_GT(hops[0], 0);
+    EXPECT_GT(hops[-1], 0) << "the swarm leaves the base behind";
+    int relayed = 0;
+    for (const auto& [h, rows] : hops)
+        relayed += h > 0 ? rows : 0;
+    EXPECT_GT(relayed, 0) << "some robots hear only through others";
 }

@@ -475,3 +475,61 @@ TEST(WebSocket, AViewGetsTheRobotsInsideItInFullAndTheRestAsADensityGrid) {
     viewer.send_text(R"({"type":"view","rect":null})");
     whole_frames_follow();
 }
+
+// The link panel over the socket: only the pilot changes the radio, only a mission with a link
+// model has one, the change is announced to everyone with the complete conditions and sent to
+// whoever joins later, and the frames come late by the downlink.
+TEST(WebSocket, ThePilotChangesTheRadiosLossAndLatencyAndEveryoneIsTold) {
+    const auto dir = testing_support::scratch_path("radio-scenario");
+    std::filesystem::create_directories(dir);
+    auto scenario = json::parse(testing_support::read_file(std::string(SWARM_SOURCE_DIR) +
+                                                           "/sim/scenarios/open_field.json"));
+    scenario["control"]["link"] = {{"base", {30, 30}}, {"downlink", {{"latency_ms", 1000}}}};
+    const std::string file = (dir / "radio.json").string();
+    std::ofstream(file) << scenario.dump();
+    ServerProcess server(server_args({"--scenario", file}));
+
+    WsClient watcher(server.port());
+    hello_observer(watcher);
+    const json joined = watcher.read_type("event");
+    EXPECT_EQ(joined["kind"], "link_conditions");
+    EXPECT_EQ(joined["downlink"]["latency_ms"], 1000);
+    EXPECT_EQ(joined["loss"], json::parse(R"({"model":"bernoulli","p":0})"));
+    // 1 s of downlink at 30 Hz: the frames show the mission 30 ticks ago.
+    for (int k = 0; k < 40; ++k)
+        watcher.read_frame();
+    const auto shown = decode(watcher.read_frame()).tick;
+    const auto now = json::parse(http_get(server.port(), "/api/missions").body)[0]["tick"];
+    EXPECT_GE(now.get<std::uint64_t>(), shown + 28);
+
+    watcher.send_text(R"({"type":"set_link_conditions","loss":{"model":"bernoulli","p":0.5}})");
+    EXPECT_EQ(watcher.read_type("error")["code"], "forbidden");
+
+    WsClient pilot(server.port());
+    const auto me = become_pilot(pilot, "pilot");
+    pilot.send_text(R"({"type":"set_link_conditions","uplink":{"latency_ms":250,"jitter_ms":50}})");
+    json told;
+    do
+        told = watcher.read_type("event");
+    while (told["kind"] != "link_conditions");
+    EXPECT_EQ(told["by"], me);
+    EXPECT_EQ(told["uplink"], json::parse(R"({"latency_ms":250,"jitter_ms":50})"));
+    EXPECT_EQ(told["downlink"]["latency_ms"], 1000);  // what it did not name stays
+    pilot.send_text(R"({"type":"set_link_conditions","loss":{"model":"bernoulli","p":3}})");
+    EXPECT_EQ(pilot.read_type("error")["message"],
+              "set_link_conditions.loss.p: must be in [0, 1], got 3");
+
+    WsClient late(server.port());
+    hello_observer(late, "late");
+    const json late_told = late.read_type("event");
+    EXPECT_EQ(late_told["kind"], "link_conditions");
+    EXPECT_EQ(late_told["uplink"]["latency_ms"], 250);
+
+    ServerProcess plain(server_args({"--scenario", "open_field"}));
+    WsClient other(plain.port());
+    become_pilot(other, "pilot");
+    other.send_text(R"({"type":"set_link_conditions","loss":{"model":"bernoulli","p":0.5}})");
+    EXPECT_EQ(other.read_type("error")["message"],
+              "set_link_conditions: this mission's scenario has no link model (control.link)");
+    EXPECT_TRUE(decode(other.read_frame()).tick > 0);  // and the mission goes on
+}

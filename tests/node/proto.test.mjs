@@ -88,6 +88,12 @@ test('client messages are built exactly as the C++ codec writes them', () => {
   assert.equal(proto.buildTakeControl(), canonical.take_control);
   assert.equal(proto.buildReleaseControl(), canonical.release_control);
   assert.equal(proto.buildSetLinks([3, 7], false), canonical.set_links);
+  assert.equal(proto.buildSetLinkConditions({
+    loss: { model: 'gilbert_elliott', loss_good: 0, loss_bad: 1, good_to_bad: 0.25, bad_to_good: 0.1 },
+    uplink: { latency_ms: 200, jitter_ms: 0 },
+    downlink: { latency_ms: 300.5, jitter_ms: 20 },
+  }), canonical.set_link_conditions);
+  assert.equal(proto.buildSetLinkConditions({ loss: { model: 'bernoulli', p: 0.4 } }), canonical['set_link_conditions loss only']);
   assert.equal(proto.buildMission('pause'), canonical['mission pause']);
   assert.equal(proto.buildMission('reset'), canonical['mission reset']);
   assert.equal(proto.buildReplay('seek', { tick: 900 }), canonical['replay seek']);

@@ -2,12 +2,14 @@
 // enabled; an operator (who holds the token) sees Take control, an observer a note saying how to
 // become one. Commands come from PilotInput; link tools, pause, resume and reset from buttons.
 
-import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinks, buildTakeControl, frameRobotAt, frameSlotOf, FLAG_LINK_DOWN } from './proto.js';
+import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinkConditions, buildSetLinks, buildTakeControl, frameRobotAt, frameSlotOf, FLAG_LINK_DOWN } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
 import { $ } from './dom.js';
+import { linkConditions } from './world.js';
 
 const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
+const BURST_LEAVE = 0.1; // bursts of the link panel last 10 commands on average
 
 export class LiveView extends MissionView {
   constructor({ missionId, node, token, name }) {
@@ -35,6 +37,7 @@ export class LiveView extends MissionView {
     $('cut-random').onclick = () => this.cutRandom(Number($('cut-count').value));
     $('restore-all').onclick = () => this.restoreAll();
     $('robot-link').onclick = () => this.toggleLink(this.selected);
+    $('link-apply').onclick = () => this.applyLinkConditions();
     $('link-tool').onchange = (e) => $('map').classList.toggle('link-tool', e.target.checked);
     $('my-name').onchange = (e) => {
       localStorage.setItem('swarmpilot.name', e.target.value);
@@ -103,12 +106,43 @@ export class LiveView extends MissionView {
   }
 
   other(m) {
+    if (m.type === 'event' && m.kind === 'link_conditions') {
+      this.linkConditionsChanged(m);
+      this.showLinkPanel(m);
+    }
     if (m.type === 'event' && m.kind === 'reset') {
       this.lastLiveTick = -1;
       this.swarmPlot.clear();
       this.robotPlot.clear();
       this.map.trails.clear();
     }
+  }
+
+  // The panel's fields as the mission's conditions are now.
+  showLinkPanel({ loss, uplink, downlink }) {
+    const bursty = loss.model === 'gilbert_elliott';
+    $('link-loss').value = String(Math.round(100 * linkConditions({}, { loss, uplink, downlink }).loss));
+    $('link-bursts').checked = bursty;
+    $('link-uplink').value = String(uplink.latency_ms);
+    $('link-downlink').value = String(downlink.latency_ms);
+  }
+
+  // Mean loss as Bernoulli loss, or as bursts that lose everything and last 10 commands, whose
+  // onset gives the same mean (at most 90 %, where bursts begin on every command).
+  applyLinkConditions() {
+    const mean = Number($('link-loss').value) / 100;
+    const up = Number($('link-uplink').value);
+    const down = Number($('link-downlink').value);
+    if (!(mean >= 0 && mean <= 1)) return this.showError('radio: loss must be 0 to 100 %');
+    if (!(up >= 0 && up <= 60000 && down >= 0 && down <= 60000)) return this.showError('radio: latency must be 0 to 60000 ms');
+    const bursts = $('link-bursts').checked;
+    const onset = (BURST_LEAVE * mean) / (1 - mean);
+    if (bursts && !(onset <= 1)) return this.showError('radio: bursts of 10 commands allow at most 90 % loss');
+    const loss = bursts
+      ? { model: 'gilbert_elliott', loss_good: 0, loss_bad: 1, good_to_bad: onset, bad_to_good: BURST_LEAVE }
+      : { model: 'bernoulli', p: mean };
+    this.socket.send(buildSetLinkConditions({ loss, uplink: { latency_ms: up }, downlink: { latency_ms: down } }));
+    return undefined;
   }
 
   clicked(robot) {

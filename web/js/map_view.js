@@ -14,6 +14,7 @@
 import { Camera } from './camera.js';
 import { bindGestures } from './pointer.js';
 import { FLAG_LINK_DOWN, frameRobotAt, frameSlotOf } from './proto.js';
+import { RadioOverlay } from './radio_overlay.js';
 import { TrailBuffer } from './trails.js';
 
 const MU_BUCKETS = 8;
@@ -40,6 +41,7 @@ export class MapView {
     this.selected = null; // robot index
     this.telemetry = null; // the selected robot's last `robot` message
     this.trails = new TrailBuffer();
+    this.radio = new RadioOverlay();
     this.dirty = true;
     bindGestures(canvas, {
       pan: (dx, dy) => { this.camera.panBy(dx, dy); this.dirty = true; },
@@ -143,6 +145,8 @@ export class MapView {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, width, height);
     if (this.world) this.drawWorld(ctx);
+    const link = this.world?.link;
+    if (link) this.radio.drawBase(ctx, link, (x, y) => this.toScreen(x, y), this.camera.scale);
     if (this.frame?.view) this.drawDensity(ctx);
     if (this.frame) {
       const size = this.robotSizePx();
@@ -155,6 +159,7 @@ export class MapView {
         ctx.drawImage(this.layer, 0, 0, width, height);
       }
       if (!sprites) this.drawRobots(ctx, width, height, size);
+      if (link) this.radio.drawRobots(ctx, this.frame, link, this.camera.transform(), size);
       if (this.selected !== null && frameSlotOf(this.frame, this.selected) >= 0) this.drawSelection(ctx);
     }
     return true;

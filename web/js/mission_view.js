@@ -2,11 +2,11 @@
 // selected robot (and its `focus` telemetry) and the two plots. Frames are decoded in the
 // animation frame that draws them, so a frame that is never shown costs nothing but its bytes.
 
-import { decodeFrame, buildFocus, frameSlotOf, frameSwarmCount, FLAG_IN_CONTACT, FLAG_LINK_DOWN } from './proto.js';
+import { decodeFrame, buildFocus, frameSlotOf, frameSwarmCount, hopsOf, FLAG_IN_CONTACT, FLAG_LINK_DOWN, FLAG_OUT_OF_REACH } from './proto.js';
 import { MapView } from './map_view.js';
 import { SwarmSocket } from './socket.js';
 import { ViewTracker } from './view_tracker.js';
-import { worldFromScenario } from './world.js';
+import { linkConditions, worldFromScenario } from './world.js';
 import { largestGroupFraction } from './group.js';
 import { robotPlot, swarmPlot } from './plots.js';
 import { $ } from './dom.js';
@@ -49,6 +49,7 @@ export class MissionView {
     $('fit-swarm').onclick = () => this.map.fitSwarm();
     $('show-trails').onchange = (e) => { this.map.showTrails = e.target.checked; this.map.dirty = true; };
     $('show-zones').onchange = (e) => { this.map.showZones = e.target.checked; this.map.dirty = true; };
+    $('show-ghost').onchange = (e) => { this.map.radio.showGhost = e.target.checked; this.map.dirty = true; };
     $('robot-clear').onclick = () => this.select(null);
     $('my-name').value = name;
     this.views = new ViewTracker((text) => this.socket.send(text));
@@ -72,6 +73,27 @@ export class MissionView {
   setWorld(scenario) {
     this.world = worldFromScenario(scenario);
     this.map.setWorld(this.world);
+    for (const el of document.querySelectorAll('.link-only')) el.hidden = !this.world.link;
+    if (this.world.link && this.conditions) this.world.link = linkConditions(this.world.link, this.conditions);
+    this.showLink();
+  }
+
+  // A `link_conditions` event (also sent on joining): the link panel changed the loss or the
+  // delays. It may come before the scenario does; setWorld applies it then.
+  linkConditionsChanged(conditions) {
+    this.conditions = conditions;
+    if (!this.world?.link) return;
+    this.world.link = linkConditions(this.world.link, conditions);
+    this.map.dirty = true;
+    this.showLink();
+  }
+
+  showLink() {
+    const link = this.world?.link;
+    $('ghost-option').hidden = !link || link.uplinkMs + link.downlinkMs <= 0;
+    if (!link) return;
+    const loss = `loss ${(100 * link.loss).toFixed(0)} %${link.bursty ? ' (bursts)' : ''}`;
+    setText('hud-link', `${loss} · up ${link.uplinkMs} ms · down ${link.downlinkMs} ms`);
   }
 
   animate() {
@@ -159,6 +181,16 @@ export class MissionView {
     setText('hud-contacts', frame.view ? `${contacts} in view` : String(contacts));
     setText('hud-robots', String(frameSwarmCount(frame)));
     setText('hud-dropped', String(this.framesDropped));
+    if (this.world?.link) {
+      let reached = 0;
+      let relayed = 0;
+      for (let i = 0; i < frame.count; i += 1) {
+        const f = frame.robots.flags[i];
+        if (!(f & FLAG_OUT_OF_REACH)) reached += 1;
+        if (!(f & FLAG_OUT_OF_REACH) && hopsOf(f) > 0) relayed += 1;
+      }
+      setText('hud-reach', `${reached} of ${frame.count}${relayed ? `, ${relayed} relayed` : ''}`);
+    }
     setText('hud-ping', this.socket.rttMs === null ? '–' : `${this.socket.rttMs.toFixed(0)} ms`);
     if (this.selected !== null && frameSlotOf(frame, this.selected) >= 0) this.updateRobotPanel(frame);
   }
@@ -266,6 +298,8 @@ export class MissionView {
       t ? `zones ${fixed(t.zones.zor, 2)} / ${fixed(t.zones.zoo, 2)} / ${fixed(t.zones.zoa, 2)} m` : '',
       t ? `${fixed(t.speed, 2)} m/s` : '',
       linkDown ? 'link DOWN' : 'link up',
+      t && 'hops' in t ? (t.hops === null ? 'out of reach' : t.hops === 0 ? 'heard from the base' : `heard through ${t.hops} robot${t.hops > 1 ? 's' : ''}`) : '',
+      t?.recent_loss !== undefined && t.recent_loss !== null ? `lost ${(100 * t.recent_loss).toFixed(0)} % of the last commands` : '',
     ];
     setText('robot-facts', parts.filter(Boolean).join(' · '));
     setText('robot-link', linkDown ? 'Restore link' : 'Cut link');

@@ -14,6 +14,9 @@ export const VIEW_RECORD_BYTES = 12;
 export const FLAG_LINK_DOWN = 1;
 export const FLAG_OBSTACLE_IN_ZOR = 2;
 export const FLAG_IN_CONTACT = 4;
+// With a link model (the scenario's control.link): out of the radio's reach; the hops in bits 4-7.
+export const FLAG_OUT_OF_REACH = 8;
+export const hopsOf = (flags) => flags >> 4;
 
 export class FrameError extends Error {}
 
@@ -158,13 +161,19 @@ export const frameRobotAt = (frame, slot) => (frame.view ? frame.view.index[slot
 // Robots in the swarm, also when a view frame holds only some of them.
 export const frameSwarmCount = (frame) => (frame.view ? frame.view.swarmCount : frame.count);
 
-// Client messages, with keys in the canonical (alphabetical) order the server writes too.
-function canonical(fields) {
+// Client messages, with keys in the canonical (alphabetical) order the server writes too, in
+// nested objects as well; undefined fields are left out.
+function sorted(value) {
+  if (value === null || typeof value !== 'object' || Array.isArray(value)) return value;
   const out = {};
-  for (const key of Object.keys(fields).sort()) {
-    if (fields[key] !== undefined) out[key] = fields[key];
+  for (const key of Object.keys(value).sort()) {
+    if (value[key] !== undefined) out[key] = sorted(value[key]);
   }
-  return JSON.stringify(out);
+  return out;
+}
+
+function canonical(fields) {
+  return JSON.stringify(sorted(fields));
 }
 
 export function buildHello({ role = 'observer', token, name, mission, replay, node } = {}) {
@@ -179,6 +188,8 @@ export function buildCommand(seq, { dSpeed = 0, dZones = 0, dAngleDeg = 0 } = {}
 export const buildTakeControl = () => canonical({ type: 'take_control' });
 export const buildReleaseControl = () => canonical({ type: 'release_control' });
 export const buildSetLinks = (robots, up) => canonical({ type: 'set_links', robots, up });
+// The link panel (PROTOCOL.md set_link_conditions): loss {model, ...}, uplink/downlink {latency_ms, jitter_ms}.
+export const buildSetLinkConditions = ({ loss, uplink, downlink }) => canonical({ type: 'set_link_conditions', loss, uplink, downlink });
 export const buildMission = (action) => canonical({ type: 'mission', action });
 export const buildReplay = (action, { tick, speed, ticks } = {}) => canonical({ type: 'replay', action, tick, speed, ticks });
 export const buildPing = (t) => canonical({ type: 'ping', t });

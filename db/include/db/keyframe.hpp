@@ -1,6 +1,7 @@
 #pragma once
 // Keyframes: a simulation's complete state as bytes (little-endian, versioned), enough to resume
-// it bit for bit. 33 bytes of header, then 41 bytes a robot.
+// it bit for bit. 33 bytes of header, then 41 bytes a robot; with a link model (version 2) the
+// link's state follows: commands sent, 2 bytes a robot, then the packets in flight.
 #include <optional>
 #include <string>
 #include <string_view>

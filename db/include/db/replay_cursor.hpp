@@ -49,6 +49,11 @@ private:
     void restart_before(std::uint64_t tick);
     void check_link_changes() const;
     void apply_link_changes(std::uint64_t tick);
+    // The link panel's changes recorded at `tick`, applied before that tick's step.
+    void apply_link_conditions(std::uint64_t tick);
+    // After a restore at `tick`: the conditions in force then (the last change before it, else
+    // the scenario's).
+    void restore_link_conditions(std::uint64_t tick);
     sim::ManualCommand command_for(std::uint64_t tick) const;
     void check_hash();
 

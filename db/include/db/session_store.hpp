@@ -46,6 +46,7 @@ struct SessionLog {
     std::vector<RecordedCommand> commands;                        // by tick, then arrival
     std::vector<RecordedEvent> events;                            // by tick, then arrival
     std::vector<RecordedLinkChange> link_changes;                 // the "links" events, typed
+    std::vector<RecordedLinkConditions> link_conditions;          // "link_conditions", typed
     std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;  // (tick, hash) by tick
     std::vector<std::uint64_t> keyframe_ticks;                    // ascending
 };

@@ -33,6 +33,11 @@ namespace robot_flags {
 inline constexpr std::uint8_t link_down = 1;
 inline constexpr std::uint8_t obstacle_in_zor = 2;
 inline constexpr std::uint8_t in_contact = 4;
+// With a link model (control.link): the robot is out of the radio's reach, and in the top four
+// bits the robots a command passes through to reach it (15: 15 or more). Both 0 without one.
+inline constexpr std::uint8_t out_of_reach = 8;
+inline constexpr int kHopsShift = 4;
+inline constexpr int kMaxFlaggedHops = 15;
 }  // namespace robot_flags
 
 struct SwarmSummary {

@@ -12,6 +12,7 @@
 
 #include "proto/error.hpp"
 #include "sim/manual_command.hpp"
+#include "sim/radio_link.hpp"
 
 namespace proto {
 
@@ -48,6 +49,11 @@ struct SetLinks {
     std::vector<std::int64_t> robots;
     bool up = false;
 };
+// The pilot's link panel: what it names changes, the rest stays (a scenario with control.link).
+struct SetLinkConditions {
+    std::optional<sim::PacketLoss> loss;
+    std::optional<sim::LinkDelay> uplink, downlink;
+};
 enum class MissionVerb { pause, resume, reset };
 struct MissionAction {
     MissionVerb action = MissionVerb::pause;
@@ -77,8 +83,9 @@ struct View {
     std::optional<ViewRequest> view;
 };
 
-using ClientMessage = std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks,
-                                   MissionAction, ReplayControl, Ping, Focus, View>;
+using ClientMessage =
+    std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks, SetLinkConditions,
+                 MissionAction, ReplayControl, Ping, Focus, View>;
 
 struct ParseError {
     ErrorCode code = ErrorCode::bad_json;
@@ -145,6 +152,11 @@ struct RobotTelemetry {
     double zone_scale = 1;
     double zor = 0, zoo = 0, zoa = 0;  // m
     bool link_up = true;
+    // With a link model only: the robots a command passes through to reach this one (nullopt:
+    // out of reach), and the share of the last 8 commands it lost (nullopt: none sent yet).
+    bool has_link_model = false;
+    std::optional<int> hops;
+    std::optional<double> recent_loss;
 };
 std::string make_robot_telemetry(const RobotTelemetry& robot);
 

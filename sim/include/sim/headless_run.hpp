@@ -3,6 +3,7 @@
 // allows, with an optional scripted pilot, measuring the metrics of ARCHITECTURE.md section 3. No
 // I/O: the caller observes each tick and writes what it wants.
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -13,8 +14,11 @@ namespace sim {
 
 // What the console shows of the swarm, and so all that a pilot may look at.
 struct SwarmView {
-    std::uint64_t tick = 0;
-    double time = 0;                     // s
+    std::uint64_t tick = 0;  // now
+    double time = 0;         // s, now
+    // The tick the rest shows: `tick` itself, or older when the link model's downlink delays the
+    // operator's picture (control.link.downlink).
+    std::uint64_t picture_tick = 0;
     Vec2 centroid = Vec2::Zero();        // m
     Vec2 mean_direction = Vec2::Zero();  // unit, or zero when headings cancel
     double mean_speed = 0;               // m/s
@@ -22,6 +26,16 @@ struct SwarmView {
 };
 
 SwarmView view_of(const Simulation& simulation);
+
+// What the operator sees at each tick: the current view, or, with a delayed downlink, the
+// latest one that has arrived by now. Feed it every tick in order.
+class OperatorPicture {
+public:
+    SwarmView next(const Simulation& simulation);
+
+private:
+    std::deque<SwarmView> recent_;  // views not yet superseded at the operator, oldest first
+};
 
 // A stand-in for the person at the console.
 class Pilot {

@@ -16,6 +16,10 @@ enum class RandomPurpose : std::uint32_t {
     turn_noise_u1 = 4,
     turn_noise_u2 = 5,
     link_choice = 6,
+    link_burst = 7,  // the radio link's Gilbert-Elliott state (sim/radio_link.hpp)
+    link_loss = 8,
+    link_jitter = 9,
+    downlink_jitter = 10,
 };
 
 struct RandomKey {

@@ -13,6 +13,7 @@
 
 #include "sim/behavior.hpp"
 #include "sim/fuzzy.hpp"
+#include "sim/radio_link.hpp"
 #include "sim/world.hpp"
 
 namespace sim {
@@ -46,6 +47,8 @@ struct ControlDef {
     bool lost_speed = true;
     bool lost_zones = true;
     std::vector<int> failed_links;  // robots whose link is down from the start
+    // nullopt: every robot whose link is up hears every command on the tick it is sent.
+    std::optional<LinkDef> link;
 };
 
 // A point of the operator's route and the zone scale wanted there.

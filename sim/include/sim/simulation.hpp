@@ -20,6 +20,7 @@
 #include "sim/manual_command.hpp"
 #include "sim/neighbor_grid.hpp"
 #include "sim/parallel_for.hpp"
+#include "sim/radio_link.hpp"
 #include "sim/scenario.hpp"
 
 namespace sim {
@@ -64,6 +65,7 @@ struct SimulationState {
     std::uint64_t tick = 0;
     std::vector<RobotState> robots;
     ContactCounts contacts;
+    LinkState link;  // empty without a link model (control.link)
 };
 
 // The simulation model that a recording was made with: a recording re-simulates exactly only
@@ -87,8 +89,9 @@ public:
     // scenario's seed. Throws ScenarioError when the spawn box has no room for that.
     explicit Simulation(Scenario scenario, SimulationOptions options = {});
 
-    // Advances one tick; `command` is what the robots with a working link receive this tick.
-    // The command must have passed validate_command().
+    // Advances one tick; `command` is what the operator sends this tick: without a link model
+    // the robots with a working link hear it now, with one each robot hears it when and if the
+    // radio delivers it (sim/radio_link.hpp). The command must have passed validate_command().
     void step(const ManualCommand& command = {});
 
     std::uint64_t tick() const { return state_.tick; }
@@ -105,6 +108,11 @@ public:
     // Cuts or restores one robot's link; false (and nothing changes) when there is no such robot.
     bool set_link(int robot, bool up);
 
+    // The scenario's radio link, nullptr without control.link.
+    const RadioLink* radio() const { return link_ ? &*link_ : nullptr; }
+    // Changes the link's loss and delays from the next tick on; false without a link model.
+    bool set_link_conditions(const LinkConditions& conditions);
+
     const SimulationState& state() const { return state_; }
     // Resumes from a state taken from a simulation of the same scenario; false (and nothing
     // changes) when the robot count differs.
@@ -118,6 +126,9 @@ private:
     void refresh_directions();
     void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
     void act(std::size_t begin, std::size_t end, const ManualCommand& command);
+    // Sends this tick's command over the link model and works out what each robot hears now.
+    void transmit(const ManualCommand& command);
+    void update_reach();
     // Takes the positions the contact solver left, and the contact flags.
     void settle(std::size_t begin, std::size_t end);
     // Scratch space for sense(): the candidates in range of one robot, in visiting order.
@@ -151,6 +162,10 @@ private:
     std::vector<std::uint8_t> wall_touch_, began_wall_;
     NeighborGrid grid_;
     ContactSolver contacts_;
+    std::optional<RadioLink> link_;
+    std::vector<ManualCommand> heard_;  // with a link model: what each robot hears this tick
+    std::vector<std::uint8_t> arrived_, missed_, link_flags_;
+    ManualCommand unheard_;  // the part of this tick's command that a robot out of touch obeys
     double max_turn_ = 0;
     double cos_half_fov_ = -1;
 };

@@ -46,6 +46,10 @@ public:
     // Whether a disc of `radius` at `p` touches a wall, as Motion::touching says after a move.
     bool touches_wall(const Vec2& p, double radius) const;
 
+    // Whether the straight line from `a` to `b` crosses a wall (touching an end counts): what
+    // shadows a radio link.
+    bool blocks_sight(const Vec2& a, const Vec2& b) const;
+
     // True when a disc of `radius` at `p` lies inside the bounds, overlaps no wall and is not
     // inside an obstacle.
     bool is_free(const Vec2& p, double radius) const;

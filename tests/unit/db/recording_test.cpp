@@ -163,6 +163,39 @@ TEST(Keyframe, RoundTripsTheWholeState) {
     EXPECT_FALSE(db::decode_keyframe(bytes.substr(1), 10));
 }
 
+TEST(Keyframe, CarriesTheLinkModelsPacketsInFlightAndBursts) {
+    sim::Scenario scenario = sim::load_scenario("zigzag");
+    scenario.control.link = sim::LinkDef{};
+    scenario.control.link->wall_loss = 0;  // the base at the origin sees through the walls
+    scenario.control.link->loss = {0.1, 0.9, 0.2, 0.3};
+    scenario.control.link->uplink = {600, 300};
+    sim::Simulation simulation(scenario);
+    for (int t = 0; t < 40; ++t)
+        simulation.step({0.01, 0, 3});
+    ASSERT_FALSE(simulation.state().link.in_flight.empty());
+    const std::string bytes = db::encode_keyframe(simulation.state());
+    EXPECT_EQ(bytes[0], 2);
+    EXPECT_EQ(bytes.size(), 33u + 41u * 10u + 8u + 2u * 10u + 8u +
+                                36u * simulation.state().link.in_flight.size());
+    const auto state = db::decode_keyframe(bytes, 10);
+    ASSERT_TRUE(state);
+    sim::Simulation other(scenario);
+    ASSERT_TRUE(other.restore(*state));
+    EXPECT_EQ(other.state_hash(), simulation.state_hash());
+    for (int t = 0; t < 30; ++t) {  // the packets in flight land alike
+        simulation.step();
+        other.step();
+    }
+    EXPECT_EQ(other.state_hash(), simulation.state_hash());
+    EXPECT_FALSE(db::decode_keyframe(bytes.substr(0, bytes.size() - 1), 10));
+    std::string far = bytes;
+    far[33 + 41 * 10 + 8 + 20 + 8 + 8] = 10;  // the first packet's robot: beyond the swarm
+    EXPECT_FALSE(db::decode_keyframe(far, 10));
+    // A simulation without the link model takes no keyframe with one, nor the reverse.
+    sim::Simulation plain(sim::load_scenario("zigzag"));
+    EXPECT_FALSE(plain.restore(*state));
+}
+
 TEST(Recording, ReplaysWithEveryHashMatchingAndSeeksAnywhere) {
     const auto [path, run] = recorded_store("replay", 400);
     db::SessionStore store(path.string());
@@ -189,6 +222,79 @@ TEST(Recording, ReplaysWithEveryHashMatchingAndSeeksAnywhere) {
     EXPECT_FALSE(cursor.divergence());
     cursor.seek(100000);
     EXPECT_EQ(cursor.tick(), 400u);  // clamped to the recording
+}
+
+// The link panel's changes replay exactly: played through, and after seeks that restore a
+// keyframe taken under other conditions than those of the tick sought.
+TEST(Recording, LinkConditionsChangedLiveReplayWithEveryHashMatching) {
+    const auto path = fresh_db("link-conditions");
+    db::Recorder recorder(path.string());
+    sim::Scenario scenario = sim::load_scenario("open_field");
+    nlohmann::json source = nlohmann::json::parse(scenario.source_json);
+    source["control"]["link"] = nlohmann::json::parse(R"({"base": [30, 30],
+        "loss": {"model": "gilbert_elliott", "loss_good": 0.1, "loss_bad": 0.9,
+                 "good_to_bad": 0.1, "bad_to_good": 0.3},
+        "uplink": {"latency_ms": 300, "jitter_ms": 100}})");
+    scenario = sim::parse_scenario(source.dump());
+    sim::Simulation simulation(scenario);
+    const auto session = recorder.begin_session(
+        {"radio", scenario.source_json, scenario.seed, "test", 30.0, scenario.swarm.count});
+    std::vector<std::uint64_t> hashes;
+    auto record_state = [&] {
+        hashes.push_back(simulation.state_hash());
+        recorder.hash(session, simulation.tick(), hashes.back());
+        if (simulation.tick() % 50 == 0) {
+            EXPECT_TRUE(recorder.keyframe(session, simulation.tick(),
+                                          db::encode_keyframe(simulation.state())));
+        }
+    };
+    const sim::LinkConditions original = simulation.radio()->conditions();
+    const sim::LinkConditions harsh{{0.5, 1, 0, 1}, {900, 200}, {0, 0}};
+    record_state();
+    for (int t = 0; t < 300; ++t) {
+        if (t == 100 || t == 230) {
+            const auto& c = t == 100 ? harsh : original;
+            simulation.set_link_conditions(c);
+            auto payload = nlohmann::json::parse(sim::link_conditions_json(c));
+            payload["by"] = 1;
+            recorder.event(session, simulation.tick(), "link_conditions", payload.dump());
+        }
+        const sim::ManualCommand c{0.0, 0.0, t % 3 == 0 ? 4.0 : 0.0};
+        if (c.d_angle_deg != 0.0)
+            recorder.command(session, simulation.tick() + 1, t, "1 pilot", c);
+        simulation.step(c);
+        record_state();
+    }
+    recorder.end_session(session, "shutdown");
+    recorder.flush();
+
+    db::SessionStore store(path.string());
+    const auto log = store.load(session);
+    ASSERT_TRUE(log);
+    ASSERT_EQ(log->link_conditions.size(), 2u);
+    EXPECT_EQ(log->link_conditions[0].tick, 100u);
+    EXPECT_EQ(log->link_conditions[0].conditions.uplink.latency_ms, 900);
+    auto cursor = cursor_for(store, session);
+    while (cursor.step()) {
+    }
+    EXPECT_FALSE(cursor.divergence()) << "diverged at tick " << cursor.divergence()->tick;
+    for (std::uint64_t tick : {180u, 120u, 260u, 101u, 240u, 30u, 299u}) {
+        cursor.seek(tick);
+        EXPECT_EQ(cursor.simulation().state_hash(), hashes[tick]) << "after a seek to " << tick;
+    }
+    EXPECT_FALSE(cursor.divergence());
+
+    store.database().execute(
+        "UPDATE events SET payload = '{\"by\":1,\"loss\":{\"model\":\"x\"}}' "
+        "WHERE kind = 'link_conditions' AND tick = 230");
+    try {
+        store.load(session);
+        ADD_FAILURE() << "a broken link_conditions row was read";
+    } catch (const db::RecordingError& e) {
+        EXPECT_NE(std::string(e.what()).find("event at tick 230: link_conditions.loss.model"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(Recording, ATamperedCommandIsCaughtAtTheTickItActsOn) {
