@@ -20,7 +20,16 @@ import { TrailBuffer } from './trails.js';
 const MU_BUCKETS = 8;
 // Red (mu 0: the operator's command fully suppressed) through amber to green (full weight).
 const BUCKET_COLOURS = Array.from({ length: MU_BUCKETS }, (_, k) => `hsl(${Math.round((k / (MU_BUCKETS - 1)) * 130)}, 85%, 55%)`);
-const MIN_ROBOT_PX = 3; // a robot stays visible when zoomed far out
+const MIN_ROBOT_PX = 3; // a robot of a large swarm stays visible when zoomed far out
+// A swarm this small is drawn with triangles at least LEGIBLE_MIN_PX (the nose's length from the
+// centre): 12 px long and 8 px wide, so that where each robot points shows at any zoom. Only
+// thousands of robots, which would cover each other, shrink to pixels.
+const LEGIBLE_MAX_ROBOTS = 2000;
+const LEGIBLE_MIN_PX = 7;
+// Before the first step nothing was decided: mu is not 0 but unknown, drawn grey.
+const UNDECIDED_COLOUR = '#8a96a3';
+const UNDECIDED_RGBA = packRgba(138, 150, 163);
+const SCALE_BAR_MIN_PX = 60;
 const SPRITE_MAX_PX = 4; // robots drawn this small or smaller are pixels, not paths
 const PICK_RADIUS_PX = 12;
 const LINK_DOWN_RGBA = packRgba(255, 92, 240);
@@ -162,11 +171,38 @@ export class MapView {
       if (link) this.radio.drawRobots(ctx, this.frame, link, this.camera.transform(), size);
       if (this.selected !== null && frameSlotOf(this.frame, this.selected) >= 0) this.drawSelection(ctx);
     }
+    this.drawScaleBar(ctx, height);
     return true;
   }
 
   robotSizePx() {
-    return Math.max(MIN_ROBOT_PX, (this.world?.robotRadius ?? 0.15) * this.camera.scale * 1.4);
+    const legible = (this.frame?.count ?? 0) <= LEGIBLE_MAX_ROBOTS;
+    return Math.max(legible ? LEGIBLE_MIN_PX : MIN_ROBOT_PX, (this.world?.robotRadius ?? 0.15) * this.camera.scale * 1.4);
+  }
+
+  // A bar of a round length (1, 2 or 5 times a power of ten metres) at least SCALE_BAR_MIN_PX
+  // long, in the bottom left corner. Kept in this.scaleBar for the tests.
+  drawScaleBar(ctx, height) {
+    const perMetre = this.camera.scale;
+    const wanted = SCALE_BAR_MIN_PX / perMetre;
+    const power = 10 ** Math.floor(Math.log10(wanted));
+    const metres = [1, 2, 5, 10].map((k) => k * power).find((m) => m >= wanted);
+    const px = metres * perMetre;
+    const x = 16;
+    const y = height - 18;
+    ctx.strokeStyle = '#d7dee6';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x, y - 5);
+    ctx.lineTo(x, y);
+    ctx.lineTo(x + px, y);
+    ctx.lineTo(x + px, y - 5);
+    ctx.stroke();
+    ctx.fillStyle = '#d7dee6';
+    ctx.font = '11px sans-serif';
+    const label = metres >= 1000 ? `${metres / 1000} km` : metres >= 1 ? `${metres} m` : `${Math.round(metres * 100)} cm`;
+    ctx.fillText(label, x + px + 6, y + 4);
+    this.scaleBar = { metres, px, label };
   }
 
   // An ImageData of the canvas's device-pixel size, cleared, with a 32-bit view; reused.
@@ -188,11 +224,13 @@ export class MapView {
     const muScale = this.frame.muMax > 0 ? (MU_BUCKETS - 1) / this.frame.muMax : 0;
     const { s, ox, oy } = this.camera.transform(dpr);
     const nose = 2.5 * Math.max(1, dpr);
+    const undecided = this.frame.tick === 0;
+    this.markerPx = { along: 3 / dpr, across: 3 / dpr, pixels: true };
     for (let i = 0; i < this.frame.count; i += 1) {
       const px = Math.round(ox + x[i] * s);
       const py = Math.round(oy - y[i] * s);
       if (px < 4 || py < 4 || px >= w - 4 || py >= h - 4) continue;
-      const colour = BUCKET_RGBA[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
+      const colour = undecided ? UNDECIDED_RGBA : BUCKET_RGBA[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
       for (let dy = -1; dy <= 1; dy += 1) {
         const row = (py + dy) * w + px;
         data[row - 1] = colour;
@@ -272,6 +310,7 @@ export class MapView {
     const f = this.frame;
     const { x, y, heading, mu, flags } = f.robots;
     const paths = Array.from({ length: MU_BUCKETS }, () => new Path2D());
+    const undecided = new Path2D();
     const cut = new Path2D();
     const muScale = f.muMax > 0 ? (MU_BUCKETS - 1) / f.muMax : 0;
     const { s, ox, oy } = this.camera.transform();
@@ -281,7 +320,7 @@ export class MapView {
       if (sx < -size || sy < -size || sx > width + size || sy > height + size) continue;
       const c = Math.cos(heading[i]);
       const n = -Math.sin(heading[i]); // screen y points down
-      const path = paths[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
+      const path = f.tick === 0 ? undecided : paths[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
       path.moveTo(sx + c * size, sy + n * size);
       path.lineTo(sx - c * size * 0.7 - n * size * 0.6, sy - n * size * 0.7 + c * size * 0.6);
       path.lineTo(sx - c * size * 0.7 + n * size * 0.6, sy - n * size * 0.7 - c * size * 0.6);
@@ -295,6 +334,10 @@ export class MapView {
       ctx.fillStyle = BUCKET_COLOURS[k];
       ctx.fill(paths[k]);
     }
+    ctx.fillStyle = UNDECIDED_COLOUR;
+    ctx.fill(undecided);
+    // The triangle's extent on screen: from the nose to the tail, and across the tail.
+    this.markerPx = { along: 1.7 * size, across: 1.2 * size, pixels: false };
     ctx.strokeStyle = '#ff5cf0';
     ctx.lineWidth = 1.5;
     ctx.stroke(cut);

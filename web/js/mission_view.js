@@ -51,6 +51,10 @@ export class MissionView {
     $('show-zones').onchange = (e) => { this.map.showZones = e.target.checked; this.map.dirty = true; };
     $('show-ghost').onchange = (e) => { this.map.radio.showGhost = e.target.checked; this.map.dirty = true; };
     $('robot-clear').onclick = () => this.select(null);
+    $('help-open').onclick = () => this.openHelp();
+    window.addEventListener('keydown', (e) => {
+      if (e.key === '?' && !e.target.closest?.('input, select, textarea')) this.openHelp();
+    });
     $('my-name').value = name;
     this.views = new ViewTracker((text) => this.socket.send(text));
     this.socket = new SwarmSocket({
@@ -176,8 +180,10 @@ export class MissionView {
     setText('hud-time', `${frame.time.toFixed(1)} s`);
     setText('hud-speed', `${fixed(s.meanSpeed, 2)} m/s`);
     setText('hud-zones', `×${fixed(s.meanZoneScale, 2)}`);
-    setText('hud-mean-mu', fixed(s.meanMu, 2));
-    setText('hud-min-mu', fixed(s.minMu, 2));
+    // Before the first step mu is not 0 (fully suppressed) but not yet decided.
+    const decided = frame.tick > 0;
+    setText('hud-mean-mu', decided ? fixed(s.meanMu, 2) : '—');
+    setText('hud-min-mu', decided ? fixed(s.minMu, 2) : '—');
     setText('hud-contacts', frame.view ? `${contacts} in view` : String(contacts));
     setText('hud-robots', String(frameSwarmCount(frame)));
     setText('hud-dropped', String(this.framesDropped));
@@ -231,6 +237,11 @@ export class MissionView {
     }
   }
 
+  openHelp() {
+    const help = $('help');
+    if (!help.open) help.showModal();
+  }
+
   welcomed() {}
   other() {}
 
@@ -273,6 +284,7 @@ export class MissionView {
     this.map.select(robot);
     this.robotPlot.clear();
     $('robot-panel').hidden = robot === null;
+    $('robot-plot-hint').hidden = robot !== null;
     this.socket.send(buildFocus(robot));
     if (robot !== null) setText('robot-id', `#${robot}`);
   }
@@ -293,7 +305,7 @@ export class MissionView {
     const t = this.telemetry?.robot === this.selected ? this.telemetry : null;
     const linkDown = (frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0;
     const parts = [
-      `μ ${fixed(t?.mu ?? frame.robots.mu[i], 2)}`,
+      `μ ${frame.tick > 0 ? fixed(t?.mu ?? frame.robots.mu[i], 2) : '—'}`,
       `d_N ${fixed(t?.d_n, 2)} m`, `d_O ${fixed(t?.d_o, 2)} m`,
       t ? `zones ${fixed(t.zones.zor, 2)} / ${fixed(t.zones.zoo, 2)} / ${fixed(t.zones.zoa, 2)} m` : '',
       t ? `${fixed(t.speed, 2)} m/s` : '',
