@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { artifactsDir, fieldScenario, launchBrowser, startServer, steeringScenario } from './harness.mjs';
+import { artifactsDir, clickRobot, fieldScenario, launchBrowser, startServer, steeringScenario } from './harness.mjs';
 import { decodeFrame } from '../../web/js/proto.js';
 
 // Runs `body` against a fresh server and browser, and stops both whatever happens.
@@ -202,13 +202,7 @@ test('review: seeking moves the tick and the picture, the plots have data, every
   // Select a robot and play: its Fig. 7 plot fills.
   await seekTo(0.1);
   await waitForHud(page, 'hud-tick', (t) => Math.abs(t - 0.1 * lastTick) <= 2, 'the seek to 10%');
-  const at = await page.evaluate(() => {
-    const v = window.swarmpilot;
-    const [x, y] = v.map.toScreen(v.frame.robots.x[0], v.frame.robots.y[0]);
-    return { x, y };
-  });
-  await page.locator('#map').click({ position: at });
-  await page.locator('#robot-panel').waitFor({ state: 'visible' });
+  await clickRobot(page, 0);
   await page.locator('#replay-speed').selectOption('4');
   await page.locator('#replay-play').click();
   await page.waitForFunction(() => Number(document.getElementById('robot-plot').dataset.points) > 5);

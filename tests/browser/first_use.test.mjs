@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { artifactsDir, launchBrowser, startServer } from './harness.mjs';
+import { artifactsDir, clickRobot, launchBrowser, startServer } from './harness.mjs';
 
 async function withConsole(body) {
   const server = await startServer();
@@ -54,13 +54,7 @@ test('at Fit map every zigzag robot is a triangle of 8 px or more; legend and sc
 
   // Fig. 7 says how to fill it, until a robot is selected.
   assert.match(await page.locator('#robot-plot-hint').innerText(), /Click a robot/);
-  const at = await page.evaluate(() => {
-    const v = window.swarmpilot;
-    const [x, y] = v.map.toScreen(v.frame.robots.x[0], v.frame.robots.y[0]);
-    return { x, y };
-  });
-  await page.locator('#map').click({ position: at });
-  await page.locator('#robot-panel').waitFor({ state: 'visible' });
+  await clickRobot(page, 0);
   assert.ok(await page.locator('#robot-plot-hint').isHidden());
   await page.locator('#robot-clear').click();
   await page.locator('#fit-map').click();

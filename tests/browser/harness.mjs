@@ -53,6 +53,18 @@ export function steeringScenario() {
   return path;
 }
 
+// Clicks the robot in slot `slot` of the page's latest frame, as a user would, and waits for
+// its panel.
+export async function clickRobot(page, slot) {
+  const at = await page.evaluate((i) => {
+    const v = window.swarmpilot;
+    const [x, y] = v.map.toScreen(v.frame.robots.x[i], v.frame.robots.y[i]);
+    return { x, y };
+  }, slot);
+  await page.locator('#map').click({ position: at });
+  await page.locator('#robot-panel').waitFor({ state: 'visible' });
+}
+
 // `swarmpilot serve` with the test token. `dir` keeps the database in a folder of the caller's
 // (for a restart); by default a fresh folder is made and removed by stop().
 export async function startServer(extraArgs = [], { dir: keptDir, port = 0 } = {}) {

@@ -6,7 +6,7 @@ import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLi
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
 import { $ } from './dom.js';
-import { linkConditions } from './world.js';
+import { meanLoss } from './world.js';
 
 const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
 const BURST_LEAVE = 0.1; // bursts of the link panel last 10 commands on average
@@ -121,7 +121,7 @@ export class LiveView extends MissionView {
   // The panel's fields as the mission's conditions are now.
   showLinkPanel({ loss, uplink, downlink }) {
     const bursty = loss.model === 'gilbert_elliott';
-    $('link-loss').value = String(Math.round(100 * linkConditions({}, { loss, uplink, downlink }).loss));
+    $('link-loss').value = String(Math.round(100 * meanLoss(loss)));
     $('link-bursts').checked = bursty;
     $('link-uplink').value = String(uplink.latency_ms);
     $('link-downlink').value = String(downlink.latency_ms);

@@ -27,7 +27,7 @@ export function worldFromScenario(scenario) {
 }
 
 // The long-run share of packets lost (a Gilbert-Elliott channel's stationary mix).
-function meanLoss(loss) {
+export function meanLoss(loss) {
   if (!loss) return 0;
   if (loss.model === 'bernoulli') return loss.p;
   const leave = loss.good_to_bad + loss.bad_to_good;
