@@ -173,6 +173,28 @@ SetLinkConditions parse_set_link_conditions(Fields& f) {
     return s;
 }
 
+GoTo parse_go_to(Fields& f) {
+    GoTo g;
+    const json& target = f.get("target");
+    if (!target.is_null()) {
+        if (!target.is_array() || target.size() != 2 || !target[0].is_number() ||
+            !target[1].is_number() || !std::isfinite(target[0].get<double>()) ||
+            !std::isfinite(target[1].get<double>()))
+            fail(ErrorCode::bad_value, "go_to.target: must be [x, y] in m, or null");
+        g.target = std::array<double, 2>{target[0].get<double>(), target[1].get<double>()};
+    }
+    if (f.has("reason")) {
+        const std::string reason = f.string("reason", 16);
+        if (reason != "arrived" && reason != "cancelled")
+            fail(ErrorCode::bad_value, "go_to.reason: must be \"arrived\" or \"cancelled\"");
+        if (g.target)
+            fail(ErrorCode::bad_value, "go_to.reason: only when the target is null");
+        g.reason = reason;
+    }
+    f.finish();
+    return g;
+}
+
 ReplayControl parse_replay(Fields& f) {
     ReplayControl r;
     r.action = f.choice("action", {ReplayVerb::play, ReplayVerb::pause, ReplayVerb::seek,
@@ -256,6 +278,8 @@ ClientMessage parse_fields(Fields& f, const std::string& type) {
         return parse_set_links(f);
     if (type == "set_link_conditions")
         return parse_set_link_conditions(f);
+    if (type == "go_to")
+        return parse_go_to(f);
     if (type == "mission") {
         const auto verb =
             f.choice("action", {MissionVerb::pause, MissionVerb::resume, MissionVerb::reset});
@@ -371,6 +395,12 @@ std::string encode_client_message(const ClientMessage& message) {
                     j["uplink"] = all["uplink"];
                 if (m.downlink)
                     j["downlink"] = all["downlink"];
+            } else if constexpr (std::is_same_v<T, GoTo>) {
+                j = {{"type", "go_to"},
+                     {"target", m.target ? json{number((*m.target)[0]), number((*m.target)[1])}
+                                         : json(nullptr)}};
+                if (m.reason)
+                    j["reason"] = *m.reason;
             } else if constexpr (std::is_same_v<T, MissionAction>) {
                 j = {{"type", "mission"}, {"action", m.action}};
             } else if constexpr (std::is_same_v<T, ReplayControl>) {

@@ -454,6 +454,24 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             show_now();
     }
 
+    // Click-to-go's intent: recorded and announced, so that a review and the observers see where
+    // the pilot meant to go; it changes nothing in the simulation (the console steers by
+    // ordinary commands).
+    void on(MissionMember& m, const proto::GoTo& g) {
+        if (!require_pilot(m, "go_to"))
+            return;
+        const sim::Box& b = config.scenario.world.bounds;
+        if (g.target && !b.contains({(*g.target)[0], (*g.target)[1]})) {
+            refuse(m, proto::ErrorCode::bad_value, "go_to.target: must lie inside the world");
+            return;
+        }
+        json fields = {{"by", m.id},
+                       {"target", g.target ? json{(*g.target)[0], (*g.target)[1]} : json(nullptr)}};
+        if (g.reason)
+            fields["reason"] = *g.reason;
+        event("go_to", fields);
+    }
+
     void on(MissionMember& m, const proto::MissionAction& a) {
         if (!require_pilot(m, "mission"))
             return;

@@ -533,3 +533,48 @@ TEST(WebSocket, ThePilotChangesTheRadiosLossAndLatencyAndEveryoneIsTold) {
               "set_link_conditions: this mission's scenario has no link model (control.link)");
     EXPECT_TRUE(decode(other.read_frame()).tick > 0);  // and the mission goes on
 }
+
+// Click-to-go's intent over the socket: only the pilot says where it steers, only to a point of
+// the world; everyone is told, and the session records it for the review.
+TEST(WebSocket, ThePilotsGoToTargetIsAnnouncedAndRecorded) {
+    ServerProcess server(server_args({"--scenario", "open_field"}));
+    WsClient watcher(server.port());
+    hello_observer(watcher);
+    watcher.send_text(R"({"type":"go_to","target":[20,30]})");
+    EXPECT_EQ(watcher.read_type("error")["code"], "forbidden");
+
+    WsClient pilot(server.port());
+    const auto me = become_pilot(pilot, "pilot");
+    pilot.send_text(R"({"type":"go_to","target":[70,30]})");
+    const json refused = pilot.read_type("error");
+    EXPECT_EQ(refused["code"], "bad_value");
+    EXPECT_EQ(refused["message"], "go_to.target: must lie inside the world");
+    pilot.send_text(R"({"type":"go_to","target":[20,30.5]})");
+    pilot.send_text(R"({"type":"go_to","target":null,"reason":"cancelled"})");
+    json told;
+    do
+        told = watcher.read_type("event");
+    while (told["kind"] != "go_to");
+    EXPECT_EQ(told["by"], me);
+    EXPECT_EQ(told["target"], json::parse("[20,30.5]"));
+    const json ended = watcher.read_type("event");
+    EXPECT_EQ(ended["kind"], "go_to");
+    EXPECT_TRUE(ended["target"].is_null());
+    EXPECT_EQ(ended["reason"], "cancelled");
+
+    // The recorder writes in batches: the two events are stored within a few seconds.
+    json recorded = json::array();
+    for (int k = 0; k < 50 && recorded.size() < 2; ++k) {
+        recorded = json::array();
+        const json session = json::parse(http_get(server.port(), "/api/sessions/1").body);
+        for (const json& e : session.value("events", json::array()))
+            if (e["kind"] == "go_to")
+                recorded.push_back(e["payload"]);
+        if (recorded.size() < 2)
+            std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_EQ(recorded.size(), 2u);
+    EXPECT_EQ(recorded[0]["target"], json::parse("[20,30.5]"));
+    EXPECT_EQ(recorded[1]["reason"], "cancelled");
+    EXPECT_TRUE(decode(pilot.read_frame()).tick > 0);  // and the mission goes on
+}

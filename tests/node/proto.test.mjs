@@ -94,6 +94,8 @@ test('client messages are built exactly as the C++ codec writes them', () => {
     downlink: { latency_ms: 300.5, jitter_ms: 20 },
   }), canonical.set_link_conditions);
   assert.equal(proto.buildSetLinkConditions({ loss: { model: 'bernoulli', p: 0.4 } }), canonical['set_link_conditions loss only']);
+  assert.equal(proto.buildGoTo([31.5, -2]), canonical.go_to);
+  assert.equal(proto.buildGoTo(null, 'arrived'), canonical['go_to arrived']);
   assert.equal(proto.buildMission('pause'), canonical['mission pause']);
   assert.equal(proto.buildMission('reset'), canonical['mission reset']);
   assert.equal(proto.buildReplay('seek', { tick: 900 }), canonical['replay seek']);

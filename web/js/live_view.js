@@ -2,9 +2,10 @@
 // enabled; an operator (who holds the token) sees Take control, an observer a note saying how to
 // become one. Commands come from PilotInput; link tools, pause, resume and reset from buttons.
 
-import { buildCommand, buildHello, buildMission, buildReleaseControl, buildSetLinkConditions, buildSetLinks, buildTakeControl, frameRobotAt, frameSlotOf, FLAG_LINK_DOWN } from './proto.js';
+import { buildCommand, buildGoTo, buildHello, buildMission, buildReleaseControl, buildSetLinkConditions, buildSetLinks, buildTakeControl, frameRobotAt, frameSlotOf, FLAG_LINK_DOWN } from './proto.js';
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
+import { GoTo } from './go_to.js';
 import { $ } from './dom.js';
 import { meanLoss } from './world.js';
 
@@ -27,6 +28,14 @@ export class LiveView extends MissionView {
       onGamepad: (text) => setText('gamepad-state', text),
       buttons: [...document.querySelectorAll('[data-hold]')],
     });
+    this.goTo = new GoTo({
+      frame: () => this.frame,
+      changed: (target, reason) => {
+        this.map.setGoTarget(target);
+        if (this.isPilot()) this.socket.send(buildGoTo(target, reason));
+      },
+    });
+    this.input.assist = this.goTo;
     $('take-control').onclick = () => this.socket.send(buildTakeControl());
     $('release-control').onclick = () => this.socket.send(buildReleaseControl());
     $('pause').onclick = () => this.socket.send(buildMission('pause'));
@@ -90,12 +99,15 @@ export class LiveView extends MissionView {
     badge.className = `badge${pilot ? ' ok' : ''}`;
     const pilotName = this.presence.clients.find((c) => c.id === this.presence.pilot)?.name;
     let note;
-    if (pilot) note = 'You are the pilot: ← → heading, ↑ ↓ speed, [ ] zones, a gamepad, or the buttons below.';
+    if (pilot) note = 'You are the pilot: ← → heading, ↑ ↓ speed, [ ] zones, a gamepad, or the buttons below; click the map to send the swarm there.';
     else if (operator) note = pilotName ? `${pilotName} is piloting. Take control to take over.` : 'Nobody is piloting. Take control to steer the swarm.';
     else if (this.role === 'observer') note = 'You are watching. To pilot, open the operator URL that swarmpilot serve printed (it ends in ?token=…).';
     else note = '';
     setText('pilot-note', note);
-    if (!pilot) this.input.releaseAll();
+    if (!pilot) {
+      this.input.releaseAll();
+      this.goTo?.cancel(); // no longer ours to steer (and the server is told by the next pilot's commands)
+    }
   }
 
   frameShown(frame) {
@@ -110,6 +122,7 @@ export class LiveView extends MissionView {
       this.linkConditionsChanged(m);
       this.showLinkPanel(m);
     }
+    if (m.type === 'event' && m.kind === 'go_to' && m.by !== this.clientId) this.map.setGoTarget(m.target);
     if (m.type === 'event' && m.kind === 'reset') {
       this.lastLiveTick = -1;
       this.swarmPlot.clear();
@@ -145,8 +158,11 @@ export class LiveView extends MissionView {
     return undefined;
   }
 
-  clicked(robot) {
+  // A robot: select it (or, with the link tool, cut or restore it). Empty map, as the pilot:
+  // go there (click-to-go).
+  clicked(robot, point) {
     if (robot !== null && $('link-tool').checked && this.isPilot()) this.toggleLink(robot);
+    else if (robot === null && this.isPilot() && point) this.goTo.start(point);
     else this.select(robot);
   }
 

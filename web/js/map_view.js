@@ -51,6 +51,7 @@ export class MapView {
     this.telemetry = null; // the selected robot's last `robot` message
     this.trails = new TrailBuffer();
     this.radio = new RadioOverlay();
+    this.goTarget = null; // click-to-go's target [x, y] in m
     this.dirty = true;
     bindGestures(canvas, {
       pan: (dx, dy) => { this.camera.panBy(dx, dy); this.dirty = true; },
@@ -77,6 +78,26 @@ export class MapView {
     const [x0, y1] = this.camera.toWorld(0, 0);
     const [x1, y0] = this.camera.toWorld(width, height);
     return [x0, y0, x1, y1];
+  }
+
+  setGoTarget(target) {
+    if (target === this.goTarget) return;
+    this.goTarget = target;
+    this.dirty = true;
+  }
+
+  // A crosshair at click-to-go's target.
+  drawGoTarget(ctx) {
+    const [sx, sy] = this.toScreen(this.goTarget[0], this.goTarget[1]);
+    ctx.strokeStyle = '#ffe066';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.arc(sx, sy, 9, 0, 2 * Math.PI);
+    ctx.moveTo(sx - 14, sy);
+    ctx.lineTo(sx + 14, sy);
+    ctx.moveTo(sx, sy - 14);
+    ctx.lineTo(sx, sy + 14);
+    ctx.stroke();
   }
 
   select(index) {
@@ -171,6 +192,7 @@ export class MapView {
       if (link) this.radio.drawRobots(ctx, this.frame, link, this.camera.transform(), size);
       if (this.selected !== null && frameSlotOf(this.frame, this.selected) >= 0) this.drawSelection(ctx);
     }
+    if (this.goTarget) this.drawGoTarget(ctx);
     this.drawScaleBar(ctx, height);
     return true;
   }

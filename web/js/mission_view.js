@@ -44,7 +44,7 @@ export class MissionView {
     window.swarmpilot = this;
     this.swarmPlot = swarmPlot($('swarm-plot'), 600);
     this.robotPlot = robotPlot($('robot-plot'), 600);
-    this.map.onClick = (px, py) => this.clicked(this.map.robotAt(px, py));
+    this.map.onClick = (px, py) => this.clicked(this.map.robotAt(px, py), this.map.camera.toWorld(px, py));
     $('fit-map').onclick = () => this.map.fitMap();
     $('fit-swarm').onclick = () => this.map.fitSwarm();
     $('show-trails').onchange = (e) => { this.map.showTrails = e.target.checked; this.map.dirty = true; };

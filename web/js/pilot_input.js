@@ -27,6 +27,7 @@ export class PilotInput {
     this.lastRumble = 0;
     this.padName = null;
     this.buttons = buttons;
+    this.assist = null; // {command(), cancel()}: steers while nothing manual is held (go_to.js)
     this.onKey = (e) => this.key(e);
     window.addEventListener('keydown', this.onKey);
     window.addEventListener('keyup', this.onKey);
@@ -127,7 +128,13 @@ export class PilotInput {
       dSpeed: clamp(keys.dSpeed + stick.dSpeed, 0.5),
       dZones: clamp(keys.dZones + stick.dZones, 0.5),
     };
-    if (command.dAngleDeg !== 0 || command.dSpeed !== 0 || command.dZones !== 0) this.send(command);
+    if (command.dAngleDeg !== 0 || command.dSpeed !== 0 || command.dZones !== 0) {
+      this.assist?.cancel();
+      this.send(command);
+    } else {
+      const assisted = this.assist?.command();
+      if (assisted) this.send(assisted);
+    }
     if (pad) this.rumble(pad);
   }
 

@@ -190,6 +190,8 @@ export const buildReleaseControl = () => canonical({ type: 'release_control' });
 export const buildSetLinks = (robots, up) => canonical({ type: 'set_links', robots, up });
 // The link panel (PROTOCOL.md set_link_conditions): loss {model, ...}, uplink/downlink {latency_ms, jitter_ms}.
 export const buildSetLinkConditions = ({ loss, uplink, downlink }) => canonical({ type: 'set_link_conditions', loss, uplink, downlink });
+// Click-to-go's target [x, y] in m, or null when it ended ("arrived" or "cancelled").
+export const buildGoTo = (target, reason) => canonical({ type: 'go_to', target, reason: reason ?? undefined });
 export const buildMission = (action) => canonical({ type: 'mission', action });
 export const buildReplay = (action, { tick, speed, ticks } = {}) => canonical({ type: 'replay', action, tick, speed, ticks });
 export const buildPing = (t) => canonical({ type: 'ping', t });

@@ -107,6 +107,17 @@ export class ReviewView extends MissionView {
   frameShown(frame) {
     this.timeline?.setCursor(frame.tick);
     this.swarmPlot.setMarker(frame.time);
+    this.map.setGoTarget(this.goTargetAt(frame.tick));
+  }
+
+  // Where the pilot's click-to-go was steering at this tick (the recorded go_to events), or null.
+  goTargetAt(tick) {
+    let target = null;
+    for (const e of this.session?.events ?? []) {
+      if (e.tick > tick) break;
+      if (e.kind === 'go_to') target = e.payload.target;
+    }
+    return target;
   }
 
   other(m) {

@@ -5,7 +5,7 @@
 const SEEKS_PER_S = 8;
 const EVENT_COLOURS = {
   take_control: '#8de0a0', release_control: '#9aa7b4', links: '#ff5cf0', pause: '#ffd27a',
-  resume: '#ffd27a', reset: '#ff9a9a', join: '#4a5a6a', leave: '#4a5a6a',
+  resume: '#ffd27a', reset: '#ff9a9a', join: '#4a5a6a', leave: '#4a5a6a', go_to: '#ffe066',
 };
 
 export class Timeline {

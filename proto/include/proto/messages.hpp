@@ -2,6 +2,7 @@
 // JSON control messages (PROTOCOL.md): client messages parsed and validated into typed structs,
 // server messages built. Nothing here throws on bad input: a parse gives a message or an error
 // whose text names the field.
+#include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -54,6 +55,12 @@ struct SetLinkConditions {
     std::optional<sim::PacketLoss> loss;
     std::optional<sim::LinkDelay> uplink, downlink;
 };
+// Click-to-go's intent: where the pilot's console is steering the swarm (m), or nullopt when
+// that ended, with why ("arrived", "cancelled"). The commands themselves come as `command`.
+struct GoTo {
+    std::optional<std::array<double, 2>> target;
+    std::optional<std::string> reason;
+};
 enum class MissionVerb { pause, resume, reset };
 struct MissionAction {
     MissionVerb action = MissionVerb::pause;
@@ -84,7 +91,7 @@ struct View {
 };
 
 using ClientMessage =
-    std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks, SetLinkConditions,
+    std::variant<Hello, Command, TakeControl, ReleaseControl, SetLinks, SetLinkConditions, GoTo,
                  MissionAction, ReplayControl, Ping, Focus, View>;
 
 struct ParseError {
