@@ -132,6 +132,16 @@ test('the pilot changes loss and latency live; a late observer sees them; the re
     assert.equal(events.length, 2);
     assert.equal(events[0].payload.loss.model, 'gilbert_elliott');
     assert.equal(events[0].payload.downlink.latency_ms, 300);
+    // The review's HUD says the radio of the tick it shows: the scenario's, then each change.
+    const radioAt = async (tick) => {
+      await review.evaluate((t) => window.swarmpilot.replay('seek', { tick: t }), tick);
+      await review.waitForFunction((t) => window.swarmpilot.frame?.tick === t, tick);
+      return review.locator('#hud-link').innerText();
+    };
+    assert.equal(await radioAt(events[0].tick - 1), 'loss 0 % · up 500 ms · down 500 ms');
+    assert.equal(await radioAt(Math.floor((events[0].tick + events[1].tick) / 2)), 'loss 40 % (bursts) · up 200 ms · down 300 ms');
+    assert.equal(await radioAt(events[1].tick), 'loss 0 % · up 200 ms · down 300 ms');
+    assert.equal(await radioAt(5), 'loss 0 % · up 500 ms · down 500 ms');
     await pilot.screenshot({ path: join(artifactsDir, 'console-radio-panel.png') });
     assert.deepEqual(errors, []);
   } finally {

@@ -17,6 +17,7 @@ export class ReviewView extends MissionView {
     this.status = null;
     this.timeline = null;
     this.divergence = null;
+    this.linkChange = undefined; // the link_conditions event shown (null: the scenario's radio)
     $('live-panel').hidden = true;
     $('review-panel').hidden = false;
     $('timeline-box').hidden = false;
@@ -107,17 +108,26 @@ export class ReviewView extends MissionView {
   frameShown(frame) {
     this.timeline?.setCursor(frame.tick);
     this.swarmPlot.setMarker(frame.time);
-    this.map.setGoTarget(this.goTargetAt(frame.tick));
+    this.map.setGoTarget(this.lastEventAt('go_to', frame.tick)?.payload.target ?? null);
+    this.showRecordedLink(frame.tick);
   }
 
-  // Where the pilot's click-to-go was steering at this tick (the recorded go_to events), or null.
-  goTargetAt(tick) {
-    let target = null;
+  // The session's last recorded event of `kind` at or before `tick` (events come in tick order), or null.
+  lastEventAt(kind, tick) {
+    let last = null;
     for (const e of this.session?.events ?? []) {
       if (e.tick > tick) break;
-      if (e.kind === 'go_to') target = e.payload.target;
+      if (e.kind === kind) last = e;
     }
-    return target;
+    return last;
+  }
+
+  // The radio as it was at this tick: the pilot's last recorded change, or the scenario's own.
+  showRecordedLink(tick) {
+    const change = this.lastEventAt('link_conditions', tick);
+    if (change === this.linkChange) return;
+    this.linkChange = change;
+    this.linkConditionsChanged(change?.payload ?? this.session.scenario_json.control?.link ?? {});
   }
 
   other(m) {
