@@ -8,6 +8,7 @@
 #include <cmath>
 #include <deque>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,13 @@ namespace {
 json optional_id(std::optional<std::int64_t> id) {
     return id ? json(*id) : json(nullptr);
 }
+
+// What the operator sees of one tick: the frame and the telemetry of the robots someone focuses,
+// which a delayed downlink brings back together.
+struct Picture {
+    LiveFrame frame;
+    std::map<std::int64_t, SharedBytes> telemetry;
+};
 
 }  // namespace
 
@@ -158,15 +166,33 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         state->sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
         proto::encode_frame(*state, *bytes);
-        LiveFrame fresh{std::move(state), std::move(bytes),
-                        foxglove_members > 0 ? make_foxglove_tick() : nullptr};
-        last = downlink_picture(std::move(fresh));
+        Picture fresh{{std::move(state), std::move(bytes),
+                       foxglove_members > 0 ? make_foxglove_tick() : nullptr},
+                      watched_telemetry()};
+        Picture shown = downlink_picture(std::move(fresh));
+        last = std::move(shown.frame);
+        last_telemetry = std::move(shown.telemetry);
     }
 
-    // What the viewers see: the newest frame, or with a delayed downlink (control.link.downlink)
-    // the newest the radio has brought back by now; the frames on their way wait in `downlink`.
-    // A paused mission shows its newest frame: the radio does not pause with it.
-    LiveFrame downlink_picture(LiveFrame fresh) {
+    // The `robot` message of each robot someone focuses, once per robot, of this tick.
+    std::map<std::int64_t, SharedBytes> watched_telemetry() const {
+        std::map<std::int64_t, SharedBytes> telemetry;
+        for (const auto& member : members) {
+            if (member.focus && !telemetry.contains(*member.focus))
+                telemetry.emplace(*member.focus, make_shared_bytes(focus_telemetry(*member.focus)));
+        }
+        return telemetry;
+    }
+
+    std::string focus_telemetry(std::int64_t robot) const {
+        return proto::make_robot_telemetry(
+            proto::robot_telemetry(*simulation, static_cast<std::size_t>(robot)));
+    }
+
+    // What the viewers see: the newest picture, or with a delayed downlink (control.link.downlink)
+    // the newest the radio has brought back by now; the pictures on their way wait in `downlink`.
+    // A paused mission shows its newest: the radio does not pause with it.
+    Picture downlink_picture(Picture fresh) {
         const sim::RadioLink* radio = simulation->radio();
         if (!radio || paused) {
             downlink.clear();
@@ -174,10 +200,12 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         }
         downlink.push_back(std::move(fresh));
         const std::uint64_t seen = radio->seen_tick(simulation->tick());
-        while (downlink.size() > 1 && downlink.front().state->tick < seen)
+        while (downlink.size() > 1 && downlink.front().frame.state->tick < seen)
             downlink.pop_front();
         return downlink.front();
     }
+
+    bool downlink_delays() const { return simulation->radio() && !paused; }
 
     // The largest group is recomputed every kGroupEveryTicks ticks: at 10,000 robots it costs
     // 4-5 ms, too much for every tick. The sample says which tick its value is of.
@@ -222,9 +250,16 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             relay->relay_frame(last);
     }
 
+    // The focused robot as of the frame shown. Through a delayed downlink, a robot focused since
+    // that picture was taken is told of when a picture with it arrives.
     void send_telemetry(const MissionMember& to) {
-        reply(to, proto::make_robot_telemetry(
-                      proto::robot_telemetry(*simulation, static_cast<std::size_t>(*to.focus))));
+        auto client = to.client.lock();
+        if (!client)
+            return;
+        if (const auto it = last_telemetry.find(*to.focus); it != last_telemetry.end())
+            client->send_control(it->second);
+        else if (!downlink_delays())
+            client->send_control(make_shared_bytes(focus_telemetry(*to.focus)));
     }
 
     void broadcast_control(const std::string& text) {
@@ -554,10 +589,11 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
     PilotSeat seat;
-    LiveFrame last;                  // the latest frame, with its bytes and Foxglove extras
-    std::deque<LiveFrame> downlink;  // frames still on their way to the viewers, oldest first
-    int foxglove_members = 0;        // members that want LiveFrame::foxglove
-    int relayed_members = 0;         // members served through `relay`
+    LiveFrame last;  // the latest frame, with its bytes and Foxglove extras
+    std::map<std::int64_t, SharedBytes> last_telemetry;  // `last`'s tick: the focused robots
+    std::deque<Picture> downlink;  // pictures still on their way to the viewers, oldest first
+    int foxglove_members = 0;      // members that want LiveFrame::foxglove
+    int relayed_members = 0;       // members served through `relay`
     std::shared_ptr<MissionRelay> relay;
     std::optional<std::uint64_t> group_tick;  // when group_fraction was computed
     double group_fraction = 0;

@@ -501,6 +501,13 @@ TEST(WebSocket, ThePilotChangesTheRadiosLossAndLatencyAndEveryoneIsTold) {
     const auto shown = decode(watcher.read_frame()).tick;
     const auto now = json::parse(http_get(server.port(), "/api/missions").body)[0]["tick"];
     EXPECT_GE(now.get<std::uint64_t>(), shown + 28);
+    // The focused robot's telemetry comes back with the frames, as late, not from the present.
+    watcher.send_text(R"({"type":"focus","robot":3})");
+    const json telemetry = watcher.read_type("robot");
+    const auto now_then = json::parse(http_get(server.port(), "/api/missions").body)[0]["tick"];
+    EXPECT_GE(now_then.get<std::uint64_t>(), telemetry["tick"].get<std::uint64_t>() + 28);
+    EXPECT_GT(telemetry["tick"].get<std::uint64_t>(), shown);  // a picture taken after the focus
+    watcher.send_text(R"({"type":"focus","robot":null})");
 
     watcher.send_text(R"({"type":"set_link_conditions","loss":{"model":"bernoulli","p":0.5}})");
     EXPECT_EQ(watcher.read_type("error")["code"], "forbidden");
