@@ -3,7 +3,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { artifactsDir, launchBrowser, startServer } from './harness.mjs';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { artifactsDir, launchBrowser, scratchDir, startServer } from './harness.mjs';
 
 const centroid = (page) => page.evaluate(() => {
   const s = window.swarmpilot.frame.summary;
@@ -18,41 +19,55 @@ async function clickWorld(page, [x, y]) {
   await page.locator('#map').click({ position: at });
 }
 
+// Until the assist says it arrived (or 90 s): the swarm's distances to the target every 0.25 s,
+// and what the page showed then with what the assist predicted from it.
+async function trackUntilArrived(page, target, screenshot) {
+  const track = [];
+  const samples = [];
+  const deadline = Date.now() + 90000;
+  for (;;) {
+    const sample = await page.evaluate(() => {
+      const { frame, goTo } = window.swarmpilot;
+      const s = frame.summary;
+      return { tick: frame.tick, x: s.centroidX, y: s.centroidY, heading: s.meanHeading, predicted: goTo.predicted(s) };
+    });
+    samples.push(sample);
+    track.push(Math.hypot(sample.x - target[0], sample.y - target[1]));
+    if (screenshot && track.length === 12) await page.screenshot({ path: join(artifactsDir, screenshot) });
+    const going = await page.evaluate(() => window.swarmpilot.map.goTarget !== null);
+    if (!going || Date.now() > deadline) break;
+    await page.waitForTimeout(250);
+  }
+  const arrived = (await page.evaluate(() => window.swarmpilot.map.goTarget)) === null;
+  const trace = `distance every 0.25 s: ${track.map((d) => d.toFixed(1)).join(' ')}`;
+  return { closest: Math.min(...track), arrived, track, trace, samples };
+}
+
+async function becomePilot(page, url) {
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.goto(url);
+  await page.locator('#take-control').click();
+  await page.locator('#role-badge', { hasText: 'pilot' }).waitFor();
+  await page.waitForFunction(() => window.swarmpilot?.frame?.tick > 30);
+}
+
 test('click-to-go brings the open field swarm within 2 m of the point with no key; an arrow key cancels it', async () => {
   const server = await startServer(['--scenario', 'open_field']);
   const browser = await launchBrowser();
   try {
     const page = await browser.context.newPage();
-    await page.setViewportSize({ width: 1440, height: 900 });
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
     page.on('dialog', (d) => d.accept()); // the reset asks first
-    await page.goto(server.operatorUrl('#/live/1'));
-    await page.locator('#take-control').click();
-    await page.locator('#role-badge', { hasText: 'pilot' }).waitFor();
-    await page.waitForFunction(() => window.swarmpilot?.frame?.tick > 30);
+    await becomePilot(page, server.operatorUrl('#/live/1'));
     // A point 12 m from the swarm, across the field from where it started.
     const [cx, cy] = await centroid(page);
     const target = [Math.min(50, cx + 10), Math.min(50, cy + 7)];
     await clickWorld(page, target);
     await page.waitForFunction(() => window.swarmpilot.map.goTarget !== null);
-    // Until the assist says it arrived: the swarm's closest approach, and its track to show.
-    let closest = Infinity;
-    const track = [];
-    const deadline = Date.now() + 90000;
-    for (;;) {
-      const [x, y] = await centroid(page);
-      const d = Math.hypot(x - target[0], y - target[1]);
-      closest = Math.min(closest, d);
-      track.push(d.toFixed(1));
-      if (track.length === 12) await page.screenshot({ path: join(artifactsDir, 'console-click-to-go.png') });
-      const going = await page.evaluate(() => window.swarmpilot.map.goTarget !== null);
-      if (!going || Date.now() > deadline) break;
-      await page.waitForTimeout(250);
-    }
-    const trace = `distance every 0.25 s: ${track.slice(-40).join(' ')}`;
+    const { closest, arrived, trace } = await trackUntilArrived(page, target, 'console-click-to-go.png');
     assert.ok(closest <= 2, `the centroid came no closer than ${closest.toFixed(2)} m; ${trace}`);
-    assert.equal(await page.evaluate(() => window.swarmpilot.map.goTarget), null, `the assist never said it arrived; ${trace}`);
+    assert.ok(arrived, `the assist never said it arrived; ${trace}`);
 
     // Go again, steer a while, then press an arrow key: the assist stops at once. Each arrow.
     const arrows = ['ArrowLeft', 'ArrowUp', 'ArrowRight', 'ArrowDown'];
@@ -102,6 +117,66 @@ test('click-to-go brings the open field swarm within 2 m of the point with no ke
     assert.equal(await targetAt(events[1].tick), null);
     assert.deepEqual(await targetAt(events[2].tick), events[2].payload.target);
     assert.equal(await targetAt(events[3].tick + 1), null);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});
+
+// Through a radio with 1 s each way the frames are old and the commands late: steering by the
+// frame alone overshoots (it passed at 1.6 m and swung out to 4.9 m when tried, and commanded
+// about twice the turning). The assist steers by its prediction of the swarm 2 s on, which the
+// frames 2 s later must bear out far better than the old frame itself would.
+test('click-to-go through a radio with 1 s each way predicts the swarm 2 s on and arrives without looping back', async (t) => {
+  const scenario = JSON.parse(readFileSync(new URL('../../sim/scenarios/open_field.json', import.meta.url), 'utf8'));
+  scenario.control = { link: { base: [30, 30], uplink: { latency_ms: 1000 }, downlink: { latency_ms: 1000 } } };
+  const path = join(scratchDir('scenario'), 'open_field_slow_radio.json');
+  writeFileSync(path, JSON.stringify(scenario));
+  const server = await startServer(['--scenario', path]);
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.context.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await becomePilot(page, server.operatorUrl('#/live/1'));
+    const [cx, cy] = await centroid(page);
+    const target = [Math.min(50, cx + 10), Math.min(50, cy + 7)];
+    await clickWorld(page, target);
+    await page.waitForFunction(() => window.swarmpilot.map.goTarget !== null);
+    const { closest, arrived, track, trace, samples } = await trackUntilArrived(page, target);
+    assert.ok(closest <= 2 && arrived, `closest ${closest.toFixed(2)} m, arrived ${arrived}; ${trace}`);
+    const near = track.findIndex((d) => d <= 4);
+    assert.ok(track.slice(near).every((d) => d <= 4), `it swung out again; ${trace}`);
+
+    // Each prediction against the frame of 2 s (60 ticks) later, beside the old frame's own guess
+    // (which a console without the prediction steers by): the centroid's place and the heading.
+    const wrap = (a) => Math.atan2(Math.sin(a), Math.cos(a));
+    const angle = (a, b) => Math.abs(wrap(a - b));
+    const error = { predicted: { m: 0, rad: 0 }, stale: { m: 0, rad: 0 } };
+    const turns = { xy: 0, xx: 0 };
+    let pairs = 0;
+    for (const now of samples) {
+      const later = samples.find((s) => Math.abs(s.tick - (now.tick + 60)) <= 4);
+      if (!later) continue;
+      pairs += 1;
+      error.predicted.m += Math.hypot(now.predicted.x - later.x, now.predicted.y - later.y);
+      error.predicted.rad += angle(now.predicted.heading, later.heading);
+      error.stale.m += Math.hypot(now.x - later.x, now.y - later.y);
+      error.stale.rad += angle(now.heading, later.heading);
+      // The turn the assist counts on against the turn the later frame shows.
+      const turn = { predicted: wrap(now.predicted.heading - now.heading), seen: wrap(later.heading - now.heading) };
+      turns.xy += turn.predicted * turn.seen;
+      turns.xx += turn.predicted * turn.predicted;
+    }
+    const mean = (e) => `${(e.m / pairs).toFixed(2)} m, ${(e.rad / pairs).toFixed(2)} rad`;
+    const slope = turns.xy / turns.xx; // of the turn seen on the turn predicted, through 0
+    const said = `mean error predicted ${mean(error.predicted)}; from the old frame ${mean(error.stale)}; ` +
+      `turn seen = ${slope.toFixed(2)} x turn predicted`;
+    t.diagnostic(`${said}; closest ${closest.toFixed(2)} m over ${pairs} pairs`);
+    assert.ok(pairs > 20, `only ${pairs} samples 2 s apart`);
+    assert.ok(error.predicted.m < 0.5 * error.stale.m, said);
+    assert.ok(slope > 0.5 && slope < 1.5, said); // the turns on their way are counted, about right
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -6,6 +6,7 @@ import { buildCommand, buildGoTo, buildHello, buildMission, buildReleaseControl,
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
 import { GoTo } from './go_to.js';
+import { RadioOverlay } from './radio_overlay.js';
 import { $ } from './dom.js';
 import { meanLoss } from './world.js';
 
@@ -30,6 +31,7 @@ export class LiveView extends MissionView {
     });
     this.goTo = new GoTo({
       frame: () => this.frame,
+      latencyS: () => RadioOverlay.loopLatencyS(this.world?.link),
       changed: (target, reason) => {
         this.map.setGoTarget(target);
         if (this.isPilot()) this.socket.send(buildGoTo(target, reason));
