@@ -193,13 +193,12 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     // the newest the radio has brought back by now; the pictures on their way wait in `downlink`.
     // A paused mission shows its newest: the radio does not pause with it.
     Picture downlink_picture(Picture fresh) {
-        const sim::RadioLink* radio = simulation->radio();
-        if (!radio || paused) {
+        if (!downlink_delays()) {
             downlink.clear();
             return fresh;
         }
         downlink.push_back(std::move(fresh));
-        const std::uint64_t seen = radio->seen_tick(simulation->tick());
+        const std::uint64_t seen = simulation->radio()->seen_tick(simulation->tick());
         while (downlink.size() > 1 && downlink.front().frame.state->tick < seen)
             downlink.pop_front();
         return downlink.front();

@@ -108,7 +108,7 @@ export class LiveView extends MissionView {
     setText('pilot-note', note);
     if (!pilot) {
       this.input.releaseAll();
-      this.goTo?.cancel(); // no longer ours to steer (and the server is told by the next pilot's commands)
+      this.goTo?.cancel(); // no longer ours to steer; a non-pilot's go_to would be refused, so none is sent
     }
   }
 

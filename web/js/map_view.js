@@ -13,7 +13,7 @@
 
 import { Camera } from './camera.js';
 import { bindGestures } from './pointer.js';
-import { FLAG_LINK_DOWN, frameRobotAt, frameSlotOf } from './proto.js';
+import { FLAG_LINK_DOWN, frameDecided, frameRobotAt, frameSlotOf } from './proto.js';
 import { RadioOverlay } from './radio_overlay.js';
 import { TrailBuffer } from './trails.js';
 
@@ -246,7 +246,7 @@ export class MapView {
     const muScale = this.frame.muMax > 0 ? (MU_BUCKETS - 1) / this.frame.muMax : 0;
     const { s, ox, oy } = this.camera.transform(dpr);
     const nose = 2.5 * Math.max(1, dpr);
-    const undecided = this.frame.tick === 0;
+    const undecided = !frameDecided(this.frame);
     this.markerPx = { along: 3 / dpr, across: 3 / dpr, pixels: true };
     for (let i = 0; i < this.frame.count; i += 1) {
       const px = Math.round(ox + x[i] * s);
@@ -342,7 +342,7 @@ export class MapView {
       if (sx < -size || sy < -size || sx > width + size || sy > height + size) continue;
       const c = Math.cos(heading[i]);
       const n = -Math.sin(heading[i]); // screen y points down
-      const path = f.tick === 0 ? undecided : paths[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
+      const path = !frameDecided(f) ? undecided : paths[Math.min(MU_BUCKETS - 1, Math.round(mu[i] * muScale))];
       path.moveTo(sx + c * size, sy + n * size);
       path.lineTo(sx - c * size * 0.7 - n * size * 0.6, sy - n * size * 0.7 + c * size * 0.6);
       path.lineTo(sx - c * size * 0.7 + n * size * 0.6, sy - n * size * 0.7 - c * size * 0.6);

@@ -2,7 +2,7 @@
 // selected robot (and its `focus` telemetry) and the two plots. Frames are decoded in the
 // animation frame that draws them, so a frame that is never shown costs nothing but its bytes.
 
-import { decodeFrame, buildFocus, frameSlotOf, frameSwarmCount, hopsOf, FLAG_IN_CONTACT, FLAG_LINK_DOWN, FLAG_OUT_OF_REACH } from './proto.js';
+import { decodeFrame, buildFocus, frameDecided, frameSlotOf, frameSwarmCount, hopsOf, FLAG_IN_CONTACT, FLAG_LINK_DOWN, FLAG_OUT_OF_REACH } from './proto.js';
 import { MapView } from './map_view.js';
 import { SwarmSocket } from './socket.js';
 import { ViewTracker } from './view_tracker.js';
@@ -180,8 +180,7 @@ export class MissionView {
     setText('hud-time', `${frame.time.toFixed(1)} s`);
     setText('hud-speed', `${fixed(s.meanSpeed, 2)} m/s`);
     setText('hud-zones', `×${fixed(s.meanZoneScale, 2)}`);
-    // Before the first step mu is not 0 (fully suppressed) but not yet decided.
-    const decided = frame.tick > 0;
+    const decided = frameDecided(frame);
     setText('hud-mean-mu', decided ? fixed(s.meanMu, 2) : '—');
     setText('hud-min-mu', decided ? fixed(s.minMu, 2) : '—');
     setText('hud-contacts', frame.view ? `${contacts} in view` : String(contacts));
@@ -305,7 +304,7 @@ export class MissionView {
     const t = this.telemetry?.robot === this.selected ? this.telemetry : null;
     const linkDown = (frame.robots.flags[i] & FLAG_LINK_DOWN) !== 0;
     const parts = [
-      `μ ${frame.tick > 0 ? fixed(t?.mu ?? frame.robots.mu[i], 2) : '—'}`,
+      `μ ${frameDecided(frame) ? fixed(t?.mu ?? frame.robots.mu[i], 2) : '—'}`,
       `d_N ${fixed(t?.d_n, 2)} m`, `d_O ${fixed(t?.d_o, 2)} m`,
       t ? `zones ${fixed(t.zones.zor, 2)} / ${fixed(t.zones.zoo, 2)} / ${fixed(t.zones.zoa, 2)} m` : '',
       t ? `${fixed(t.speed, 2)} m/s` : '',

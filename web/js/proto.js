@@ -190,6 +190,8 @@ export const buildReleaseControl = () => canonical({ type: 'release_control' });
 export const buildSetLinks = (robots, up) => canonical({ type: 'set_links', robots, up });
 // The link panel (PROTOCOL.md set_link_conditions): loss {model, ...}, uplink/downlink {latency_ms, jitter_ms}.
 export const buildSetLinkConditions = ({ loss, uplink, downlink }) => canonical({ type: 'set_link_conditions', loss, uplink, downlink });
+// Before the first step no robot's mu has been decided: it is unknown, not 0 (fully suppressed).
+export const frameDecided = (frame) => frame.tick > 0;
 // Click-to-go's target [x, y] in m, or null when it ended ("arrived" or "cancelled").
 export const buildGoTo = (target, reason) => canonical({ type: 'go_to', target, reason: reason ?? undefined });
 export const buildMission = (action) => canonical({ type: 'mission', action });
