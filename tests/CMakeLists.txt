@@ -27,7 +27,7 @@ set_target_properties(proto_vectors_tool PROPERTIES OUTPUT_NAME proto_vectors)
 target_link_libraries(proto_vectors_tool PRIVATE proto_vectors)
 
 # Support for tests that drive the real executable.
-add_library(test_support STATIC support/server_process.cpp support/scratch.cpp
+add_library(test_support STATIC support/server_process.cpp support/scratch.cpp support/csv_table.cpp
                          support/nats_server.cpp)
 target_include_directories(test_support PUBLIC support)
 

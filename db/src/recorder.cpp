@@ -47,7 +47,7 @@ std::optional<std::string> try_transaction(Database& database, const std::functi
 }  // namespace
 
 Recorder::Recorder(const std::string& path, RecorderOptions options)
-    : path_(path), options_(options) {
+    : path_(path), lock_(path), options_(options) {
     Database database(path_);
     database.execute("PRAGMA journal_mode=WAL");
     {
@@ -62,6 +62,11 @@ Recorder::Recorder(const std::string& path, RecorderOptions options)
     Statement last(database, "SELECT COALESCE(MAX(id), 0) FROM sessions");
     last.step();
     next_session_ = last.int64(0) + 1;
+    // The writer's connection is opened here, with its log files, rather than on the writer's
+    // thread: an error then is the constructor's to report, and a process that later runs out of
+    // descriptors (or of room) has its store open already instead of losing the writer thread.
+    writer_database_ = std::make_unique<Database>(path_);
+    writer_database_->execute("PRAGMA synchronous=NORMAL");
     writer_ = std::thread([this] { writer_loop(); });
 }
 
@@ -152,8 +157,7 @@ RecorderStats Recorder::stats() const {
 }
 
 void Recorder::writer_loop() {
-    Database database(path_);
-    database.execute("PRAGMA synchronous=NORMAL");
+    Database& database = *writer_database_;
     auto last_prune = std::chrono::steady_clock::time_point{};  // at once, the first time
     std::unique_lock lock(mutex_);
     for (;;) {

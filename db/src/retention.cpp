@@ -59,17 +59,15 @@ std::uint64_t stored_bytes(Database& database) {
 
 std::vector<std::int64_t> prune_sessions(Database& database, const RetentionRule& rule) {
     std::vector<std::int64_t> deleted;
+    auto over_count = [&] {
+        return rule.keep_sessions && session_count(database) > *rule.keep_sessions;
+    };
     auto over = [&] {
-        if (rule.keep_sessions > 0 && session_count(database) > rule.keep_sessions)
-            return true;
-        return rule.max_bytes > 0 && stored_bytes(database) > rule.max_bytes;
+        return over_count() || (rule.max_bytes > 0 && stored_bytes(database) > rule.max_bytes);
     };
     while (over()) {
         // Over the byte cap every finished session may go; over the count, the newest N stay.
-        const std::int64_t keep =
-            rule.keep_sessions > 0 && session_count(database) > rule.keep_sessions
-                ? rule.keep_sessions
-                : 0;
+        const std::int64_t keep = over_count() ? *rule.keep_sessions : 0;
         const auto id = oldest_deletable(database, keep);
         if (!id)
             break;  // only live sessions left
@@ -95,7 +93,7 @@ std::uint64_t backup_database(const std::string& from, const std::string& to) {
         throw DatabaseError("backup: " + to + " exists already; choose a new name");
     const std::string partial = to + ".partial";
     std::filesystem::remove(partial);
-    Database source(from);
+    Database source(from, Database::Access::read_only);  // a copy needs no write to the original
     std::uint64_t bytes = 0;
     {
         Database target(partial);

@@ -85,11 +85,20 @@ void migrate(Database& database) {
     migrate_to(database, current_schema_version());
 }
 
+void check_readable(Database& database) {
+    const int found = database.user_version();
+    if (found != current_schema_version()) {
+        throw DatabaseError("'" + database.path() + "' has schema version " +
+                            std::to_string(found) + "; this build reads version " +
+                            std::to_string(current_schema_version()));
+    }
+}
+
 void migrate_to(Database& database, int target) {
     const int found = database.user_version();
     if (found > current_schema_version()) {
-        throw DatabaseError("database schema version " + std::to_string(found) +
-                            " is newer than this build understands (" +
+        throw DatabaseError("'" + database.path() + "' has schema version " +
+                            std::to_string(found) + " is newer than this build understands (" +
                             std::to_string(current_schema_version()) + "); use a newer swarmpilot");
     }
     for (int version = found; version < target; ++version) {

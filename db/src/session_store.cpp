@@ -30,12 +30,25 @@ SessionRecord read_session(const Statement& row) {
 
 }  // namespace
 
-SessionStore::SessionStore(const std::string& path) : database_(path) {}
+SessionStore::SessionStore(const std::string& path, Database::Access access)
+    : database_(path, access) {}
 
 std::int64_t SessionStore::count() {
     Statement q(database_, "SELECT COUNT(*) FROM sessions");
     q.step();
     return q.int64(0);
+}
+
+SessionStore::Page SessionStore::page(std::int64_t offset, std::int64_t limit) {
+    database_.execute("BEGIN");  // deferred: a read snapshot from the first query to COMMIT
+    try {
+        Page page{count(), list(offset, limit)};
+        database_.execute("COMMIT");
+        return page;
+    } catch (...) {
+        database_.execute("ROLLBACK");
+        throw;
+    }
 }
 
 std::vector<SessionRecord> SessionStore::list(std::int64_t offset, std::int64_t limit) {

@@ -7,8 +7,8 @@ namespace db {
 Statement::Statement(Database& database, std::string_view sql) : database_(database) {
     if (sqlite3_prepare_v2(database.handle(), sql.data(), static_cast<int>(sql.size()), &statement_,
                            nullptr) != SQLITE_OK) {
-        throw DatabaseError("cannot prepare (" + std::string(sqlite3_errmsg(database.handle())) +
-                            "): " + std::string(sql.substr(0, 200)));
+        throw DatabaseError("cannot prepare on '" + database.path() + "' (" +
+                            database.last_error() + "): " + std::string(sql.substr(0, 200)));
     }
 }
 
@@ -49,7 +49,7 @@ bool Statement::step() {
         return true;
     if (rc == SQLITE_DONE)
         return false;
-    throw DatabaseError("SQL failed: " + database_.last_error());
+    throw DatabaseError("SQL failed on '" + database_.path() + "': " + database_.last_error());
 }
 
 void Statement::run() {

@@ -4,21 +4,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "json_text.hpp"
 #include "sim/json_fields.hpp"
 
 namespace proto {
-
-NLOHMANN_JSON_SERIALIZE_ENUM(Role, {{Role::observer, "observer"},
-                                    {Role::operator_, "operator"},
-                                    {Role::replay, "replay"}})
-NLOHMANN_JSON_SERIALIZE_ENUM(MissionVerb, {{MissionVerb::pause, "pause"},
-                                           {MissionVerb::resume, "resume"},
-                                           {MissionVerb::reset, "reset"}})
-NLOHMANN_JSON_SERIALIZE_ENUM(ReplayVerb, {{ReplayVerb::play, "play"},
-                                          {ReplayVerb::pause, "pause"},
-                                          {ReplayVerb::seek, "seek"},
-                                          {ReplayVerb::speed, "speed"},
-                                          {ReplayVerb::step, "step"}})
 
 std::string role_name(Role role) {
     return nlohmann::json(role).get<std::string>();
@@ -27,8 +16,6 @@ std::string role_name(Role role) {
 namespace {
 
 using nlohmann::json;
-
-constexpr double kMaxSafeInteger = 9007199254740991.0;  // 2^53 - 1
 
 struct Failure {
     ParseError error;
@@ -314,17 +301,6 @@ ClientMessage parse_object(const json& j) {
     }
 }
 
-// Integral values as JSON integers, so that C++ and JavaScript write the same text.
-json number(double v) {
-    if (v == std::trunc(v) && std::abs(v) <= kMaxSafeInteger)
-        return static_cast<std::int64_t>(v);
-    return v;
-}
-
-std::string dump(const json& j) {
-    return j.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
 }  // namespace
 
 ParseResult parse_client_message(std::string_view text) noexcept {
@@ -426,76 +402,6 @@ std::string encode_client_message(const ClientMessage& message) {
         },
         message);
     return dump(j);
-}
-
-std::string make_welcome(std::int64_t client_id, Role role, const MissionInfo& mission,
-                         std::optional<std::int64_t> pilot) {
-    return dump({{"type", "welcome"},
-                 {"protocol", kProtocolVersion},
-                 {"client_id", client_id},
-                 {"role", role},
-                 {"mission",
-                  {{"id", mission.id},
-                   {"name", mission.name},
-                   {"scenario", mission.scenario},
-                   {"tick_hz", number(mission.tick_hz)}}},
-                 {"pilot", pilot ? json(*pilot) : json(nullptr)}});
-}
-
-std::string make_ack(std::int64_t seq, std::uint64_t tick) {
-    return dump({{"type", "ack"}, {"seq", seq}, {"tick", tick}});
-}
-
-std::string make_presence(const std::vector<ClientInfo>& clients,
-                          std::optional<std::int64_t> pilot) {
-    json list = json::array();
-    for (const auto& c : clients)
-        list.push_back({{"id", c.id}, {"name", c.name}, {"role", c.role}});
-    return dump(
-        {{"type", "presence"}, {"clients", list}, {"pilot", pilot ? json(*pilot) : json(nullptr)}});
-}
-
-std::string make_event(const std::string& kind, std::uint64_t tick, const json& fields) {
-    json j = fields.is_object() ? fields : json::object();
-    j["type"] = "event";
-    j["kind"] = kind;
-    j["tick"] = tick;
-    return dump(j);
-}
-
-std::string make_replay_status(const ReplayStatus& s) {
-    return dump(
-        {{"type", "replay_status"},
-         {"session", s.session},
-         {"tick", s.tick},
-         {"last_tick", s.last_tick},
-         {"playing", s.playing},
-         {"speed", number(s.speed)},
-         {"hashes_checked", s.hashes_checked},
-         {"divergence_tick", s.divergence_tick ? json(*s.divergence_tick) : json(nullptr)}});
-}
-
-std::string make_robot_telemetry(const RobotTelemetry& r) {
-    const auto decided = [&](double v) { return r.decided ? json(v) : json(nullptr); };
-    json j = {{"type", "robot"},
-              {"tick", r.tick},
-              {"robot", r.robot},
-              {"mu", decided(r.mu)},
-              {"d_o", decided(r.obstacle_distance)},
-              {"d_n", decided(r.separation)},
-              {"speed", r.speed},
-              {"zone_scale", r.zone_scale},
-              {"zones", {{"zor", r.zor}, {"zoo", r.zoo}, {"zoa", r.zoa}}},
-              {"link_up", r.link_up}};
-    if (r.has_link_model) {
-        j["hops"] = r.hops ? json(*r.hops) : json(nullptr);
-        j["recent_loss"] = r.recent_loss ? json(*r.recent_loss) : json(nullptr);
-    }
-    return dump(j);
-}
-
-std::string make_pong(double t, double server_time) {
-    return dump({{"type", "pong"}, {"t", number(t)}, {"server_time", server_time}});
 }
 
 }  // namespace proto

@@ -1,5 +1,6 @@
 #include "cli/lab_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,8 @@
 #include <sstream>
 
 #include "cli/lab_comms.hpp"
+#include "cli/lab_contacts.hpp"
+#include "cli/lab_couzin.hpp"
 #include "cli/lab_report.hpp"
 #include "cli/run_output.hpp"
 #include "cli/svg_plot.hpp"
@@ -73,27 +76,51 @@ void write_paths_csv(const fs::path& path, const std::vector<sim::ManoeuvreRun>&
     write_text_file(path, csv.str());
 }
 
+// The per-run CSV columns of contacts by cause, and their values for `run`.
+std::string contact_cause_columns() {
+    std::string columns;
+    for (std::size_t c = 0; c < sim::kContactCauses; ++c) {
+        std::string name = sim::contact_cause_name(static_cast<sim::ContactCause>(c));
+        std::replace(name.begin(), name.end(), '/', '_');
+        columns += (c ? ",contacts_" : "contacts_") + name;
+    }
+    return columns;
+}
+
+std::string contact_cause_values(const sim::ManoeuvreRun& run) {
+    std::string values;
+    for (std::size_t c = 0; c < sim::kContactCauses; ++c)
+        values += (c ? "," : "") + std::to_string(run.report.contacts_by_cause[c]);
+    return values;
+}
+
 // Fig. 5: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
 std::string fig5(const LabArgs& args, const fs::path& out) {
     const sim::Scenario scenario = sim::load_scenario("zigzag");
     const std::vector<sim::Box> rooms = {{0, 0, 40, 20}, {0, 40, 40, 60}};
+    ContactTally contacts({{"lower room", rooms[0]}, {"upper room", rooms[1]}}, "corridor");
     std::vector<sim::ManoeuvreRun> runs;
     std::ostringstream csv;
-    csv << "seed,success,time_to_goal_s,wall_contacts,robot_contacts,rooms_covered_m2\n";
+    csv << "seed,success,time_to_goal_s,wall_contacts,robot_contacts,rooms_covered_m2,"
+           "robots_lost,"
+        << contact_cause_columns() << "\n";
     int successes = 0;
-    double time_sum = 0, contacts = 0, robot_contacts = 0, covered = 0;
+    double time_sum = 0, wall_contacts = 0, robot_contacts = 0, covered = 0, lost = 0;
     for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
         progress("fig5 seed", seed - args.first_seed + 1, args.seeds);
         auto run =
             sim::run_manoeuvre(scenario, static_cast<std::uint64_t>(seed), 0, kMaxTicks, 10, rooms);
         successes += run.report.goal_reached;
         time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
-        contacts += static_cast<double>(run.report.wall_contacts);
+        wall_contacts += static_cast<double>(run.report.wall_contacts);
         robot_contacts += static_cast<double>(run.report.robot_contacts);
         covered += run.rooms_covered_m2;
+        lost += static_cast<double>(run.lost.size());
         csv << seed << "," << run.report.goal_reached << "," << fmt(run.time_to_goal_s, 1) << ","
             << run.report.wall_contacts << "," << run.report.robot_contacts << ","
-            << fmt(run.rooms_covered_m2, 1) << "\n";
+            << fmt(run.rooms_covered_m2, 1) << "," << run.lost.size() << ","
+            << contact_cause_values(run) << "\n";
+        contacts.add(run, "0");
         runs.push_back(std::move(run));
     }
     write_text_file(out / "fig5.csv", csv.str());
@@ -104,19 +131,29 @@ std::string fig5(const LabArgs& args, const fs::path& out) {
                  std::to_string(args.first_seed) + ")");
     write_text_file(out / "fig5.svg", svg.str());
 
+    contacts.write_csv(out / "fig5_contacts.csv");
     const std::vector<std::string> header = {"seeds",
                                              "success",
                                              "mean time (s)",
+                                             "robots lost/run",
                                              "wall contacts/run",
                                              "robot contacts/run (pairs)",
+                                             "robot contacts/run by cause",
                                              "rooms covered (m2)"};
     const std::vector<std::vector<std::string>> rows = {
         {seed_range(args), std::to_string(successes) + "/" + std::to_string(args.seeds),
-         successes ? fmt(time_sum / successes, 1) : "-", fmt(contacts / args.seeds, 1),
-         fmt(robot_contacts / args.seeds, 1), fmt(covered / args.seeds, 1)}};
+         successes ? fmt(time_sum / successes, 1) : "-", fmt(lost / args.seeds, 2),
+         fmt(wall_contacts / args.seeds, 1), fmt(robot_contacts / args.seeds, 1),
+         contacts.by_cause_per_run(args.seeds), fmt(covered / args.seeds, 1)}};
     print_table("fig5 (zigzag, route pilot)", header, rows);
+    print_table("fig5 robot contacts by place and cause (seeds " + seed_range(args) + ")",
+                ContactTally::place_header(), contacts.place_rows());
     return {"<h2>Fig. 5: manoeuvring through a narrow corridor</h2><img src=\"fig5.svg\">" +
-            html_table(header, rows) + "<p>Data: fig5.csv, fig5_trajectories.csv</p>"};
+            html_table(header, rows) + "<h3>Where and why robots touch</h3>" +
+            html_table(ContactTally::place_header(), contacts.place_rows()) +
+            minimum_distance_finding(contacts, args.seeds,
+                                     "the zigzag runs at the route's zone schedule") +
+            "<p>Data: fig5.csv, fig5_trajectories.csv, fig5_contacts.csv</p>"};
 }
 
 // Fig. 6: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
@@ -124,13 +161,16 @@ std::string fig6(const LabArgs& args, const fs::path& out) {
     const sim::Scenario scenario = sim::load_scenario("two_obstacles");
     std::ostringstream csv;
     csv << "failed_links,seed,success,time_to_goal_s,path_deviation_m,wall_contacts,"
-           "robot_contacts\n";
+           "robot_contacts,robots_lost,"
+        << contact_cause_columns() << "\n";
+    ContactTally all_contacts({}, "room");
     std::vector<std::vector<std::string>> rows;
     std::vector<sim::ManoeuvreRun> first_runs;
     const std::vector<int> failures = {0, 5, 8, 9};
     for (int failed : failures) {
         int successes = 0;
-        double deviation = 0, time_sum = 0, wall_contacts = 0, robot_contacts = 0;
+        double deviation = 0, time_sum = 0, wall_contacts = 0, robot_contacts = 0, lost = 0;
+        ContactTally contacts({}, "room");
         for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
             progress("fig6 failed links " + std::to_string(failed) + ", seed",
                      seed - args.first_seed + 1, args.seeds);
@@ -141,18 +181,24 @@ std::string fig6(const LabArgs& args, const fs::path& out) {
             time_sum += run.report.goal_reached ? run.time_to_goal_s : 0;
             wall_contacts += static_cast<double>(run.report.wall_contacts) / args.seeds;
             robot_contacts += static_cast<double>(run.report.robot_contacts) / args.seeds;
+            lost += static_cast<double>(run.lost.size()) / args.seeds;
+            contacts.add(run, std::to_string(failed));
+            all_contacts.add(run, std::to_string(failed));
             csv << failed << "," << seed << "," << run.report.goal_reached << ","
                 << fmt(run.time_to_goal_s, 1) << "," << fmt(run.report.path_deviation_m, 3) << ","
-                << run.report.wall_contacts << "," << run.report.robot_contacts << "\n";
+                << run.report.wall_contacts << "," << run.report.robot_contacts << ","
+                << run.lost.size() << "," << contact_cause_values(run) << "\n";
             if (seed == args.first_seed)
                 first_runs.push_back(std::move(run));
         }
         rows.push_back({std::to_string(failed) + "/10",
                         std::to_string(successes) + "/" + std::to_string(args.seeds),
                         fmt(deviation, 2), successes ? fmt(time_sum / successes, 1) : "-",
-                        fmt(wall_contacts, 1), fmt(robot_contacts, 1)});
+                        fmt(lost, 2), fmt(wall_contacts, 1), fmt(robot_contacts, 1),
+                        contacts.by_cause_per_run(args.seeds)});
     }
     write_text_file(out / "fig6.csv", csv.str());
+    all_contacts.write_csv(out / "fig6_contacts.csv");
     write_paths_csv(out / "fig6_trajectories.csv", first_runs, scenario.dt, 10);
     const double panel = 40 * kPx + 70;
     Svg svg(40 * kPx + 100, panel * 5);
@@ -163,12 +209,20 @@ std::string fig6(const LabArgs& args, const fs::path& out) {
                      std::to_string(args.first_seed) + ")");
     }
     write_text_file(out / "fig6.svg", svg.str());
-    const std::vector<std::string> header = {"links failed",       "success",
-                                             "path deviation (m)", "mean time (s)",
-                                             "wall contacts/run",  "robot contacts/run (pairs)"};
+    const std::vector<std::string> header = {"links failed",
+                                             "success",
+                                             "path deviation (m)",
+                                             "mean time (s)",
+                                             "robots lost/run",
+                                             "wall contacts/run",
+                                             "robot contacts/run (pairs)",
+                                             "robot contacts/run by cause"};
     print_table("fig6 (two_obstacles, route pilot, seeds " + seed_range(args) + ")", header, rows);
     return {"<h2>Fig. 6: robustness to communication failures</h2><img src=\"fig6.svg\">" +
-            html_table(header, rows) + "<p>Data: fig6.csv, fig6_trajectories.csv</p>"};
+            html_table(header, rows) +
+            minimum_distance_finding(all_contacts, args.seeds * static_cast<int>(failures.size()),
+                                     "the two_obstacles runs (all four conditions)") +
+            "<p>Data: fig6.csv, fig6_trajectories.csv, fig6_contacts.csv</p>"};
 }
 
 // One Fig. 7 panel: mu (left axis) and a distance (right axis) over time, forced times shaded.
@@ -239,148 +293,6 @@ std::string fig7(const LabArgs&, const fs::path& out) {
             html_table(header, rows) + "<p>Data: fig7a.csv, fig7b.csv</p>"};
 }
 
-// Couzin's phase diagram at four points, under each reading of the combination: which one
-// reproduces the states that Couzin et al. (2002) report there.
-using sim::CollectiveState;
-struct CouzinProbe {
-    double d_ro, d_ra;
-    const char* expected;             // as Couzin et al. name it there
-    CollectiveState state, or_state;  // the states that count as it
-};
-constexpr CouzinProbe kCouzinProbes[] = {
-    {0, 14, "swarm", CollectiveState::swarm, CollectiveState::swarm},
-    {2, 14, "torus", CollectiveState::torus, CollectiveState::torus},
-    {10, 10, "parallel", CollectiveState::dynamic_parallel, CollectiveState::highly_parallel},
-    {15, 3, "highly parallel", CollectiveState::highly_parallel, CollectiveState::highly_parallel}};
-
-bool as_couzin(CollectiveState state, const CouzinProbe& probe) {
-    return state == probe.state || state == probe.or_state;
-}
-
-// The heat map's label of a cell.
-const char* abbreviation(CollectiveState state) {
-    switch (state) {
-        case CollectiveState::swarm:
-            return "S";
-        case CollectiveState::torus:
-            return "T";
-        case CollectiveState::dynamic_parallel:
-            return "DP";
-        case CollectiveState::highly_parallel:
-            return "HP";
-    }
-    return "";
-}
-
-struct CouzinReading {
-    sim::Combination combination;
-    const char* name;  // the scenario's swarm.combine
-};
-constexpr CouzinReading kCouzinReadings[] = {
-    {sim::Combination::couzin_sums, "couzin_sums"},
-    {sim::Combination::couzin_unit_terms, "couzin_unit_terms"},
-    {sim::Combination::paper, "paper"}};
-
-std::string couzin_readings(const LabArgs& args, const fs::path& out) {
-    constexpr int kSeeds = 4;
-    std::ostringstream csv;
-    csv << "reading,d_ro_m,d_ra_m,expected,polarization,angular_momentum,state\n";
-    std::vector<std::vector<std::string>> rows;
-    int done = 0;
-    for (const auto& reading : kCouzinReadings) {
-        int matches = 0;
-        for (const auto& probe : kCouzinProbes) {
-            progress("couzin reading", ++done, 12);
-            const auto c =
-                sim::couzin_cell(probe.d_ro, probe.d_ra, kSeeds, 2000, reading.combination,
-                                 static_cast<std::uint64_t>(args.first_seed));
-            const bool match = as_couzin(c.state, probe);
-            matches += match;
-            csv << reading.name << "," << probe.d_ro << "," << probe.d_ra << "," << probe.expected
-                << "," << fmt(c.polarization, 4) << "," << fmt(c.angular_momentum, 4) << ","
-                << sim::collective_state_name(c.state) << "\n";
-            rows.push_back(
-                {reading.name, fmt(probe.d_ro, 0) + ", " + fmt(probe.d_ra, 0), probe.expected,
-                 fmt(c.polarization, 3), fmt(c.angular_momentum, 3),
-                 std::string(sim::collective_state_name(c.state)) + (match ? " (as Couzin)" : "")});
-        }
-        rows.push_back({reading.name, "", "", "", "", std::to_string(matches) + " of 4 as Couzin"});
-    }
-    write_text_file(out / "couzin_readings.csv", csv.str());
-    const std::vector<std::string> header = {"reading", "d_ro, d_ra (m)", "Couzin 2002", "p",
-                                             "m",       "state here"};
-    const std::string title = "couzin readings (N = 100, seeds " + std::to_string(args.first_seed) +
-                              "-" + std::to_string(args.first_seed + kSeeds - 1) + ")";
-    print_table(title, header, rows);
-    return "<h3>Which reading of Couzin et al. (2002) reproduces its phases</h3>" +
-           html_table(header, rows) + "<p>Data: couzin_readings.csv</p>";
-}
-
-// Couzin: writes its CSV and SVG into `out`, prints its table, returns its part of index.html.
-std::string couzin(const LabArgs& args, const fs::path& out) {
-    std::vector<double> steps;
-    for (double d = 0; d <= 15.0 + 1e-9; d += args.couzin_step)
-        steps.push_back(d);
-    const int seeds = std::max(1, (args.seeds + 4) / 5);
-    std::vector<sim::CouzinCell> cells;
-    std::ostringstream csv;
-    csv << "d_ro_m,d_ra_m,polarization,angular_momentum,state\n";
-    int done = 0;
-    for (double d_ro : steps) {
-        for (double d_ra : steps) {
-            progress("couzin cell", ++done, static_cast<int>(steps.size() * steps.size()));
-            cells.push_back(sim::couzin_cell(d_ro, d_ra, seeds, 2000, sim::Combination::couzin_sums,
-                                             static_cast<std::uint64_t>(args.first_seed)));
-            const auto& c = cells.back();
-            csv << d_ro << "," << d_ra << "," << fmt(c.polarization, 4) << ","
-                << fmt(c.angular_momentum, 4) << "," << sim::collective_state_name(c.state) << "\n";
-        }
-    }
-    write_text_file(out / "couzin.csv", csv.str());
-    const double cell_px = 52;
-    const double side = cell_px * static_cast<double>(steps.size());
-    Svg svg(2 * side + 220, side + 110);
-    for (int panel = 0; panel < 2; ++panel) {
-        const double left = 70 + panel * (side + 90);
-        svg.text(left + side / 2, 20, panel == 0 ? "polarization p" : "angular momentum m", 13,
-                 "middle", "font-weight=\"bold\"");
-        for (std::size_t k = 0; k < cells.size(); ++k) {
-            const auto& c = cells[k];
-            const double x = left + cell_px * static_cast<double>(k % steps.size());
-            const double y = 30 + side - cell_px * static_cast<double>(k / steps.size() + 1);
-            const double v = panel == 0 ? c.polarization : c.angular_momentum;
-            svg.rect(x, y, cell_px, cell_px, heat(v), "white");
-            svg.text(x + cell_px / 2, y + cell_px / 2 - 2, fmt(v, 2), 11);
-            svg.text(x + cell_px / 2, y + cell_px / 2 + 12, abbreviation(c.state), 10);
-        }
-        const double half = args.couzin_step / 2;
-        const PlotArea f{-half, 15 + half, -half, 15 + half, left, 30, side, side};
-        svg.axes(f, "delta r_a (m)", "delta r_o (m)", 6);
-    }
-    write_text_file(out / "couzin.svg", svg.str());
-    std::vector<std::vector<std::string>> rows;
-    for (const auto& c : cells) {
-        rows.push_back({fmt(c.d_ro, 0), fmt(c.d_ra, 0), fmt(c.polarization, 3),
-                        fmt(c.angular_momentum, 3), sim::collective_state_name(c.state)});
-    }
-    const std::vector<std::string> header = {"d_ro (m)", "d_ra (m)", "p", "m", "state"};
-    print_table(
-        "couzin (N = 100, seeds 1-" + std::to_string(seeds) + ", mean over the last 50 s of 200 s)",
-        header, rows);
-    return {
-        "<h2>Couzin et al. (2002): collective states</h2><img src=\"couzin.svg\"><p>S swarm, "
-        "T torus, DP dynamic parallel, HP highly parallel (p &lt; 0.5: torus when m &gt; 0.5, "
-        "else swarm; p &gt; 0.9: highly parallel; otherwise dynamic parallel). The sweep uses "
-        "scenario <code>\"combine\": \"couzin\"</code>, which is Couzin's printed form "
-        "(couzin_sums): d_o sums the unit headings in the zone of orientation with the robot's "
-        "own, d_a the unit offsets in the zone of attraction, d = (d_o + d_a) / 2 unnormalised, "
-        "and neighbours in the zone of repulsion are seen all round. This is a 2-D version of a "
-        "3-D model: a disc of perception instead of a sphere, a blind sector of 90 degrees "
-        "instead of a cone, turns in the plane, so densities and the torus's shape differ "
-        "from the paper's.</p>" +
-        html_table(header, rows) + "<p>Data: couzin.csv</p>" + couzin_readings(args, out)};
-}
-
 int run_lab(const LabArgs& args) {
     try {
         const fs::path out(args.out);
@@ -394,7 +306,7 @@ int run_lab(const LabArgs& args) {
         if (all || args.experiment == "fig7")
             sections.push_back(fig7(args, out));
         if (all || args.experiment == "couzin")
-            sections.push_back(couzin(args, out));
+            sections.push_back(couzin_experiment(args, out));
         if (all || args.experiment == "comms")
             sections.push_back(comms_experiment(args, out));
         std::string html =

@@ -8,13 +8,18 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/number_option.hpp"
 #include "cli/run_output.hpp"
 #include "review/trajectory_csv.hpp"
-#include "sim/pilots.hpp"
+#include "sim/route_pilot.hpp"
+#include "sim/script_pilot.hpp"
 #include "sim/worker_pool.hpp"
 
 namespace server {
 namespace {
+
+// 10^9 ticks: 385 days of simulated time at 30 Hz.
+constexpr std::uint64_t kMaxRunTicks = 1000000000;
 
 struct RunArgs {
     std::string scenario;
@@ -26,6 +31,7 @@ struct RunArgs {
     int fail_links = 0;
     std::string out = "run-out";
     int threads = 1;
+    std::uint64_t min_per_thread = sim::WorkerPool::kMinPerThread;
     std::uint64_t csv_every = 1;
 };
 
@@ -54,7 +60,7 @@ std::unique_ptr<sim::Pilot> make_pilot(const std::string& spec, const sim::Scena
         if (scenario.route.empty()) {
             throw std::runtime_error("--pilot route: scenario " + scenario.name + " has no route");
         }
-        return std::make_unique<sim::RoutePilot>(scenario.route, scenario.dt);
+        return std::make_unique<sim::RoutePilot>(scenario);
     }
     const std::string file = spec.substr(std::string("script:").size());
     std::ifstream in(file, std::ios::binary);
@@ -81,8 +87,9 @@ int run(const RunArgs& args) {
         }
         sim::fail_links_from_seed(scenario, args.fail_links);
         const auto pilot = make_pilot(args.pilot, scenario);
-        sim::WorkerPool pool(args.threads);
+        sim::WorkerPool pool(args.threads, args.min_per_thread);
         sim::SimulationOptions options;
+        options.explain_contacts = true;
         if (args.threads > 1)
             options.parallel_for = pool.parallel_for();
         sim::Simulation simulation(scenario, options);
@@ -108,11 +115,20 @@ int run(const RunArgs& args) {
         metrics["seed"] = scenario.seed;
         metrics["pilot"] = args.pilot;
         metrics["failed_links"] = scenario.control.failed_links;
+        std::string contacts = contacts_csv_header() + "\n";
+        for (const sim::ContactRecord& c : report.contact_records)
+            contacts += contacts_csv_row(c) + "\n";
+        write_text_file(out / "contacts.csv", contacts);
+        const auto* pilot_log = dynamic_cast<const sim::RoutePilot*>(pilot.get());
+        if (const auto* route = pilot_log) {
+            metrics["robots_lost"] = route->lost();
+            write_text_file(out / "pilot.csv", pilot_csv(*route));
+        }
         write_text_file(out / "metrics.json", metrics.dump(2) + "\n");
         std::cerr << "swarmpilot run: " << report.ticks << " ticks of " << scenario.name << " in "
                   << seconds << " s; goal " << (report.goal_reached ? "reached" : "not reached")
-                  << "; wrote " << (out / "metrics.json").string() << " and "
-                  << (out / "trajectories.csv").string() << "\n";
+                  << "; wrote metrics.json, trajectories.csv, contacts.csv"
+                  << (pilot_log ? ", pilot.csv" : "") << " in " << out.string() << "\n";
         return 0;
     } catch (const std::exception& e) {
         std::cerr << "swarmpilot run: " << e.what() << "\n";
@@ -127,11 +143,16 @@ void add_run_command(CLI::App& app, std::function<int()>& action) {
     auto* cmd = app.add_subcommand("run", "Run a scenario headless, faster than real time");
     cmd->add_option("--scenario", args->scenario, "Scenario file, or a shipped scenario's name")
         ->required();
-    cmd->add_option("--seed", args->seed, "Override the scenario's seed");
-    auto* ticks = cmd->add_option("--ticks", args->ticks, "Ticks to run")->capture_default_str();
+    // The seed's range is the scenario's sim.seed's: what a JSON number holds exactly.
+    cmd->add_option("--seed", args->seed, "Override the scenario's seed")
+        ->check(whole_number_in(0, 9007199254740991));
+    auto* ticks = cmd->add_option("--ticks", args->ticks, "Ticks to run")
+                      ->check(whole_number_in(1, kMaxRunTicks))
+                      ->capture_default_str();
     auto* until =
         cmd->add_flag("--until-goal", args->until_goal, "Stop when every robot is in the goal box");
     cmd->add_option("--max-ticks", args->max_ticks, "With --until-goal: give up after this many")
+        ->check(whole_number_in(1, kMaxRunTicks))
         ->capture_default_str()
         ->needs(until);
     ticks->excludes(until);
@@ -151,11 +172,17 @@ void add_run_command(CLI::App& app, std::function<int()>& action) {
     cmd->add_option("--out", args->out, "Folder for metrics.json and trajectories.csv")
         ->capture_default_str();
     cmd->add_option("--threads", args->threads,
-                    "Threads for the simulation (results are identical)")
-        ->check(CLI::Range(1, 64))
+                    "Threads for the simulation, at most the machine's cores (results are "
+                    "identical on any count)")
+        ->check(whole_number_in(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--min-per-thread", args->min_per_thread,
+                    "Split a step over the threads only when each gets this many robots (a "
+                    "smaller swarm runs on one; 1 splits any swarm)")
+        ->check(whole_number_in(1, 1000000))
         ->capture_default_str();
     cmd->add_option("--csv-every", args->csv_every, "Write every Nth tick to trajectories.csv")
-        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000}))
+        ->check(whole_number_in(1, 1000000))
         ->capture_default_str();
     cmd->callback([&action, args] { action = [args] { return run(*args); }; });
 }

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/number_option.hpp"
 #include "db/database.hpp"
 #include "db/schema.hpp"
 #include "live/http_server.hpp"
@@ -159,6 +160,10 @@ int serve(ServerOptions options) {
         const std::string url = console_url(options, http.port());
         std::cout << "swarmpilot serving " << options.web_dir.string() << ", sessions in "
                   << options.db_path << "\n";
+        if (options.keep_sessions) {
+            std::cout << "retention: the newest " << *options.keep_sessions
+                      << " session(s) kept, older finished ones deleted (--keep-sessions)\n";
+        }
         if (const int crashed = http.sessions_marked_crashed(); crashed > 0) {
             std::cout << crashed << " session(s) left open by an earlier crash marked crashed\n";
         }
@@ -186,12 +191,26 @@ int serve(ServerOptions options) {
 // What serves browsers, alike for a node (`serve`) and an edge: address, TLS, the console's
 // files, threads, and the limits on connections and messages.
 void add_socket_options(CLI::App* cmd, ServerOptions& o) {
-    cmd->add_option("--host", o.host, "Address to bind (loopback by default)")
+    cmd->add_option("--host", o.host,
+                    "Address to bind: an IPv4 or IPv6 address or a name such as localhost "
+                    "(loopback by default)")
+        ->transform(CLI::Validator(
+            [](std::string& host) {
+                if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+                    host = host.substr(1, host.size() - 2);  // "[::1]" as a URL writes it
+                return host.empty() ? std::string("must name an address") : std::string();
+            },
+            "HOST"))
         ->capture_default_str();
-    cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")->capture_default_str();
+    cmd->add_option("--port", o.port, "TCP port; 0 picks a free one")
+        ->check(whole_number_in(0, 65535))
+        ->capture_default_str();
     cmd->add_option("--allow-origin", o.allowed_origins,
                     "A further web origin allowed to connect, e.g. http://console.example:8080 "
-                    "(loopback and the server's own origin always are)");
+                    "(loopback and the server's own origin always are)")
+        ->check(CLI::Validator(
+            [](const std::string& origin) { return origin_problem(origin).value_or(""); },
+            "ORIGIN"));
     auto* cert = cmd->add_option("--tls-cert", o.tls_cert,
                                  "Serve https:// and wss:// (TLS 1.2+) with this certificate "
                                  "chain (PEM); needs --tls-key");
@@ -263,13 +282,15 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     auto* cmd = app.add_subcommand("serve", "Run the real-time server and the browser console");
     ServerOptions& o = *serving_options(cmd, run, serve);
     cmd->add_option("--db", o.db_path, "SQLite session store")->capture_default_str();
-    cmd->add_option("--keep-sessions", o.keep_sessions,
-                    "Keep the newest N sessions, deleting older finished ones (0: keep all)")
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
-        ->capture_default_str();
+    add_keep_option(cmd, "--keep-sessions", o.keep_sessions,
+                    "Keep the newest N sessions, deleting older finished ones (0: none that has "
+                    "finished; a live one never goes), as `sessions prune --keep N` does; 'all' "
+                    "keeps every one")
+        ->default_str("all");
     cmd->add_option("--max-db-size", o.max_db_bytes,
                     "Delete the oldest finished sessions while the store holds more than this, "
                     "e.g. 500MB or 2GiB (0: no cap)")
+        ->check(non_negative_size())
         ->transform(CLI::AsSizeValue(false))
         ->capture_default_str();
     cmd->add_option("--scenario", o.scenario, "The default mission's scenario: a name or a file")

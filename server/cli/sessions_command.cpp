@@ -5,6 +5,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/number_option.hpp"
 #include "db/retention.hpp"
 #include "db/schema.hpp"
 #include "db/session_store.hpp"
@@ -22,18 +23,46 @@ struct SessionsArgs {
     int every = 1;
     std::string format = "csv";
     std::string out;
-    std::int64_t keep = 0;
+    std::optional<std::int64_t> keep;  // nullopt: all
     std::string backup_to;
 };
 
+// A store written by an older swarmpilot is migrated first, which needs write access once;
+// throws, naming the file, when that cannot be done.
+void migrate_if_older(const std::string& path) {
+    int found = 0;
+    {
+        db::Database peek(path, db::Database::Access::read_only);
+        found = peek.user_version();
+    }
+    if (found >= db::current_schema_version())
+        return;  // current, or newer: SessionStore's reads refuse what they cannot read
+    try {
+        db::Database writable(path);
+        db::migrate(writable);
+    } catch (const std::exception& e) {
+        throw db::DatabaseError(
+            "'" + path + "' was written by an older swarmpilot (schema " + std::to_string(found) +
+            ", this one reads " + std::to_string(db::current_schema_version()) +
+            ") and must be opened once with write access to migrate it: " + e.what());
+    }
+}
+
 // Opens an existing store, migrated; nullptr (with the reason on stderr) when it cannot be.
-std::unique_ptr<db::SessionStore> open_store(const std::string& path) {
+// Commands that only read open it read-only, so that a store the user may not write serves them.
+std::unique_ptr<db::SessionStore> open_store(const std::string& path, db::Database::Access access) {
     if (!std::filesystem::is_regular_file(path)) {
         std::cerr << "swarmpilot sessions: no session store at " << path << " (see --db)\n";
         return nullptr;
     }
     try {
-        auto store = std::make_unique<db::SessionStore>(path);
+        if (access == db::Database::Access::read_only) {
+            migrate_if_older(path);
+            auto store = std::make_unique<db::SessionStore>(path, access);
+            db::check_readable(store->database());
+            return store;
+        }
+        auto store = std::make_unique<db::SessionStore>(path, access);
         db::migrate(store->database());
         return store;
     } catch (const std::exception& e) {
@@ -50,13 +79,14 @@ int no_session(std::int64_t id) {
 int list(db::SessionStore& store, int limit) {
     std::printf("%6s  %-20s  %-14s  %8s  %6s  %10s  %s\n", "id", "started (UTC)", "mission",
                 "duration", "robots", "ended", "build");
-    for (const auto& s : store.list(0, limit)) {
+    const auto page = store.page(0, limit);
+    for (const auto& s : page.sessions) {
         std::printf("%6lld  %-20s  %-14s  %7.1fs  %6d  %10s  %s\n", static_cast<long long>(s.id),
                     s.started_at.c_str(), s.mission_name.c_str(),
                     static_cast<double>(s.last_tick) / s.tick_hz, s.robots,
                     s.end_reason.value_or("recording").c_str(), s.build_id.c_str());
     }
-    std::printf("%lld session(s) in all\n", static_cast<long long>(store.count()));
+    std::printf("%lld session(s) in all\n", static_cast<long long>(page.total));
     return 0;
 }
 
@@ -130,17 +160,22 @@ int verify(db::SessionStore& store, std::int64_t id) {
     return 0;
 }
 
-int prune(db::SessionStore& store, std::int64_t keep) {
+int prune(db::SessionStore& store, std::optional<std::int64_t> keep) {
+    if (!keep) {
+        std::printf("nothing to delete: --keep all keeps the %lld session(s)\n",
+                    static_cast<long long>(store.count()));
+        return 0;
+    }
     std::vector<std::int64_t> deleted;
     try {
-        deleted = db::prune_to(store.database(), keep);
+        deleted = db::prune_to(store.database(), *keep);
     } catch (const std::exception& e) {
         std::cerr << "swarmpilot sessions prune: " << e.what() << "\n";
         return 1;
     }
     if (deleted.empty()) {
         std::printf("nothing to delete: %lld session(s), none finished beyond the newest %lld\n",
-                    static_cast<long long>(store.count()), static_cast<long long>(keep));
+                    static_cast<long long>(store.count()), static_cast<long long>(*keep));
         return 0;
     }
     std::printf("deleted %zu finished session(s), ids %lld to %lld; %lld left\n", deleted.size(),
@@ -194,16 +229,23 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
 
     auto* prune_cmd = cmd->add_subcommand(
         "prune", "Delete the finished sessions older than the newest N (never a live one)");
-    prune_cmd->add_option("--keep", a->keep, "How many of the newest sessions to keep")
-        ->required()
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    add_keep_option(prune_cmd, "--keep", a->keep,
+                    "Keep the newest N sessions (0: none that has finished), as `serve "
+                    "--keep-sessions N` does; 'all' deletes nothing")
+        ->required();
     auto* backup_cmd = cmd->add_subcommand(
         "backup", "Copy the store to a new file with SQLite's online backup (safe while serving)");
     backup_cmd->add_option("file", a->backup_to, "The new file")->required();
 
-    auto with_store = [a](auto body) {
-        return [a, body] {
-            auto store = open_store(a->db_path);
+    // `sessions list --db X` as well as `sessions --db X list`: a subcommand hands what it does
+    // not know (--db) to `sessions`.
+    for (auto* sub : cmd->get_subcommands({}))
+        sub->fallthrough();
+
+    auto with_store = [a](auto body,
+                          db::Database::Access access = db::Database::Access::read_only) {
+        return [a, body, access] {
+            auto store = open_store(a->db_path, access);
             return store ? body(*store) : 2;
         };
     };
@@ -220,7 +262,8 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
         run = with_store([a](db::SessionStore& s) { return verify(s, a->id); });
     });
     prune_cmd->callback([&run, a, with_store] {
-        run = with_store([a](db::SessionStore& s) { return prune(s, a->keep); });
+        run = with_store([a](db::SessionStore& s) { return prune(s, a->keep); },
+                         db::Database::Access::read_write);
     });
     backup_cmd->callback([&run, a] { run = [a] { return backup(a->db_path, a->backup_to); }; });
 }

@@ -9,7 +9,7 @@
 #include "db/session_store.hpp"
 #include "live/build_id.hpp"
 #include "live/cluster_edge.hpp"
-#include "live/operator_token.hpp"
+#include "live/operator_access.hpp"
 #include "live/request_target.hpp"
 #include "review/mcap_export.hpp"
 #include "review/session_review.hpp"
@@ -59,20 +59,35 @@ json mission_status_json(const MissionStatus& s) {
 
 namespace {
 
-// The integer value of `key` in the target's query, or `fallback` when absent or malformed.
-std::int64_t query_integer(const std::string& target, std::string_view key, std::int64_t fallback) {
+// A query parameter's value: `fallback` when absent; else it must be a whole number in
+// [min, max], or `problem` says so, naming the parameter, the range and what was sent.
+constexpr std::int64_t kMaxOffset = std::int64_t{1} << 40;
+
+struct QueryNumber {
+    std::int64_t value = 0;
+    std::optional<std::string> problem;
+};
+
+QueryNumber query_integer(const std::string& target, std::string_view key, std::int64_t fallback,
+                          std::int64_t min, std::int64_t max) {
     const auto parsed = RequestTarget::parse(target);
     const auto text = parsed ? parsed->query_value(key) : std::nullopt;
-    const auto value = text ? integer_of(*text) : std::nullopt;
-    return value.value_or(fallback);
+    if (!text)
+        return {fallback, std::nullopt};
+    const auto value = integer_of(*text);
+    if (value && *value >= min && *value <= max)
+        return {*value, std::nullopt};
+    return {0, std::string(key) + ": must be a whole number in [" + std::to_string(min) + ", " +
+                   std::to_string(max) + "], got '" + text->substr(0, 40) + "'"};
 }
 
-bool is_operator(const ApiRequest& request, const Hub& hub) {
+bool is_operator(const ApiRequest& request, Hub& hub) {
     static constexpr std::string_view kBearer = "Bearer ";
-    if (!request.authorization.starts_with(kBearer))
-        return false;
-    return tokens_equal(std::string_view(request.authorization).substr(kBearer.size()),
-                        hub.options().operator_token);
+    const std::string_view presented =
+        request.authorization.starts_with(kBearer)
+            ? std::string_view(request.authorization).substr(kBearer.size())
+            : std::string_view();
+    return is_operator_token(hub, presented, TokenVia::api);
 }
 
 // POST /api/missions {"scenario": "zigzag" | {...}, "name"?: "...", "seed"?: N}
@@ -128,14 +143,18 @@ ApiReply mission_detail(const std::string& id_text, Hub& hub) {
 }
 
 ApiReply list_sessions(const std::string& target, db::SessionStore& store) {
-    const auto offset = std::max<std::int64_t>(0, query_integer(target, "offset", 0));
-    const auto limit = std::clamp<std::int64_t>(query_integer(target, "limit", 50), 1, 500);
+    const auto offset = query_integer(target, "offset", 0, 0, kMaxOffset);
+    const auto limit = query_integer(target, "limit", 50, 1, 500);
+    if (offset.problem || limit.problem)
+        return error_reply(400, offset.problem.value_or(limit.problem.value_or("")));
+    const auto page = store.page(offset.value, limit.value);
     json sessions = json::array();
-    for (const auto& s : store.list(offset, limit))
+    for (const auto& s : page.sessions)
         sessions.push_back(session_json(s));
-    return json_reply(
-        200,
-        {{"total", store.count()}, {"offset", offset}, {"limit", limit}, {"sessions", sessions}});
+    return json_reply(200, {{"total", page.total},
+                            {"offset", offset.value},
+                            {"limit", limit.value},
+                            {"sessions", sessions}});
 }
 
 ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
@@ -168,8 +187,9 @@ ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
 // export.csv (every 30 ticks unless ?every=N) or export.mcap (every tick unless ?every=N).
 ApiReply session_export(std::int64_t id, const std::string& target, db::SessionStore& store,
                         const std::string& format) {
-    const auto every = std::clamp<std::int64_t>(
-        query_integer(target, "every", format == "mcap" ? 1 : 30), 1, 1000000);
+    const auto every = query_integer(target, "every", format == "mcap" ? 1 : 30, 1, 1000000);
+    if (every.problem)
+        return error_reply(400, *every.problem);
     static std::atomic<int> counter{0};
     const auto file = std::filesystem::temp_directory_path() /
                       ("swarmpilot-export-" + std::to_string(::getpid()) + "-" +
@@ -177,9 +197,9 @@ ApiReply session_export(std::int64_t id, const std::string& target, db::SessionS
     const bool found =
         format == "mcap"
             ? export_session_mcap(
-                  store, id, {static_cast<int>(every), "swarmpilot " + std::string(build_id())},
-                  file)
-            : export_session_csv(store, id, static_cast<int>(every), file);
+                  store, id,
+                  {static_cast<int>(every.value), "swarmpilot " + std::string(build_id())}, file)
+            : export_session_csv(store, id, static_cast<int>(every.value), file);
     if (!found)
         return error_reply(404, "no recorded session " + std::to_string(id));
     ApiReply reply = plain_reply(

@@ -2,11 +2,11 @@
 // An edge of the cluster (`swarmpilot edge --nats URL`): no simulation and no database. It learns
 // the nodes' missions from their announcements, carries its WebSocket clients' messages to the
 // node that owns their mission and fans that mission's frames, received once over NATS, out to
-// them (edge_connection.cpp). The node decides everything a message means; the edge only routes,
-// applies a client's view to the frames, and tells clients when their node has gone (stopped, or
-// silent for 3 s while the edge is connected). Edges tell each other the URL browsers reach them
-// at, so that a console can move to another edge when its own goes away. Subjects:
-// cluster_node.hpp. Thread-safe; Asio and nats.h stay in the .cpp file.
+// them (EdgeConnection in websocket_connection.cpp). The node decides everything a message means;
+// the edge only routes, applies a client's view to the frames, and tells clients when their node
+// has gone (stopped, or silent for 3 s while the edge is connected). Edges tell each other the URL
+// browsers reach them at, so that a console can move to another edge when its own goes away.
+// Subjects: cluster_subjects.hpp. Thread-safe; Asio and nats.h stay in the .cpp file.
 #include <cstdint>
 #include <functional>
 #include <memory>

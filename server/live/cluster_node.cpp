@@ -39,20 +39,20 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     // subjects on the edge.
     class RemoteClient : public MissionClient {
     public:
-        RemoteClient(std::weak_ptr<Impl> node, std::string subjects)
-            : node_(std::move(node)), subjects_(std::move(subjects)) {}
+        RemoteClient(std::weak_ptr<Impl> node, std::string_view edge, std::int64_t client)
+            : node_(std::move(node)),
+              ctl_(subjects::to_edge_client(edge, client, "ctl")),
+              frame_(subjects::to_edge_client(edge, client, "frame")),
+              joined_(subjects::to_edge_client(edge, client, "joined")) {}
 
-        void send_control(SharedBytes message) override { publish("ctl", *message); }
+        void send_control(SharedBytes message) override { publish(ctl_, *message); }
         // Replays only: a live mission sends a relayed member no frames.
-        void send_frame(const LiveFrame& frame) override { publish("frame", *frame.bytes); }
+        void send_frame(const LiveFrame& frame) override { publish(frame_, *frame.bytes); }
         void send_view_frame(const LiveFrame& frame, const proto::ViewRequest& view) override {
-            const auto bytes = proto::encode_view_of(*frame.state, view);
-            publish("frame", bytes ? *bytes : *frame.bytes);
+            publish(frame_, *view_bytes(frame, view));
         }
-        void publish(const char* what, std::string_view data) {
-            if (auto node = node_.lock())
-                node->link.publish(subjects_ + "." + what, data);
-        }
+        // The role the node accepted the client's hello with.
+        void say_joined(proto::Role role) { publish(joined_, proto::role_name(role)); }
 
         // A native client has a session; a Foxglove client (verb "fox") its mission instead.
         std::unique_ptr<NativeSession> session;
@@ -66,8 +66,13 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         }
 
     private:
+        void publish(const std::string& subject, std::string_view data) {
+            if (auto node = node_.lock())
+                node->link.publish(subject, data);
+        }
+
         std::weak_ptr<Impl> node_;
-        const std::string subjects_;  // swarmpilot.edge.EDGE.CLIENT
+        const std::string ctl_, frame_, joined_;  // swarmpilot.edge.EDGE.CLIENT.WHAT
     };
 
     // A mission's frames and broadcasts, once for every edge.
@@ -109,25 +114,26 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     void start() {
         link.start();
         auto weak = weak_from_this();
-        link.subscribe(subjects::node(name) + ".edge.>",
+        link.subscribe(subjects::from_edges(name),
                        [weak](std::string_view subject, std::string_view data, std::string_view) {
                            if (auto self = weak.lock())
                                self->on_edge_message(subject, data);
                        });
-        link.subscribe(subjects::node(name) + ".api",
+        link.subscribe(subjects::api(name),
                        [weak](std::string_view, std::string_view data, std::string_view reply) {
                            if (auto self = weak.lock(); self && !reply.empty())
                                self->answer_api(data, std::string(reply));
                        });
-        link.subscribe(subjects::node(name) + ".foxglove",
+        link.subscribe(subjects::foxglove_admission(name),
                        [weak](std::string_view, std::string_view data, std::string_view reply) {
                            if (auto self = weak.lock(); self && !reply.empty())
                                self->answer_foxglove(data, std::string(reply));
                        });
-        link.subscribe("swarmpilot.edge.*.alive",
+        link.subscribe(std::string(subjects::kEveryAlive),
                        [weak](std::string_view subject, std::string_view, std::string_view) {
-                           if (auto self = weak.lock())
-                               self->seen(subjects::token(subject, 2));
+                           const auto edge = subjects::alive_edge(subject);
+                           if (auto self = weak.lock(); self && edge)
+                               self->seen(*edge);
                        });
         every_second();
     }
@@ -150,12 +156,13 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
 
     // swarmpilot.node.NODE.edge.EDGE.VERB, "CLIENT[ TEXT]"
     void on_edge_message(std::string_view subject, std::string_view data) {
-        const std::string edge(subjects::token(subject, 4));
-        const std::string_view verb = subjects::token(subject, 5);
+        const auto from = subjects::from_edge_subject(subject);
         std::int64_t client = 0;
         const auto [end, error] = std::from_chars(data.data(), data.data() + data.size(), client);
-        if (edge.empty() || error != std::errc() || client <= 0)
+        if (!from || from->node != name || error != std::errc() || client <= 0)
             return;  // not from an edge of ours: nothing to answer to
+        const std::string edge(from->edge);
+        const std::string_view verb = from->verb;
         const std::string_view text =
             end < data.data() + data.size() ? data.substr(end - data.data() + 1) : "";
         std::lock_guard lock(mutex);
@@ -253,7 +260,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                              true};
         member.relayed = true;
         remote->foxglove->join(std::move(member), {});
-        remote->publish("joined", proto::role_name(role));
+        remote->say_joined(role);
     }
 
     // Under the lock: a Foxglove operator's /swarm/command, as a native command.
@@ -271,8 +278,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     std::shared_ptr<RemoteClient> make_client(const std::string& edge, std::int64_t client) {
         if (clients.size() > kMaxRemoteClients)
             return nullptr;
-        const std::string subjects = subjects::edge_client(edge, client);
-        auto remote = std::make_shared<RemoteClient>(weak_from_this(), subjects);
+        auto remote = std::make_shared<RemoteClient>(weak_from_this(), edge, client);
         std::weak_ptr<RemoteClient> weak = remote;
         remote->session = std::make_unique<NativeSession>(
             *hub, hub->new_client_id(), weak,
@@ -282,7 +288,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             },
             [weak](proto::Role role) {
                 if (auto r = weak.lock())
-                    r->publish("joined", proto::role_name(role));
+                    r->say_joined(role);
             },
             true);
         return remote;
@@ -328,7 +334,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         json missions = json::array();
         for (const auto& mission : hub->missions().all())
             missions.push_back(mission_status_json(mission->status()));
-        link.publish(subjects::node(name) + ".announce",
+        link.publish(subjects::announce(name),
                      json{{"node", name}, {"instance", instance}, {"missions", missions}}.dump());
     }
 
@@ -348,8 +354,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         timer.cancel();
         for (const auto& mission : hub->missions().all())
             mission->set_relay(nullptr);
-        link.publish(subjects::node(name) + ".bye",
-                     json{{"node", name}, {"instance", instance}}.dump());
+        link.publish(subjects::bye(name), json{{"node", name}, {"instance", instance}}.dump());
     }
 
     std::shared_ptr<Hub> hub;

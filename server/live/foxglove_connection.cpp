@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "live/build_id.hpp"
 #include "live/websocket_session.hpp"
@@ -107,6 +109,11 @@ private:
             return;
         last_ = frame;
         send_tick(true, {fg::robots, fg::metrics});
+        if (world_waiting_) {
+            const auto sub = *std::exchange(world_waiting_, std::nullopt);
+            if (subscriptions_.contains(sub))
+                send_world(sub);
+        }
     }
 
     // The latest tick on those of `channels` that this client subscribed to, after the time.
@@ -192,8 +199,14 @@ private:
         }
     }
 
+    // Stamped with the latest tick's time; before the first tick has come (a client of an edge
+    // may subscribe before its mission's first frame arrives), with the first tick's.
     void send_world(std::uint32_t sub) {
-        const auto ns = last_.foxglove ? last_.foxglove->sample.time_ns : 0;
+        if (!last_.foxglove) {
+            world_waiting_ = sub;
+            return;
+        }
+        const auto ns = last_.foxglove->sample.time_ns;
         queue_control(make_shared_bytes(fg::make_message_data(
                           sub, ns, fg::world_message(setup_.mission->scenario(), ns))),
                       true);
@@ -265,6 +278,7 @@ private:
     FoxgloveSetup setup_;
     const double dt_;  // s a tick
     LiveFrame last_;
+    std::optional<std::uint32_t> world_waiting_;  // a /world subscription before the first tick
     std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel
     std::set<std::uint32_t> command_channels_;              // advertised by the client
     std::int64_t commands_sent_ = 0;                        // the seq of its commands

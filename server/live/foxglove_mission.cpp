@@ -1,7 +1,7 @@
 #include "live/foxglove_mission.hpp"
 
 #include "live/hub.hpp"
-#include "live/operator_token.hpp"
+#include "live/operator_access.hpp"
 #include "live/request_target.hpp"
 
 namespace server {
@@ -38,17 +38,17 @@ FoxgloveAdmission admit_foxglove(Hub& hub, const std::optional<std::string>& mis
     FoxgloveAdmission admission;
     std::shared_ptr<Mission> mission;
     if (!mission_text) {
-        mission = hub.missions().default_mission();
+        mission = mission_asked(hub, std::nullopt);
     } else if (const auto id = parse_id(*mission_text)) {
-        mission = hub.missions().find(*id);
+        mission = mission_asked(hub, id);
     }
     if (!mission) {
         admission.status = 404;
         admission.error = "mission: no mission " + mission_text.value_or("");
         return admission;
     }
-    if (token && !tokens_equal(*token, hub.options().operator_token)) {
-        hub.metrics().refused_token.fetch_add(1);
+    if (token && !is_operator_token(hub, *token, TokenVia::foxglove)) {
+        hub.metrics().refused_token.fetch_add(1);  // an upgrade refused, besides the token
         admission.status = 403;
         admission.error = "token: not the operator token";
         return admission;

@@ -1,5 +1,6 @@
 #include "live/listener.hpp"
 
+#include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <iostream>
 #include <stdexcept>
@@ -11,12 +12,30 @@ using tcp = asio::ip::tcp;
 
 namespace {
 
-tcp::endpoint endpoint_for(const std::string& host, std::uint16_t port) {
+// `host` as an address literal (IPv4, IPv6 with or without brackets) or a name this machine
+// resolves, such as localhost; of a name's addresses the first IPv4 one, else the first.
+tcp::endpoint endpoint_for(std::string host, std::uint16_t port) {
+    const std::string given = host;
+    if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+        host = host.substr(1, host.size() - 2);
     boost::system::error_code ec;
     const auto address = asio::ip::make_address(host, ec);
-    if (ec)
-        throw std::runtime_error("invalid --host '" + host + "': " + ec.message());
-    return {address, port};
+    if (!ec)
+        return {address, port};
+    asio::io_context io;
+    tcp::resolver resolver(io);
+    const auto found = resolver.resolve(
+        host, std::to_string(port), tcp::resolver::passive | tcp::resolver::numeric_service, ec);
+    if (ec || found.empty()) {
+        throw std::runtime_error("invalid --host '" + given +
+                                 "': neither an IP address nor a name this machine resolves (" +
+                                 ec.message() + ")");
+    }
+    for (const auto& entry : found) {
+        if (entry.endpoint().address().is_v4())
+            return entry.endpoint();
+    }
+    return found.begin()->endpoint();
 }
 
 }  // namespace

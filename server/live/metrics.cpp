@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "live/prometheus_text.hpp"
+
 namespace server {
 
 Histogram::Histogram(std::vector<double> upper_bounds)
@@ -39,22 +41,9 @@ std::vector<double> tick_duration_buckets() {
 
 namespace {
 
-void family(std::ostringstream& out, const char* name, const char* type, const char* help) {
-    out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n';
-}
-
-template <class T>
-void sample(std::ostringstream& out, const std::string& name, const T& value) {
-    out << name << ' ' << value << '\n';
-}
-
-// A family of one sample without labels.
-template <class T>
-void single(std::ostringstream& out, const char* name, const char* type, const char* help,
-            const T& value) {
-    family(out, name, type, help);
-    sample(out, name, value);
-}
+using prometheus::family;
+using prometheus::sample;
+using prometheus::single;
 
 void histogram(std::ostringstream& out, const std::string& labels, const Histogram::Snapshot& s) {
     const char* name = "swarmpilot_tick_duration_seconds";
@@ -144,6 +133,14 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
         << m.refused_http_full.load()
         << "\nswarmpilot_connections_refused_total{reason=\"per_ip\"} " << m.refused_per_ip.load()
         << '\n';
+    family(out, "swarmpilot_operator_token_refused_total", "counter",
+           "Wrong or missing operator tokens, by the way they came (native hello, Foxglove "
+           "upgrade, HTTP API).");
+    for (std::size_t k = 0; k < m.token_refused.size(); ++k) {
+        out << "swarmpilot_operator_token_refused_total{via=\""
+            << token_via_name(static_cast<TokenVia>(k)) << "\"} " << m.token_refused[k].load()
+            << '\n';
+    }
     single(out, "swarmpilot_http_connections", "gauge",
            "Plain HTTP connections open now (keep-alive included; upgraded WebSockets not).",
            m.http_connections.load());

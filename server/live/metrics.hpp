@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "live/operator_access.hpp"
 #include "proto/error.hpp"
 
 namespace server {
@@ -61,6 +62,8 @@ struct ServerMetrics {
     std::atomic<std::int64_t> replay_viewers{0}, unjoined{0};
     std::atomic<std::uint64_t> accept_errors{0};  // failed accept()s: out of descriptors, mostly
     std::atomic<std::uint64_t> refused_origin{0}, refused_full{0}, refused_token{0};
+    // Wrong operator tokens by the way they came (operator_access.hpp's TokenVia).
+    std::array<std::atomic<std::uint64_t>, kTokenViaCount> token_refused{};
     std::atomic<std::uint64_t> refused_http_full{0}, refused_per_ip{0};  // answered 503
     std::atomic<std::int64_t> http_connections{0};                       // plain HTTP, not upgraded
     std::atomic<std::int64_t> queued_bytes{0};  // waiting in every connection's queue

@@ -10,9 +10,8 @@
 #include <optional>
 #include <string>
 
+#include "live/live_frame.hpp"
 #include "live/metrics.hpp"
-#include "live/outbound_queue.hpp"
-#include "proto/foxglove_topics.hpp"
 #include "proto/messages.hpp"
 #include "sim/scenario.hpp"
 
@@ -29,28 +28,6 @@ class io_context;
 }
 
 namespace server {
-
-// What Foxglove clients get besides the frame (PROTOCOL.md "Foxglove"): the robots at full
-// precision and the swarm's figures of the tick. Made only while a Foxglove client is a member.
-struct FoxgloveTick {
-    std::string points;  // proto::foxglove::pack_robot_points
-    proto::foxglove::SwarmSample sample;
-
-    // The /swarm/robots message of `points`, made by the first client that asks and shared by
-    // the others. Thread-safe.
-    const std::string& robots_json() const;
-
-private:
-    mutable std::once_flag robots_once_;
-    mutable std::string robots_json_;
-};
-
-// One tick's output, shared by every member: the frame, its bytes, and the Foxglove extras.
-struct LiveFrame {
-    std::shared_ptr<const proto::StateFrame> state;
-    SharedBytes bytes;
-    std::shared_ptr<const FoxgloveTick> foxglove;  // nullptr while no Foxglove client is a member
-};
 
 // The mission's handle on a connection, implemented by the WebSocket sessions (native and
 // Foxglove). The calls are thread-safe and return at once: the session queues and writes on

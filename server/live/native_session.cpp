@@ -1,9 +1,8 @@
 #include "live/native_session.hpp"
 
 #include "db/session_store.hpp"
-#include "live/operator_token.hpp"
+#include "live/operator_access.hpp"
 #include "live/replay_viewer.hpp"
-#include "live/wall_clock.hpp"
 
 namespace server {
 
@@ -15,7 +14,11 @@ NativeSession::NativeSession(Hub& hub, std::int64_t client_id, std::weak_ptr<Mis
       client_(std::move(client)),
       reply_(std::move(reply)),
       greeted_(std::move(greeted)),
-      relayed_(relayed) {}
+      relayed_(relayed),
+      front_{[this](proto::ErrorCode code, const std::string& why,
+                    std::optional<std::int64_t> seq) { refuse(code, why, seq); },
+             [this](SharedBytes message) { reply_(std::move(message)); },
+             [this](const proto::Hello& hello, std::string_view) { on_hello(hello); }} {}
 
 NativeSession::~NativeSession() {
     if (mission_)
@@ -29,16 +32,10 @@ void NativeSession::refuse(proto::ErrorCode code, const std::string& message,
 }
 
 void NativeSession::on_text(std::string_view text) {
-    auto parsed = proto::parse_client_message(text);
-    if (auto* error = std::get_if<proto::ParseError>(&parsed))
-        return refuse(error->code, error->message, error->ref_seq);
-    auto& message = std::get<proto::ClientMessage>(parsed);
-    if (auto* hello = std::get_if<proto::Hello>(&message))
-        return on_hello(*hello);
-    if (!greeted())
-        return refuse(proto::ErrorCode::forbidden, "send hello first");
-    if (auto* ping = std::get_if<proto::Ping>(&message))
-        return reply_(make_shared_bytes(proto::make_pong(ping->t, unix_now())));
+    auto parsed = pre_dispatch(text, greeted(), front_);
+    if (!parsed)
+        return;
+    auto& message = *parsed;
     if (auto* control = std::get_if<proto::ReplayControl>(&message)) {
         if (!replay_) {
             return refuse(proto::ErrorCode::forbidden,
@@ -70,11 +67,10 @@ void NativeSession::on_hello(const proto::Hello& hello) {
     if (hello.replay)
         return open_replay(*hello.replay);
     if (hello.role == proto::Role::operator_ &&
-        !tokens_equal(hello.token.value_or(""), hub_.options().operator_token)) {
+        !is_operator_token(hub_, hello.token.value_or(""), TokenVia::native)) {
         return refuse(proto::ErrorCode::forbidden, "hello.token: not the operator token");
     }
-    auto mission =
-        hello.mission ? hub_.missions().find(*hello.mission) : hub_.missions().default_mission();
+    auto mission = mission_asked(hub_, hello.mission);
     if (!mission) {
         return refuse(proto::ErrorCode::not_found,
                       "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));

@@ -13,6 +13,7 @@
 
 #include "live/hub.hpp"
 #include "live/mission.hpp"
+#include "live/native_front.hpp"
 #include "proto/error.hpp"
 #include "proto/messages.hpp"
 
@@ -48,6 +49,7 @@ private:
     std::function<void(SharedBytes)> reply_;
     std::function<void(proto::Role)> greeted_;
     const bool relayed_;
+    const NativeFront front_;  // what comes before this session's own handling
     std::shared_ptr<Mission> mission_;
     std::unique_ptr<ReplayViewer> replay_;
 };

@@ -9,7 +9,10 @@
 #include <iostream>
 #include <list>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
+
+#include "live/prometheus_text.hpp"
 
 namespace server {
 namespace {
@@ -253,11 +256,11 @@ NatsCounts NatsLink::counts() const {
 std::string nats_metrics_text(const NatsLink& link, std::string_view role) {
     const NatsCounts c = link.counts();
     const std::string label = "{role=\"" + std::string(role) + "\"}";
-    std::string text;
+    std::ostringstream text;
     const auto line = [&](const char* name, const char* type, const char* help,
                           std::uint64_t value) {
-        text += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type +
-                "\n" + name + label + " " + std::to_string(value) + "\n";
+        prometheus::family(text, name, type, help);
+        prometheus::sample(text, name + label, value);
     };
     line("swarmpilot_nats_connected", "gauge", "1 while the NATS connection is up",
          link.connected() ? 1 : 0);
@@ -266,7 +269,7 @@ std::string nats_metrics_text(const NatsLink& link, std::string_view role) {
     line("swarmpilot_nats_messages_out_total", "counter", "NATS messages sent", c.messages_out);
     line("swarmpilot_nats_bytes_out_total", "counter", "NATS payload bytes sent", c.bytes_out);
     line("swarmpilot_nats_reconnects_total", "counter", "NATS reconnections", c.reconnects);
-    return text;
+    return text.str();
 }
 
 std::optional<std::string> cluster_name_problem(std::string_view name) {

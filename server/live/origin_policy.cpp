@@ -43,6 +43,15 @@ std::string host_for_url(const std::string& host) {
     return host.find(':') != std::string::npos ? "[" + host + "]" : host;
 }
 
+std::optional<std::string> origin_problem(std::string_view origin) {
+    const auto host = host_of(lower(origin));
+    if (host && !host->empty())
+        return std::nullopt;
+    return "must be an origin as a browser sends it, http(s)://HOST[:PORT] with no path (such "
+           "as http://console.example:8080), got '" +
+           std::string(origin.substr(0, 200)) + "'";
+}
+
 OriginPolicy::OriginPolicy(const std::string& bound_host, std::uint16_t port,
                            std::vector<std::string> extra, const std::string& scheme)
     : own_origin_(scheme + "://" + lower(host_for_url(bound_host)) + ":" + std::to_string(port)) {

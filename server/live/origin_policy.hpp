@@ -21,6 +21,10 @@ std::string host_for_url(const std::string& host);
 // lower case, without the scheme's default port; the text in lower case when it is no such URL.
 std::string origin_of(std::string_view url);
 
+// Why `origin` cannot be an allowed origin (--allow-origin): it must be scheme://host[:port] with
+// scheme http or https and no path, query or user; nullopt when it is one.
+std::optional<std::string> origin_problem(std::string_view origin);
+
 class OriginPolicy {
 public:
     // Allowed: pages served from a loopback host (localhost, 127.0.0.0/8, [::1]) on any port,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "live/drift_free_schedule.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
 #include "proto/view_frame.hpp"
@@ -42,6 +43,8 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
                          "hello.replay: no recorded session " + std::to_string(session_id));
         }
         const auto& s = cursor->log().session;
+        schedule_times = DriftFreeSchedule(std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(1.0 / s.tick_hz)));
         const proto::MissionInfo info{s.id, s.mission_name, cursor->simulation().scenario().name,
                                       s.tick_hz};
         send_text(proto::make_welcome(id, proto::Role::replay, info, std::nullopt));
@@ -60,7 +63,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
                     cursor->seek(0);  // play again from the start
                 if (!playing) {
                     playing = true;
-                    next = Clock::now();
+                    schedule_times.restart(Clock::now());
                     schedule();
                 }
                 break;
@@ -115,9 +118,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
 
     // One timer fire per recorded tick period; each advances `speed` ticks on average.
     void schedule() {
-        next += std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(1.0 / cursor->log().session.tick_hz));
-        timer.expires_at(next);
+        timer.expires_at(schedule_times.next());
         timer.async_wait([self = shared_from_this(), generation = generation](auto ec) {
             if (ec || generation != self->generation || !self->playing)
                 return;
@@ -126,8 +127,7 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
     }
 
     void advance() {
-        if (Clock::now() - next > std::chrono::seconds(1))
-            next = Clock::now();  // far behind: no burst of catch-up frames
+        schedule_times.catch_up(Clock::now());  // far behind: no burst of catch-up frames
         owed += speed;
         const auto before = cursor->tick();
         while (owed >= 1 && cursor->step())
@@ -209,7 +209,8 @@ struct ReplayViewer::Impl : std::enable_shared_from_this<Impl> {
     bool playing = false;
     double speed = 1;
     double owed = 0;  // ticks due but not yet stepped (fractions at speeds below 1)
-    Clock::time_point next;
+    // At the recorded tick rate, once the session's log has loaded.
+    DriftFreeSchedule schedule_times{std::chrono::milliseconds(33)};
     std::uint64_t generation = 0;
 };
 

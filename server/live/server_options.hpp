@@ -2,6 +2,7 @@
 // Everything `swarmpilot serve` can be told, with the defaults a first run gets.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,7 @@ struct ServerOptions {
     std::string tls_cert, tls_key;
     // Retention: the newest N sessions kept (0: all), and a cap on the store's data in bytes (0:
     // none); the oldest finished sessions go first, a live one never.
-    std::int64_t keep_sessions = 0;
+    std::optional<std::int64_t> keep_sessions;  // the newest N kept; nullopt: all
     std::uint64_t max_db_bytes = 0;
 
     // Cluster (PROTOCOL.md "Cluster"): the NATS server(s), this member's name (a node's must be

@@ -1,10 +1,9 @@
 #include "live/websocket_connection.hpp"
 
 #include "live/cluster_edge.hpp"
+#include "live/native_front.hpp"
 #include "live/native_session.hpp"
-#include "live/wall_clock.hpp"
 #include "live/websocket_session.hpp"
-#include "proto/view_frame.hpp"
 
 namespace server {
 
@@ -26,10 +25,8 @@ public:
         post_to_strand([self = self(), f = frame.bytes] { self->queue_frame(f); });
     }
     void send_view_frame(const LiveFrame& frame, const proto::ViewRequest& view) override {
-        post_to_strand([self = self(), frame, view] {
-            auto bytes = proto::encode_view_of(*frame.state, view);
-            self->queue_frame(bytes ? make_shared_bytes(std::move(*bytes)) : frame.bytes);
-        });
+        post_to_strand(
+            [self = self(), frame, view] { self->queue_frame(view_bytes(frame, view)); });
     }
 
 protected:
@@ -93,25 +90,15 @@ private:
     }
 
     void on_message(std::string text, bool) override {
-        auto parsed = proto::parse_client_message(text);
-        if (auto* error = std::get_if<proto::ParseError>(&parsed)) {
-            hub().metrics().count_rejection(error->code);
-            return queue_control(make_shared_bytes(
-                proto::make_error_message(error->code, error->message, error->ref_seq)));
-        }
-        auto& message = std::get<proto::ClientMessage>(parsed);
-        if (auto* hello = std::get_if<proto::Hello>(&message))
-            return on_hello(*hello, text);
-        if (!said_hello_)
-            return refuse(proto::ErrorCode::forbidden, "send hello first");
-        if (auto* ping = std::get_if<proto::Ping>(&message))
-            return queue_control(make_shared_bytes(proto::make_pong(ping->t, unix_now())));
-        if (auto* view = std::get_if<proto::View>(&message); view && live_)
+        auto message = pre_dispatch(text, said_hello_, front_);
+        if (!message)
+            return;
+        if (auto* view = std::get_if<proto::View>(&*message); view && live_)
             edge().set_view(id(), view->view);
         edge().forward(id(), text);
     }
 
-    void on_hello(const proto::Hello& hello, const std::string& text) {
+    void on_hello(const proto::Hello& hello, std::string_view text) {
         auto route = edge().joined_route(id());
         std::string problem;
         if (!route)
@@ -145,6 +132,14 @@ private:
 
     bool said_hello_ = false;  // to a node; whether it accepted is the node's to say
     bool live_ = false;
+    // What comes before forwarding: parse errors, the hello, ping.
+    const NativeFront front_{
+        [this](proto::ErrorCode code, const std::string& why, std::optional<std::int64_t> seq) {
+            hub().metrics().count_rejection(code);
+            queue_control(make_shared_bytes(proto::make_error_message(code, why, seq)));
+        },
+        [this](SharedBytes message) { queue_control(std::move(message)); },
+        [this](const proto::Hello& hello, std::string_view text) { on_hello(hello, text); }};
 };
 
 }  // namespace

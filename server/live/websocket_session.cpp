@@ -15,10 +15,8 @@ namespace websocket = beast::websocket;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-constexpr double kRefusalBurst = 250;  // rate-limited messages tolerated at once
-}  // namespace
 
-namespace {
+constexpr double kRefusalBurst = 250;  // rate-limited messages tolerated at once
 
 using PlainWs = websocket::stream<PlainStream>;
 using TlsWs = websocket::stream<TlsStream>;
@@ -212,8 +210,8 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
 }
 
 // Refusals have a bucket of their own (the rate, bursts of kRefusalBurst): a client that goes on
-// sending at more than twice the rate after being told is closed (1008) rather than answered
-// forever.
+// sending at more than twice the rate after being told, or sends more than both buckets hold at
+// once, is closed (1008) rather than answered forever.
 bool WebSocketSession::within_rate() {
     if (rate_.allow(Clock::now()))
         return true;

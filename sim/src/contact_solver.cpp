@@ -201,9 +201,29 @@ std::uint64_t ContactSolver::resolve(const World& world, double radius,
         overlapping = examine(radius, before, positions, parallel_for, true);
     }
     std::uint64_t began = 0;
-    for (std::uint32_t b : began_)
-        began += b;
+    beginners_.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+        began += began_[i];
+        if (began_[i])
+            beginners_.push_back(i);
+    }
     return began;
+}
+
+void ContactSolver::began_pairs(double radius, std::span<const Vec2> before,
+                                std::span<const Vec2> positions,
+                                std::vector<ContactPair>& out) const {
+    out.clear();
+    const double contact = 2.0 * radius + kTouchMargin_m;
+    const double contact2 = contact * contact;
+    for (std::uint32_t i : beginners_) {
+        grid_.for_each_candidate(positions[i], [&](std::uint32_t j) {
+            if (j > i && (positions[j] - positions[i]).squaredNorm() < contact2 &&
+                (before[j] - before[i]).squaredNorm() >= contact2)
+                out.push_back({i, j});
+        });
+    }
+    std::sort(out.begin(), out.end());
 }
 
 }  // namespace sim

@@ -1,7 +1,9 @@
 #include "sim/experiments.hpp"
 
+#include <cmath>
+
 #include "sim/metrics.hpp"
-#include "sim/pilots.hpp"
+#include "sim/route_pilot.hpp"
 
 namespace sim {
 namespace {
@@ -56,8 +58,10 @@ ManoeuvreRun run_manoeuvre(Scenario scenario, std::uint64_t seed, int failed_lin
                            const std::vector<Box>& rooms) {
     scenario.seed = seed;
     fail_links_from_seed(scenario, failed_links);
-    Simulation simulation(scenario);
-    RoutePilot pilot(scenario.route, scenario.dt);
+    SimulationOptions options;
+    options.explain_contacts = true;
+    Simulation simulation(scenario, options);
+    RoutePilot pilot(scenario);
     CoverageMap coverage(scenario.world.bounds);
     ManoeuvreRun run;
     run.seed = seed;
@@ -73,6 +77,7 @@ ManoeuvreRun run_manoeuvre(Scenario scenario, std::uint64_t seed, int failed_lin
     for (std::size_t i = 0; i < simulation.robots().size(); ++i) {
         run.paths[i].push_back(simulation.robots()[i].position);
     }
+    run.lost = pilot.lost();
     run.time_to_goal_s =
         run.report.goal_tick ? static_cast<double>(*run.report.goal_tick) * scenario.dt : 0;
     for (const Box& room : rooms)
@@ -158,8 +163,10 @@ const char* collective_state_name(CollectiveState state) {
     return "";
 }
 
-CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
-                       Combination combination, std::uint64_t first_seed) {
+namespace {
+
+// Couzin et al. (2002)'s setting (see couzin_cell) at d_ro, d_ra.
+Scenario couzin_scenario(double d_ro, double d_ra, Combination combination) {
     Scenario s = parse_scenario(R"({"name": "couzin", "world": {"bounds": [0, 0, 6000, 6000]},
       "swarm": {"count": 100, "spawn": {"box": [2985, 2985, 3015, 3015]}, "heading_deg": "random",
                 "speed": 3, "min_speed": 3, "max_speed": 3, "robot_radius": 0.05,
@@ -167,6 +174,51 @@ CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
       "fuzzy": {"mu_max": 0}, "sim": {"dt": 0.1}})");
     s.swarm.zones = {1.0, 1.0 + d_ro, 1.0 + d_ro + d_ra};
     s.swarm.combine = combination;
+    return s;
+}
+
+}  // namespace
+
+std::vector<HysteresisStep> couzin_hysteresis(double d_ra, double d_ro_max, double step, int seeds,
+                                              std::uint64_t ticks_per_step, Combination combination,
+                                              std::uint64_t first_seed) {
+    std::vector<HysteresisStep> steps;
+    const int top = static_cast<int>(std::floor(d_ro_max / step + 1e-9));
+    for (int k = 0; k <= top; ++k)
+        steps.push_back({k * step, true});
+    for (int k = top - 1; k >= 0; --k)
+        steps.push_back({k * step, false});
+    for (int seed = 0; seed < seeds; ++seed) {
+        Scenario s = couzin_scenario(0.0, d_ra, combination);
+        s.seed = first_seed + static_cast<std::uint64_t>(seed);
+        SimulationState state = Simulation(s).state();
+        for (HysteresisStep& h : steps) {
+            // A new zone of orientation is a new scenario; the robots carry on where they were.
+            s.swarm.zones = couzin_scenario(h.d_ro, d_ra, combination).swarm.zones;
+            Simulation simulation(s);
+            simulation.restore(state);
+            double p = 0, m = 0, samples = 0;
+            for (std::uint64_t t = 0; t < ticks_per_step; ++t) {
+                simulation.step();
+                if (2 * t >= ticks_per_step) {
+                    p += polarization(simulation.robots());
+                    m += angular_momentum(simulation.robots());
+                    ++samples;
+                }
+            }
+            h.polarization += p / samples / seeds;
+            h.angular_momentum += m / samples / seeds;
+            state = simulation.state();
+        }
+    }
+    for (HysteresisStep& h : steps)
+        h.state = collective_state(h.polarization, h.angular_momentum);
+    return steps;
+}
+
+CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
+                       Combination combination, std::uint64_t first_seed) {
+    Scenario s = couzin_scenario(d_ro, d_ra, combination);
     CouzinCell cell{d_ro, d_ra, 0, 0, CollectiveState::swarm};
     for (int k = 0; k < seeds; ++k) {
         s.seed = first_seed + static_cast<std::uint64_t>(k);

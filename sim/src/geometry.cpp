@@ -51,4 +51,18 @@ double distance_to_polyline(const std::vector<Vec2>& points, const Vec2& p) {
     return best;
 }
 
+double progress_along_polyline(const std::vector<Vec2>& points, const Vec2& p) {
+    double best = std::numeric_limits<double>::infinity(), progress = 0.0, walked = 0.0;
+    for (std::size_t k = 1; k < points.size(); ++k) {
+        const Vec2 nearest = closest_point_on_segment({points[k - 1], points[k]}, p);
+        const double d = (nearest - p).norm();
+        if (d < best) {
+            best = d;
+            progress = walked + (nearest - points[k - 1]).norm();
+        }
+        walked += (points[k] - points[k - 1]).norm();
+    }
+    return progress;
+}
+
 }  // namespace sim

@@ -14,15 +14,12 @@ SwarmView view_of(const Simulation& simulation) {
     view.tick = simulation.tick();
     view.time = simulation.time();
     view.picture_tick = view.tick;
-    view.centroid = centroid(robots);
-    view.mean_direction = mean_direction(robots);
-    double speed = 0, scale = 0;
+    view.positions.reserve(robots.size());
+    view.headings.reserve(robots.size());
     for (const RobotState& r : robots) {
-        speed += r.speed;
-        scale += r.zone_scale;
+        view.positions.push_back(r.position);
+        view.headings.push_back(r.heading);
     }
-    view.mean_speed = speed / static_cast<double>(robots.size());
-    view.mean_zone_scale = scale / static_cast<double>(robots.size());
     return view;
 }
 
@@ -61,7 +58,10 @@ RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* p
     std::uint64_t samples = 0;
     RunReport report;
 
+    ContactLog contact_log;
     auto measure = [&] {
+        if (simulation.explains_contacts())
+            contact_log.observe(simulation);
         const auto robots = simulation.robots();
         coverage.mark(robots);
         order.emplace_back(polarization(robots), angular_momentum(robots));
@@ -118,6 +118,9 @@ RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* p
     report.coverage_m2 = coverage.covered_m2();
     report.path_deviation_m = route.empty() ? 0.0 : deviation_sum / static_cast<double>(samples);
     report.state_hash = simulation.state_hash();
+    report.contacts_explained = simulation.explains_contacts();
+    report.contact_records = contact_log.records();
+    report.contacts_by_cause = contact_log.by_cause();
     return report;
 }
 

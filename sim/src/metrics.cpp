@@ -1,39 +1,10 @@
 #include "sim/metrics.hpp"
 
 #include <algorithm>
-#include <numeric>
+
+#include "union_find.hpp"
 
 namespace sim {
-namespace {
-
-class UnionFind {
-public:
-    explicit UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
-        std::iota(parent_.begin(), parent_.end(), 0u);
-    }
-    std::uint32_t find(std::uint32_t x) {
-        while (parent_[x] != x)
-            x = parent_[x] = parent_[parent_[x]];
-        return x;
-    }
-    void unite(std::uint32_t a, std::uint32_t b) {
-        a = find(a);
-        b = find(b);
-        if (a == b)
-            return;
-        if (size_[a] < size_[b])
-            std::swap(a, b);
-        parent_[b] = a;
-        size_[a] += size_[b];
-    }
-    std::uint32_t largest() const { return *std::max_element(size_.begin(), size_.end()); }
-
-private:
-    std::vector<std::uint32_t> parent_;
-    std::vector<std::uint32_t> size_;
-};
-
-}  // namespace
 
 Vec2 centroid(std::span<const RobotState> robots) {
     Vec2 sum = Vec2::Zero();

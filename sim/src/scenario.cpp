@@ -104,17 +104,39 @@ WorldDef read_world(JsonFields world) {
     return def;
 }
 
+// swarm.spawn: {"box": [x0, y0, x1, y1]} or {"points": [[x, y], ...]}, one point a robot.
+void read_spawn(JsonFields spawn, const Box& bounds, SwarmDef& def) {
+    if (spawn.has("box") == spawn.has("points"))
+        fail("swarm.spawn", "must have exactly one of \"box\" or \"points\"");
+    if (spawn.has("box")) {
+        def.spawn = read_box(spawn.get("box"), "swarm.spawn.box");
+        if (!box_inside(def.spawn, bounds))
+            fail("swarm.spawn.box", "must lie inside world.bounds");
+    } else {
+        const json& points = spawn.array("points");
+        if (points.size() != static_cast<std::size_t>(def.count)) {
+            fail("swarm.spawn.points", "must have one point a robot (" + std::to_string(def.count) +
+                                           "), got " + std::to_string(points.size()));
+        }
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const auto path = index_path("swarm.spawn.points", i);
+            const auto n = numbers(points[i], path, 2);
+            if (!bounds.contains({n[0], n[1]}))
+                fail(path, "must lie inside world.bounds");
+            def.spawn_points.emplace_back(n[0], n[1]);
+        }
+        def.spawn = bounding_box(def.spawn_points);
+    }
+    spawn.finish();
+}
+
 SwarmDef read_swarm(JsonFields swarm, const Box& bounds) {
     SwarmDef def;
     const double count = swarm.number("count", 1, 1'000'000);
     if (count != std::floor(count))
         fail("swarm.count", "must be a whole number");
     def.count = static_cast<int>(count);
-    JsonFields spawn = swarm.object("spawn");
-    def.spawn = read_box(spawn.get("box"), "swarm.spawn.box");
-    if (!box_inside(def.spawn, bounds))
-        fail("swarm.spawn.box", "must lie inside world.bounds");
-    spawn.finish();
+    read_spawn(swarm.object("spawn"), bounds, def);
     if (swarm.has("heading_deg")) {
         const json& h = swarm.get("heading_deg");
         if (h.is_string() && h.get<std::string>() == "random") {
@@ -299,20 +321,55 @@ ControlDef read_control(JsonFields control, int robot_count, const Box& bounds) 
     return def;
 }
 
+// A waypoint's position and zone scale, checked against the world and the swarm's limits.
+Waypoint checked_waypoint(const std::vector<double>& at, double zone_scale, const Scenario& s,
+                          const std::string& at_path, const std::string& scale_path) {
+    if (!s.world.bounds.contains({at[0], at[1]}))
+        fail(at_path, "must lie inside world.bounds");
+    if (zone_scale < s.swarm.zone_scale_min || zone_scale > s.swarm.zone_scale_max)
+        fail(scale_path, "zone scale must be within swarm.zone_scale");
+    Waypoint w;
+    w.position = {at[0], at[1]};
+    w.zone_scale = zone_scale;
+    return w;
+}
+
+// {"at": [x, y], "zone_scale"?, "speed"?, "passage"?}
+Waypoint read_waypoint_object(const json& v, const std::string& path, const Scenario& s) {
+    JsonFields fields(v, path);
+    const auto at = numbers(fields.get("at"), fields.path_of("at"), 2);
+    Waypoint w = checked_waypoint(at, fields.number_or("zone_scale", 1.0, 0, 1e6), s,
+                                  fields.path_of("at"), fields.path_of("zone_scale"));
+    if (fields.has("speed")) {
+        w.speed = fields.number("speed", s.swarm.min_speed, s.swarm.max_speed);
+    }
+    if (fields.has("passage")) {
+        const json& passage = fields.get("passage");
+        if (!passage.is_boolean())
+            fields.fail("passage", "must be true or false");
+        w.passage = passage.get<bool>();
+    }
+    fields.finish();
+    return w;
+}
+
 std::vector<Waypoint> read_route(const json& route, const Scenario& s) {
     if (!route.is_array())
-        fail("route", "must be an array of [x, y, zone_scale]");
+        fail("route", "must be an array of waypoints");
     std::vector<Waypoint> out;
     for (std::size_t i = 0; i < route.size(); ++i) {
         const auto path = index_path("route", i);
-        const auto n = numbers(route[i], path, 3);
-        if (!s.world.bounds.contains({n[0], n[1]}))
-            fail(path, "must lie inside world.bounds");
-        if (n[2] < s.swarm.zone_scale_min || n[2] > s.swarm.zone_scale_max) {
-            fail(index_path(path, 2), "zone scale must be within swarm.zone_scale");
+        if (route[i].is_object()) {
+            out.push_back(read_waypoint_object(route[i], path, s));
+            continue;
         }
-        out.push_back({{n[0], n[1]}, n[2]});
+        if (!route[i].is_array())
+            fail(path, "must be [x, y, zone_scale] or {\"at\": [x, y], ...}");
+        const auto n = numbers(route[i], path, 3);
+        out.push_back(checked_waypoint(n, n[2], s, path, index_path(path, 2)));
     }
+    if (!out.empty() && out.front().passage)
+        fail("route[0].passage", "the first waypoint has no way to it; the swarm starts there");
     return out;
 }
 

@@ -153,6 +153,15 @@ void Simulation::spawn() {
         // The attempt number takes the tick's place in the key: spawning precedes tick 0.
         // Robots are solid: a spot must be clear of walls and of every robot placed before.
         std::optional<Vec2> free_spot;
+        if (!swarm.spawn_points.empty()) {
+            const Vec2& p = swarm.spawn_points[i];
+            if (!world_.is_free(p, swarm.robot_radius) || occupancy.overlaps(p)) {
+                throw ScenarioError("swarm.spawn.points[" + std::to_string(i) + "]: robot " +
+                                    std::to_string(i) +
+                                    " would touch a wall or another robot there");
+            }
+            free_spot = p;
+        }
         for (std::uint64_t attempt = 0; attempt < kSpawnAttempts && !free_spot; ++attempt) {
             const RandomKey kx{scenario_.seed, attempt, i, RandomPurpose::spawn_x};
             const RandomKey ky{scenario_.seed, attempt, i, RandomPurpose::spawn_y};
@@ -276,6 +285,7 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
                                : slots_.link_up[q] ? deg_to_rad(command.d_angle_deg)
                                                    : 0.0;
         const bool hears_angle = d_angle != 0.0;
+        decision.commanded = hears_angle;
         decision.alpha = hears_angle
                              ? std::clamp(final_angle(decision.alpha_s, decision.mu, d_angle),
                                           -max_turn_, max_turn_)
@@ -348,12 +358,18 @@ void Simulation::step(const ManualCommand& command) {
     if (options_.solid_robots) {
         state_.contacts.robot += contacts_.resolve(world_, scenario_.swarm.robot_radius, positions_,
                                                    moved_to_, parallel);
+        if (options_.explain_contacts)
+            record_contacts_begun();
     }
     run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { settle(b, e); });
     for (std::size_t i = 0; i < n; ++i)
         state_.contacts.wall += began_wall_[i];
     ++state_.tick;
     update_reach();
+}
+
+void Simulation::record_contacts_begun() {
+    contacts_.began_pairs(scenario_.swarm.robot_radius, positions_, moved_to_, contacts_begun_);
 }
 
 bool Simulation::set_link(int robot, bool up) {

@@ -9,10 +9,16 @@ std::pair<std::size_t, std::size_t> slice(std::size_t count, std::size_t parts, 
     return {count * k / parts, count * (k + 1) / parts};
 }
 
+int usable_threads(int asked) {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return std::clamp(asked, 1, cores);
+}
+
 }  // namespace
 
-WorkerPool::WorkerPool(int threads) {
-    for (int k = 1; k < std::max(1, threads); ++k) {
+WorkerPool::WorkerPool(int threads, std::size_t min_per_thread)
+    : min_per_thread_(std::max<std::size_t>(1, min_per_thread)) {
+    for (int k = 1; k < usable_threads(threads); ++k) {
         workers_.emplace_back([this, k] { work(static_cast<std::size_t>(k)); });
     }
 }
@@ -34,7 +40,7 @@ ParallelFor WorkerPool::parallel_for() {
 }
 
 void WorkerPool::run(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
-    if (workers_.empty()) {
+    if (workers_.empty() || count < 2 * min_per_thread_) {
         body(0, count);
         return;
     }

@@ -79,6 +79,11 @@ void BM_StepGrid2ThreadsNoContacts(benchmark::State& state) {
 void BM_StepGridRadio(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::grid, 1, true, true);
 }
+// Asking for more threads than the machine's cores: never slower than one (the pool holds at
+// most the cores, and a swarm too small to split runs on the caller). range(1) is the count.
+void BM_StepThreadsAsked(benchmark::State& state) {
+    step_time(state, sim::NeighborSearch::grid, static_cast<int>(state.range(1)));
+}
 void BM_StepAllPairs(benchmark::State& state) {
     step_time(state, sim::NeighborSearch::all_pairs, 1);
 }
@@ -97,6 +102,9 @@ BENCHMARK(BM_StepGrid2Threads)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGridNoContacts)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGrid2ThreadsNoContacts)->Apply(swarm_sizes);
 BENCHMARK(BM_StepGridRadio)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepThreadsAsked)
+    ->ArgsProduct({{10, 10000}, {1, 2, 4, 8}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepAllPairs)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -6,8 +6,10 @@ import { join } from 'node:path';
 import { readFileSync, writeFileSync } from 'node:fs';
 import { artifactsDir, launchBrowser, scratchDir, startServer } from './harness.mjs';
 
+// The centroid click-to-go steers by: the main group's (the whole swarm's when it is one group).
 const centroid = (page) => page.evaluate(() => {
-  const s = window.swarmpilot.frame.summary;
+  const { frame, goTo } = window.swarmpilot;
+  const s = goTo.steered(frame);
   return [s.centroidX, s.centroidY];
 });
 
@@ -28,7 +30,7 @@ async function trackUntilArrived(page, target, screenshot) {
   for (;;) {
     const sample = await page.evaluate(() => {
       const { frame, goTo } = window.swarmpilot;
-      const s = frame.summary;
+      const s = goTo.steered(frame);
       return { tick: frame.tick, x: s.centroidX, y: s.centroidY, heading: s.meanHeading, predicted: goTo.predicted(s) };
     });
     samples.push(sample);

@@ -101,7 +101,12 @@ test('the pilot changes loss and latency live; a late observer sees them; the re
     await pilot.locator('#link-downlink').fill('300');
     await pilot.locator('#link-apply').click();
     await pilot.locator('#hud-link', { hasText: 'loss 40 % (bursts) · up 200 ms · down 300 ms' }).waitFor();
-    const lead = await pilot.evaluate(() => window.swarmpilot.map.radio.ghost?.leadM / window.swarmpilot.frame.summary.meanSpeed);
+    // The HUD changes on the event, the ghost when the map next draws: wait for a drawing (up to
+    // 5 s), then check the lead it drew.
+    const leadS = () => window.swarmpilot.map.radio.ghost?.leadM / window.swarmpilot.frame.summary.meanSpeed;
+    await pilot.waitForFunction(() => Math.abs(window.swarmpilot.map.radio.ghost?.leadM / window.swarmpilot.frame.summary.meanSpeed - 0.5) < 1e-9, null, { timeout: 5000 })
+      .catch(() => {}); // the assertion below says what it was
+    const lead = await pilot.evaluate(leadS);
     assert.ok(Math.abs(lead - 0.5) < 1e-9, `the ghost leads by ${lead} s, not 200 + 300 ms`);
     await pilot.locator('#link-loss').fill('95');
     await pilot.locator('#link-apply').click();

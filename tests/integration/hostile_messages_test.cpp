@@ -334,6 +334,38 @@ TEST(Hostile, AFloodIsRateLimitedAndAFloodThatNeverStopsIsClosed) {
     EXPECT_EQ(next_reply(pilot)["type"], "pong");
 }
 
+// PROTOCOL.md's Limits: a single burst closes the connection only when it holds more than both
+// budgets, 100 messages taken and 250 refused (the rate refills both by 50 a second).
+TEST(Hostile, ABurstWithinBothBudgetsIsAnsweredAndOneBeyondThemIsClosed) {
+    ServerProcess server(server_args());
+    WsClient within(server.port());
+    hello_observer(within, "within");
+    for (int i = 0; i < 300; ++i)
+        within.send_text(R"({"type":"ping","t":1})");
+    int pongs = 0, limited = 0;
+    while (pongs + limited < 300) {
+        const json reply = next_reply(within);
+        ASSERT_NE(reply["type"], "none") << pongs << " pongs, " << limited << " limited";
+        (reply["type"] == "pong" ? pongs : limited) += 1;
+    }
+    EXPECT_GE(pongs, 100);
+    EXPECT_GE(limited, 150);
+    std::this_thread::sleep_for(1s);
+    within.send_text(R"({"type":"ping","t":2})");
+    EXPECT_EQ(next_reply(within)["type"], "pong");  // still open
+
+    WsClient beyond(server.port());
+    hello_observer(beyond, "beyond");
+    try {
+        for (int i = 0; i < 450; ++i)
+            beyond.send_text(R"({"type":"ping","t":1})");
+    } catch (const std::exception&) {
+        // closed while the burst went on
+    }
+    EXPECT_FALSE(beyond.read_until([](const WsMessage&) { return false; }, 10s));
+    EXPECT_EQ(beyond.close_code(), 1008);
+}
+
 // --- the Foxglove protocol ------------------------------------------------------------------
 
 namespace {
@@ -481,6 +513,8 @@ TEST(Hostile, AFoxgloveUpgradeWithAWrongTokenOrMissionIsRefused) {
     EXPECT_THROW(WsClient(server.port(), foxglove("?mission=99")), std::runtime_error);
     EXPECT_THROW(WsClient(server.port(), foxglove("?mission=one")), std::runtime_error);
     EXPECT_EQ(metric(server.port(), "swarmpilot_connections_refused_total{reason=\"token\"}"), 1);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"foxglove\"}"),
+              1);
     WsClient fine(server.port(), foxglove("?mission=1"));
     EXPECT_EQ(fine.subprotocol(), "foxglove.websocket.v1");
     WsClient native(server.port());

@@ -30,6 +30,7 @@ TEST(HttpApi, MissionsAreCreatedWithTheTokenAndJoinedOverTheSocket) {
     };
     EXPECT_EQ(post("", body).status, 401);
     EXPECT_EQ(post("Authorization: Bearer wrong-wrong-wrong-wrong\r\n", body).status, 401);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"api\"}"), 2);
     const std::string auth = "Authorization: Bearer " + kTestToken + "\r\n";
     const auto bad = post(auth, R"({"scenario":"../../etc/passwd"})");
     EXPECT_EQ(bad.status, 400);
@@ -94,7 +95,13 @@ TEST(Http, TheServerAcceptsAgainAfterRunningOutOfFileDescriptors) {
     for (const int fd : held)
         close(fd);
     // Descriptors free again: a new client is served (http_raw gives up after 15 s).
-    const auto reply = http_get(server.port(), "/healthz");
+    HttpReply reply;
+    try {
+        reply = http_get(server.port(), "/healthz");
+    } catch (const std::exception& e) {
+        const int status = server.stop(SIGKILL);
+        FAIL() << e.what() << "; server status " << status << ", its output:\n" << server.output();
+    }
     EXPECT_EQ(reply.status, 200);
     EXPECT_GE(metric(server.port(), "swarmpilot_accept_errors_total"), 1);
     const int status = server.stop(SIGTERM);  // also reads the rest of its output

@@ -219,6 +219,21 @@ TEST(Recording, TheHttpApiListsShowsPlotsAndExportsSessions) {
     EXPECT_EQ(mcap.body.substr(0, 8), std::string("\x89MCAP0\r\n", 8));  // and at the end
     EXPECT_EQ(mcap.body.substr(mcap.body.size() - 8), std::string("\x89MCAP0\r\n", 8));
     EXPECT_EQ(http_get(server.port(), "/api/sessions/999/export.mcap").status, 404);
+    // Query numbers out of their documented ranges are refused by name, never clamped.
+    for (const auto& [target, words] : std::vector<std::pair<std::string, std::string>>{
+             {"/api/sessions/1/export.csv?every=0",
+              "every: must be a whole number in [1, 1000000], got '0'"},
+             {"/api/sessions/1/export.mcap?every=-2",
+              "every: must be a whole number in [1, 1000000]"},
+             {"/api/sessions?limit=-3", "limit: must be a whole number in [1, 500], got '-3'"},
+             {"/api/sessions?limit=501", "limit: must be a whole number in [1, 500]"},
+             {"/api/sessions?offset=-1", "offset: must be a whole number in [0, "},
+             {"/api/sessions?limit=ten", "got 'ten'"}}) {
+        const auto refused = http_get(server.port(), target);
+        EXPECT_EQ(refused.status, 400) << target;
+        EXPECT_NE(refused.body.find(words), std::string::npos) << target << ": " << refused.body;
+    }
+    EXPECT_EQ(json::parse(http_get(server.port(), "/api/sessions?limit=500").body)["limit"], 500);
     EXPECT_EQ(http_get(server.port(), "/api/sessions/abc").status, 404);
     WsClient viewer(server.port());
     viewer.send_text(R"({"type":"hello","replay":999})");

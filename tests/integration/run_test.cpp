@@ -42,10 +42,11 @@ TEST(RunCommand, SameSeedIsByteIdenticalAndAnotherSeedDiffers) {
     ASSERT_EQ(
         run_swarmpilot("run --scenario two_obstacles --seed 5 --ticks 300 --out " + a).exit_code,
         0);
-    ASSERT_EQ(
-        run_swarmpilot("run --scenario two_obstacles --seed 5 --ticks 300 --threads 2 --out " + b)
-            .exit_code,
-        0);
+    ASSERT_EQ(run_swarmpilot("run --scenario two_obstacles --seed 5 --ticks 300 --threads 2 "
+                             "--min-per-thread 1 --out " +
+                             b)
+                  .exit_code,
+              0);
     ASSERT_EQ(
         run_swarmpilot("run --scenario two_obstacles --seed 6 --ticks 300 --out " + c).exit_code,
         0);
@@ -119,7 +120,7 @@ TEST(RunCommand, ALinkModelScenarioRunsAlikeOnAnyThreadCountAndWritesHops) {
         EXPECT_EQ(r.exit_code, 0) << r.output;
         return read_file(dir + "/" + out + "/trajectories.csv");
     };
-    const std::string one = run("one", ""), two = run("two", "--threads 2");
+    const std::string one = run("one", ""), two = run("two", "--threads 2 --min-per-thread 1");
     EXPECT_EQ(one, two);
     EXPECT_NE(one, run("other", "--seed 2"));
     ASSERT_EQ(one.substr(0, one.find('\n')), "tick,robot,x,y,heading,speed,mu,link,hops");

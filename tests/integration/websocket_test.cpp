@@ -98,6 +98,9 @@ TEST(WebSocket, AWrongTokenIsForbiddenAndHelloCanBeRetried) {
     const json error = client.read_type("error");
     EXPECT_EQ(error["code"], "forbidden");
     EXPECT_EQ(error["message"].get<std::string>().find(kTestToken), std::string::npos);
+    // Counted by the way it came, like a wrong token at a Foxglove upgrade or the API.
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"native\"}"), 1);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"api\"}"), 0);
     EXPECT_EQ(hello_operator(client, "ana")["role"], "operator");
     client.send_text(R"({"type":"hello","role":"observer"})");
     EXPECT_EQ(client.read_type("error")["code"], "bad_value");  // hello twice
@@ -207,9 +210,13 @@ TEST(WebSocket, ThePilotPausesResumesResetsAndCutsLinks) {
     EXPECT_FALSE(pilot.read(500ms).has_value());  // no frames while paused
     pilot.send_text(R"({"type":"mission","action":"resume"})");
     EXPECT_EQ(pilot.read_type("event")["kind"], "resume");
-    EXPECT_GT(decode(pilot.read_frame()).tick, paused->tick);
+    const auto resumed = decode(pilot.read_frame());
+    EXPECT_GT(resumed.tick, paused->tick);
     pilot.send_text(R"({"type":"mission","action":"reset"})");
-    EXPECT_EQ(pilot.read_type("event")["kind"], "reset");
+    // The event carries the tick it happened at (PROTOCOL.md), the ended run's, not the new 0.
+    const json reset = pilot.read_type("event");
+    EXPECT_EQ(reset["kind"], "reset");
+    EXPECT_GE(reset["tick"].get<std::uint64_t>(), resumed.tick);
     EXPECT_LT(decode(pilot.read_frame()).tick, 5u);
     const json missions = json::parse(http_get(server.port(), "/api/missions").body);
     EXPECT_EQ(missions[0]["pilot"], me);

@@ -3,6 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { ARRIVE_M, GoTo, PASS_M } from '../../web/js/go_to.js';
+import { largestGroupFraction, mainGroup } from '../../web/js/group.js';
 import { STEP } from '../../web/js/pilot_input.js';
 
 const swarmAt = (x, y, headingDeg) => ({ summary: { centroidX: x, centroidY: y, meanHeading: (headingDeg * Math.PI) / 180, meanMu: 0.6, meanSpeed: 1, polarization: 1 } });
@@ -93,4 +94,42 @@ test('a swarm that passes the point within PASS_M has arrived; one that passes f
     g.command();
   }
   assert.notEqual(g.target, null, 'passed 2.3 m away: it goes round');
+});
+
+// A frame of robots: [x, y, headingDeg] each, in a 40 x 40 m world.
+const robotsFrame = (robots) => ({
+  count: robots.length,
+  bounds: [0, 0, 40, 40],
+  robots: {
+    x: Float32Array.from(robots.map((r) => r[0])),
+    y: Float32Array.from(robots.map((r) => r[1])),
+    heading: Float32Array.from(robots.map((r) => (r[2] * Math.PI) / 180)),
+  },
+  summary: { meanMu: 0.6, meanSpeed: 1, polarization: 1 },
+});
+
+test('the main group is the largest linked group; a straggler far away is not in it', () => {
+  const frame = robotsFrame([[10, 10, 0], [11, 10, 0], [12, 10, 90], [30, 30, 180]]);
+  const g = mainGroup(frame, 4);
+  assert.equal(g.size, 3);
+  assert.ok(Math.abs(g.centroidX - 11) < 1e-6 && Math.abs(g.centroidY - 10) < 1e-6);
+  assert.ok(Math.abs(g.meanHeading - Math.atan2(1, 2)) < 1e-6, `${g.meanHeading}`);
+  assert.equal(largestGroupFraction(frame, 4), 0.75);
+  assert.equal(mainGroup(frame, 40).size, 4, 'with a long enough link every robot is in it');
+});
+
+test('click-to-go steers and arrives by the main group, not by a split swarm\'s centroid', () => {
+  // Three robots near (10, 10) heading east, one straggler 20 m away at (10, 30) heading west.
+  const frame = { now: robotsFrame([[10, 10, 0], [10.5, 10, 0], [10, 10.5, 0], [10, 30, 180]]) };
+  const told = [];
+  const g = new GoTo({ frame: () => frame.now, group: (f) => mainGroup(f, 4), changed: (t, r) => told.push([t, r]) });
+  g.start([10, 11.5]);
+  // The whole swarm's centroid (10.1, 15.1) is 3.6 m from the target; the main group's
+  // (10.17, 10.17) is 1.34 m, within ARRIVE_M: arrival is the main group's.
+  assert.equal(g.command(), null);
+  assert.deepEqual(told.at(-1), [null, 'arrived']);
+  // Heading east with the target due north of the group: turn left by the full step (the
+  // straggler heading west must not pull the heading into the error).
+  g.start([10.17, 25]);
+  assert.equal(g.command().dAngleDeg, STEP.angleDeg);
 });

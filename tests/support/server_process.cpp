@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -118,8 +120,10 @@ int connect_loopback(std::uint16_t port) {
     addr.sin_port = htons(port);
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        const int error = errno;
         close(fd);
-        throw std::runtime_error("cannot connect to port " + std::to_string(port));
+        throw std::runtime_error("cannot connect to port " + std::to_string(port) + ": " +
+                                 std::strerror(error));
     }
     return fd;
 }
@@ -162,8 +166,13 @@ HttpReply http_get(std::uint16_t port, const std::string& target) {
 namespace testing_support {
 
 CommandResult run_swarmpilot(const std::string& args) {
+    return run_swarmpilot_as("", args);
+}
+
+CommandResult run_swarmpilot_as(const std::string& prefix, const std::string& args) {
     CommandResult result;
-    const std::string command = swarmpilot_binary() + " " + args + " 2>&1";
+    const std::string command =
+        (prefix.empty() ? "" : prefix + " ") + swarmpilot_binary() + " " + args + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe)
         return result;

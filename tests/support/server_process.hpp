@@ -63,6 +63,8 @@ struct CommandResult {
 
 // Runs `swarmpilot <args>` through the shell (args are passed as written) and waits for it.
 CommandResult run_swarmpilot(const std::string& args);
+// The same behind `prefix`, a command that runs the rest (setpriv ... to run as another user).
+CommandResult run_swarmpilot_as(const std::string& prefix, const std::string& args);
 
 // A fresh empty folder in this process's scratch folder (scratch.hpp), named after `tag`.
 std::string fresh_temp_dir(const std::string& tag);

@@ -1,7 +1,8 @@
-// Click-to-go, an assisted pilot: the pilot clicks a point and, until the swarm's centroid is
-// within ARRIVE_M of it (or has passed it within PASS_M) or the pilot touches any control, the
-// console sends the commands a person would: a turn toward the target of at most the keys' step,
-// at PilotInput's rate. The server sees ordinary commands, so recording and replay are unchanged;
+// Click-to-go, an assisted pilot: the pilot clicks a point and, until the swarm's main group
+// (group.js: the largest group, never the middle of a split swarm, so a straggler neither holds
+// the target nor drags the swarm's heading) is within ARRIVE_M of it (or has passed it within
+// PASS_M) or the pilot touches any control, the console sends the commands a person would: a
+// turn toward the target of at most the keys' step, at PilotInput's rate. The server sees ordinary commands, so recording and replay are unchanged;
 // the target is sent as a `go_to` message, which the mission records and announces, so that a
 // review shows the intent.
 //
@@ -25,12 +26,13 @@ const wrap = (rad) => Math.atan2(Math.sin(rad), Math.cos(rad));
 const RAD = Math.PI / 180;
 
 export class GoTo {
-  // frame(): the latest frame shown; latencyS(): seconds from what the frame shows to when a
-  // command sent now acts (uplink + downlink), 0 without a link model; now(): ms, a monotonic
-  // clock; changed(target, reason): the target was set ([x, y]) or ended (null, with "arrived"
-  // or "cancelled").
-  constructor({ frame, latencyS = () => 0, now = () => performance.now(), changed }) {
-    Object.assign(this, { frame, latencyS, now, changed });
+  // frame(): the latest frame shown; group(frame): its main group {centroidX, centroidY,
+  // meanHeading} (the frame's whole-swarm summary by default); latencyS(): seconds from what the
+  // frame shows to when a command sent now acts (uplink + downlink), 0 without a link model;
+  // now(): ms, a monotonic clock; changed(target, reason): the target was set ([x, y]) or ended
+  // (null, with "arrived" or "cancelled").
+  constructor({ frame, group = (f) => f.summary, latencyS = () => 0, now = () => performance.now(), changed }) {
+    Object.assign(this, { frame, group, latencyS, now, changed });
     this.target = null;
     this.sent = []; // {at (ms), dAngleDeg} of the commands of the last loop latency
   }
@@ -67,11 +69,18 @@ export class GoTo {
     return { x: summary.centroidX + lead * Math.cos(along), y: summary.centroidY + lead * Math.sin(along), heading };
   }
 
+  // What it steers by in frame f: the frame's summary with the main group's centroid and mean
+  // heading (speed, mu and order stay the whole swarm's).
+  steered(f) {
+    const g = this.group(f) ?? f.summary;
+    return { ...f.summary, centroidX: g.centroidX, centroidY: g.centroidY, meanHeading: g.meanHeading };
+  }
+
   // This period's command, or null when there is nothing to do.
   command() {
     const f = this.frame();
     if (!this.target || !f) return null;
-    const s = f.summary;
+    const s = this.steered(f);
     const distance = Math.hypot(this.target[0] - s.centroidX, this.target[1] - s.centroidY);
     this.closest = Math.min(this.closest, distance);
     if (distance <= ARRIVE_M || (this.closest <= PASS_M && distance >= this.closest + PASS_MARGIN_M)) {

@@ -6,12 +6,14 @@ import { buildCommand, buildGoTo, buildHello, buildMission, buildReleaseControl,
 import { MissionView, setText } from './mission_view.js';
 import { PilotInput } from './pilot_input.js';
 import { GoTo } from './go_to.js';
+import { mainGroup } from './group.js';
 import { RadioOverlay } from './radio_overlay.js';
 import { $ } from './dom.js';
 import { meanLoss } from './world.js';
 
 const MAX_LINKS_PER_MESSAGE = 10000; // PROTOCOL.md limit of set_links.robots
 const BURST_LEAVE = 0.1; // bursts of the link panel last 10 commands on average
+const MAIN_GROUP_MAX_ROBOTS = 20000; // mainGroupOf(): about 15 ms a frame there
 
 export class LiveView extends MissionView {
   constructor({ missionId, node, token, name }) {
@@ -31,6 +33,7 @@ export class LiveView extends MissionView {
     });
     this.goTo = new GoTo({
       frame: () => this.frame,
+      group: (f) => this.mainGroupOf(f),
       latencyS: () => RadioOverlay.loopLatencyS(this.world?.link),
       changed: (target, reason) => {
         this.map.setGoTarget(target);
@@ -162,6 +165,19 @@ export class LiveView extends MissionView {
 
   // A robot: select it (or, with the link tool, cut or restore it). Empty map, as the pilot:
   // go there (click-to-go).
+  // The frame's main group for click-to-go, linked at r_ZOA as the HUD's largest-group figure;
+  // once per frame. Null (click-to-go then uses the whole swarm's summary) for a view frame,
+  // which holds part of the swarm, and above MAIN_GROUP_MAX_ROBOTS, where grouping every frame
+  // would cost more than a frame's time.
+  mainGroupOf(frame) {
+    if (frame.view || frame.count > MAIN_GROUP_MAX_ROBOTS) return null;
+    if (this.mainGroupCache?.frame !== frame) {
+      const link = (this.world?.zones.zoa ?? 4) * frame.summary.meanZoneScale;
+      this.mainGroupCache = { frame, group: mainGroup(frame, link) };
+    }
+    return this.mainGroupCache.group;
+  }
+
   clicked(robot, point) {
     if (robot !== null && $('link-tool').checked && this.isPilot()) this.toggleLink(robot);
     else if (robot === null && this.isPilot() && point) this.goTo.start(point);

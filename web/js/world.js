@@ -6,6 +6,12 @@ function boxCorners([cx, cy, w, h]) {
   return [[cx - w / 2, cy - h / 2], [cx + w / 2, cy - h / 2], [cx + w / 2, cy + h / 2], [cx - w / 2, cy + h / 2]];
 }
 
+// A route waypoint as [x, y, zoneScale]: the scenario writes `[x, y, zone_scale]` or
+// `{"at": [x, y], "zone_scale"?, "speed"?, "passage"?}`.
+function waypoint(w) {
+  return Array.isArray(w) ? w : [w.at[0], w.at[1], w.zone_scale ?? 1];
+}
+
 // Returns {bounds: [x0, y0, x1, y1], walls: [[x1, y1, x2, y2]...], obstacles: [[[x, y]...]...],
 // route: [[x, y, zoneScale]...], goal: [x0, y0, x1, y1] | null, zones: {zor, zoo, zoa},
 // link: null or {base: [x, y], rangeM: m | null, uplinkMs, downlinkMs, loss: mean, bursty}}.
@@ -18,7 +24,7 @@ export function worldFromScenario(scenario) {
     bounds,
     walls: world.walls ?? [],
     obstacles,
-    route: scenario?.route ?? [],
+    route: (scenario?.route ?? []).map(waypoint),
     goal: scenario?.goal?.box ?? null,
     zones: { zor: 0.6, zoo: 1.5, zoa: 4, ...(scenario?.swarm?.zones ?? {}) },
     robotRadius: scenario?.swarm?.robot_radius ?? 0.15,

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -26,6 +27,7 @@
 
 #include "db/recorded_inputs.hpp"
 #include "db/retention.hpp"
+#include "db/store_lock.hpp"
 #include "sim/manual_command.hpp"
 
 namespace db {
@@ -77,8 +79,10 @@ struct RecorderStats {
 
 class Recorder {
 public:
-    // Opens the database (migrated already), switches it to WAL, marks every session that a crash
-    // left open as ended with reason "crashed", and starts the writer. Throws DatabaseError.
+    // Takes the store's lock (db/store_lock.hpp), opens the database (migrated already), switches
+    // it to WAL, marks every session that a crash left open as ended with reason "crashed", and
+    // starts the writer. Throws StoreBusy when another process records into the store, naming
+    // it, and DatabaseError.
     explicit Recorder(const std::string& path, RecorderOptions options = {});
     // Commits everything queued, then stops the writer.
     ~Recorder();
@@ -159,7 +163,9 @@ private:
     static std::size_t keyframe_bytes(const Row& row);
 
     const std::string path_;
+    const StoreLock lock_;  // before the crash recovery, which only the holder may do
     const RecorderOptions options_;
+    std::unique_ptr<Database> writer_database_;  // the writer thread's own connection
     mutable std::mutex mutex_;
     std::condition_variable wake_, flushed_;
     std::vector<Row> queue_;

@@ -8,6 +8,7 @@
 // rather than shrinking (VACUUM would shrink it, but rewrites the whole file).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,11 @@ namespace db {
 class Database;
 
 struct RetentionRule {
-    std::int64_t keep_sessions = 0;  // keep the newest N sessions (live ones count); 0: no cap
-    std::uint64_t max_bytes = 0;     // delete until the stored data is at most this; 0: no cap
-    bool any() const { return keep_sessions > 0 || max_bytes > 0; }
+    // Keep the newest N sessions (live ones count, and are never deleted): 0 keeps no finished
+    // one; nullopt keeps all.
+    std::optional<std::int64_t> keep_sessions;
+    std::uint64_t max_bytes = 0;  // delete until the stored data is at most this; 0: no cap
+    bool any() const { return keep_sessions || max_bytes > 0; }
 };
 
 // The bytes the database's data takes: its pages less the free ones (the write-ahead log not

@@ -15,6 +15,10 @@ int current_schema_version();
 // was, when the database is newer than this build or a migration fails.
 void migrate(Database& database);
 
+// Throws DatabaseError, naming the file, unless `database` is at current_schema_version(): for a
+// connection that may only read (and so cannot migrate).
+void check_readable(Database& database);
+
 // Brings `database` to `target` (<= current_schema_version()) only: for tests of migrations.
 void migrate_to(Database& database, int target);
 

@@ -53,12 +53,21 @@ struct SessionLog {
 
 class SessionStore {
 public:
-    // Opens an existing, migrated database. Throws DatabaseError.
-    explicit SessionStore(const std::string& path);
+    // Opens an existing, migrated database. Throws DatabaseError. A read_only store may not
+    // cache series (store_series throws).
+    explicit SessionStore(const std::string& path,
+                          Database::Access access = Database::Access::read_write);
 
     std::int64_t count();
     // Newest first.
     std::vector<SessionRecord> list(std::int64_t offset, std::int64_t limit);
+    // A page of list() and count() read from one snapshot, so that a session the recorder commits
+    // in between is not counted without being listed.
+    struct Page {
+        std::int64_t total = 0;
+        std::vector<SessionRecord> sessions;
+    };
+    Page page(std::int64_t offset, std::int64_t limit);
     std::optional<SessionRecord> find(std::int64_t id);
     // nullopt when there is no such session. Throws RecordingError naming the row when a
     // state-changing event (recorded_inputs.hpp) does not read back.

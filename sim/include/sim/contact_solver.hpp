@@ -10,6 +10,7 @@
 // can have changed: those that moved and those near where a moved robot was or is. Any other
 // robot had no push (else it would have moved), and its neighbourhood is as it was, so its
 // result is what the full pass would compute again: the outcome is the same, bit for bit.
+#include <compare>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -27,6 +28,12 @@ inline constexpr double kTouchMargin_m = 1e-3;
 // Jacobi rounds before robots still overlapping are put back.
 inline constexpr int kContactRounds = 12;
 
+// Two robots that began touching in a tick, a < b.
+struct ContactPair {
+    std::uint32_t a = 0, b = 0;
+    auto operator<=>(const ContactPair&) const = default;
+};
+
 class ContactSolver {
 public:
     // `before`: the centres at the start of the tick, no two closer than 2 * radius -
@@ -40,6 +47,11 @@ public:
     std::span<const std::uint8_t> touching() const { return touching_; }
     // After resolve(), per robot: 1 when resolve() moved it.
     std::span<const std::uint8_t> moved() const { return moved_; }
+    // After resolve(), with the same radius, `before` and `positions`: the pairs (i < j) that
+    // began touching, ascending; as many as resolve() counted. Costs a neighbour search for each
+    // robot that began a contact, none for the others.
+    void began_pairs(double radius, std::span<const Vec2> before, std::span<const Vec2> positions,
+                     std::vector<ContactPair>& out) const;
 
 private:
     // Rebuilds the grid over `positions`, then for every robot (`all`) or for those that the
@@ -66,6 +78,7 @@ private:
     std::vector<Vec2> push_;
     std::vector<std::uint8_t> overlapping_, touching_, moved_;
     std::vector<std::uint32_t> began_;
+    std::vector<std::uint32_t> beginners_;  // the robots with a contact in began_, ascending
     std::vector<std::uint32_t> moved_now_, robots_;
     std::vector<Vec2> moved_from_;
     std::vector<Vec2> slot_positions_, slot_before_;  // positions and before, in grid slot order

@@ -17,10 +17,11 @@ struct ManoeuvreRun {
     double time_to_goal_s = 0;             // when reached
     double rooms_covered_m2 = 0;           // coverage inside `rooms` (Fig. 5)
     std::vector<std::vector<Vec2>> paths;  // per robot, every `sample_every` ticks
+    std::vector<std::uint32_t> lost;       // robots the route pilot went on without
 };
 
 // Runs `scenario` with the route pilot and `failed_links` links cut (chosen from the seed),
-// until every robot is in the goal or `max_ticks`.
+// until every robot is in the goal or `max_ticks`; contacts explained (report.contact_records).
 ManoeuvreRun run_manoeuvre(Scenario scenario, std::uint64_t seed, int failed_links,
                            std::uint64_t max_ticks, int sample_every,
                            const std::vector<Box>& rooms = {});
@@ -65,6 +66,23 @@ struct CouzinCell {
 CouzinCell couzin_cell(double d_ro, double d_ra, int seeds, std::uint64_t ticks,
                        Combination combination = Combination::couzin_sums,
                        std::uint64_t first_seed = 1);
+
+// Couzin et al. (2002)'s collective memory: d_ra fixed, d_ro raised from 0 to `d_ro_max` in steps
+// of `step` and lowered back to 0, each step continuing from the state the previous one left (the
+// same robots, the same clock: nothing restarts), `ticks_per_step` ticks a step; p and m are the
+// means over the second half of each step, then over the seeds. rising is true on the way up,
+// false on the way down (which begins after the top step).
+struct HysteresisStep {
+    double d_ro = 0;
+    bool rising = true;
+    double polarization = 0;
+    double angular_momentum = 0;
+    CollectiveState state = CollectiveState::swarm;
+};
+
+std::vector<HysteresisStep> couzin_hysteresis(double d_ra, double d_ro_max, double step, int seeds,
+                                              std::uint64_t ticks_per_step, Combination combination,
+                                              std::uint64_t first_seed = 1);
 
 // p < 0.5: torus when m > 0.5, else swarm; p > 0.9: highly parallel; otherwise dynamic parallel.
 CollectiveState collective_state(double polarization, double angular_momentum);

@@ -60,4 +60,8 @@ Vec2 closest_point_on_segment(const Segment& s, const Vec2& p);
 // there is one, infinity when there is none).
 double distance_to_polyline(const std::vector<Vec2>& points, const Vec2& p);
 
+// How far along the polyline through `points` (m from its first point) lies the point of the
+// polyline nearest `p`; the earliest such point on a tie; 0 with fewer than two points.
+double progress_along_polyline(const std::vector<Vec2>& points, const Vec2& p);
+
 }  // namespace sim

@@ -8,21 +8,22 @@
 #include <optional>
 #include <vector>
 
+#include "sim/contact_causes.hpp"
 #include "sim/simulation.hpp"
 
 namespace sim {
 
-// What the console shows of the swarm, and so all that a pilot may look at.
+// What the console shows of the swarm, and so all that a pilot may look at: where each robot is
+// and which way it points, as the frame draws them. Never mu, zones, speeds or links: a pilot
+// knows those only from the commands it sent.
 struct SwarmView {
     std::uint64_t tick = 0;  // now
     double time = 0;         // s, now
     // The tick the rest shows: `tick` itself, or older when the link model's downlink delays the
     // operator's picture (control.link.downlink).
     std::uint64_t picture_tick = 0;
-    Vec2 centroid = Vec2::Zero();        // m
-    Vec2 mean_direction = Vec2::Zero();  // unit, or zero when headings cancel
-    double mean_speed = 0;               // m/s
-    double mean_zone_scale = 1;
+    std::vector<Vec2> positions;   // m, by robot index
+    std::vector<double> headings;  // rad, by robot index
 };
 
 SwarmView view_of(const Simulation& simulation);
@@ -69,6 +70,11 @@ struct RunReport {
     double coverage_m2 = 0;
     double path_deviation_m = 0;  // mean distance of the centroid from the route polyline
     std::uint64_t state_hash = 0;
+    // Every robot contact that began, with its cause (sim/contact_causes.hpp), when the
+    // simulation explains contacts (SimulationOptions::explain_contacts); else empty.
+    bool contacts_explained = false;
+    std::vector<ContactRecord> contact_records;
+    std::array<std::uint64_t, kContactCauses> contacts_by_cause{};
 };
 
 // Called with the simulation at tick 0 and after every step.

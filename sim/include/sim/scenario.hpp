@@ -24,8 +24,11 @@ public:
 };
 
 struct SwarmDef {
-    int count = 10;                          // robots, 1 .. 1,000,000
-    Box spawn;                               // robots start uniformly at random in this box
+    int count = 10;  // robots, 1 .. 1,000,000
+    Box spawn;       // robots start uniformly at random in this box
+    // When not empty, robot i starts at spawn_points[i] instead (m; one a robot, and `spawn` is
+    // their bounding box).
+    std::vector<Vec2> spawn_points;
     std::optional<double> heading_deg = 90;  // start heading; nullopt: uniformly random
     double speed = 0.5;                      // m/s at the start, within [min_speed, max_speed]
     double min_speed = 0.0;                  // m/s, the lower limit of eq. 6
@@ -51,10 +54,16 @@ struct ControlDef {
     std::optional<LinkDef> link;
 };
 
-// A point of the operator's route and the zone scale wanted there.
+// A point of the operator's route and what the operator wants on the way to it.
 struct Waypoint {
-    Vec2 position;
-    double zone_scale = 1.0;
+    Vec2 position;            // m, inside world.bounds
+    double zone_scale = 1.0;  // within swarm.zone_scale
+    // m/s, within [min_speed, max_speed]; nullopt: the swarm's starting speed.
+    std::optional<double> speed;
+    // The way to this point is a narrow passage: the route pilot gathers the swarm, whole and
+    // compact, at the point before it, and on the way waits for robots left behind rather than
+    // turning back for them.
+    bool passage = false;
 };
 
 struct Scenario {

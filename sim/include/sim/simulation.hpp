@@ -43,6 +43,7 @@ struct RobotDecision {
     double obstacle_distance = 0;  // m to the nearest wall point, r_ZOA when none within it
     double separation = 0;         // m, mean distance to the 4 nearest (missing: r_ZOA)
     SteeringRule rule = SteeringRule::none;
+    bool commanded = false;  // an angle command reached it and turned it this tick (eq. 10)
 };
 
 struct ContactCounts {
@@ -58,6 +59,9 @@ struct SimulationOptions {
     // false: robots pass through each other and robot contacts go uncounted. Only for measuring
     // what contact resolution costs (sim_step_bench); no run or recording uses it.
     bool solid_robots = true;
+    // Keep the pairs of robots that began touching in each step (contacts_begun()), to explain
+    // contacts; off, the step does no such work.
+    bool explain_contacts = false;
 };
 
 // The complete mutable state: enough to resume a run exactly (keyframes).
@@ -102,6 +106,10 @@ public:
     // readers need no trigonometry.
     std::span<const Vec2> directions() const { return directions_; }
     const ContactCounts& contacts() const { return state_.contacts; }
+    // The pairs that began touching in the last step, ascending (as many as contacts().robot
+    // grew by); empty unless SimulationOptions::explain_contacts.
+    std::span<const ContactPair> contacts_begun() const { return contacts_begun_; }
+    bool explains_contacts() const { return options_.explain_contacts && options_.solid_robots; }
     const Scenario& scenario() const { return scenario_; }
     const World& world() const { return world_; }
 
@@ -129,6 +137,7 @@ private:
     // Sends this tick's command over the link model and works out what each robot hears now.
     void transmit(const ManualCommand& command);
     void update_reach();
+    void record_contacts_begun();
     // Takes the positions the contact solver left, and the contact flags.
     void settle(std::size_t begin, std::size_t end);
     // Scratch space for sense(): the candidates in range of one robot, in visiting order.
@@ -162,6 +171,7 @@ private:
     std::vector<std::uint8_t> wall_touch_, began_wall_;
     NeighborGrid grid_;
     ContactSolver contacts_;
+    std::vector<ContactPair> contacts_begun_;
     std::optional<RadioLink> link_;
     std::vector<ManualCommand> heard_;  // with a link model: what each robot hears this tick
     std::vector<std::uint8_t> arrived_, missed_, link_flags_;

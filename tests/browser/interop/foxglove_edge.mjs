@@ -65,6 +65,12 @@ test('FoxgloveClient through an edge: the node\'s ticks and world, steering with
     // The world, from the scenario the node sent: the same entities.
     const entities = (c) => c.messages('/world')[0].json.entities.map(({ id, lines }) => ({ id, lines }));
     assert.deepEqual(entities(viaEdge), entities(direct));
+    // Stamped with a tick's simulation time through the edge as on the node, never with 0.
+    for (const c of [direct, viaEdge]) {
+      const stamp = c.messages('/world')[0].timestamp;
+      assert.ok(stamp > 0n, `/world stamped ${stamp}`);
+      assert.ok(c.messages('/swarm/robots').some((m) => m.timestamp === stamp), `/world at ${stamp}, no tick then`);
+    }
 
     // An observer of the edge that publishes is told no; an operator of the edge steers.
     const command = { topic: '/swarm/command', encoding: 'json', schemaName: 'swarmpilot.ManualCommand' };
@@ -89,6 +95,30 @@ test('FoxgloveClient through an edge: the node\'s ticks and world, steering with
     assert.ok(taken, 'no take_control event through the edge');
     assert.match(taken.name, /^foxglove operator/);
     assert.equal(direct.messages('/swarm/metrics').at(-1).json.pilot, taken.pilot);
+
+    // A paused mission sends no ticks: a client that joins through the edge then still sees
+    // it at once, at the paused tick, world and robots, as a client of the node does.
+    const pilot = new WebSocket(wsUrl(node));
+    await new Promise((resolve) => pilot.on('open', resolve));
+    const events = [];
+    pilot.on('message', (data, binary) => { if (!binary) events.push(JSON.parse(data.toString())); });
+    pilot.send(JSON.stringify({ type: 'hello', role: 'operator', name: 'pauser', token: TEST_TOKEN }));
+    await waitFor('the welcome', () => events.some((m) => m.type === 'welcome'));
+    pilot.send(JSON.stringify({ type: 'take_control' }));
+    await waitFor('the seat', () => events.some((m) => m.type === 'event' && m.kind === 'take_control' && m.name === 'pauser'));
+    pilot.send(JSON.stringify({ type: 'mission', action: 'pause' }));
+    await waitFor('the pause', () => events.some((m) => m.type === 'event' && m.kind === 'pause'));
+    await sleep(500);
+    const pausedAt = direct.messages('/swarm/robots').at(-1).timestamp;
+    const late = await connectFoxglove(wsUrl(edge));
+    clients.push(late);
+    late.subscribe('/world');
+    late.subscribe('/swarm/robots');
+    await waitFor('the world of a paused mission through the edge', () => late.messages('/world').length > 0);
+    await waitFor('its robots', () => late.messages('/swarm/robots').length > 0);
+    assert.equal(late.messages('/world')[0].timestamp, pausedAt);
+    assert.deepEqual(late.messages('/swarm/robots')[0].json, direct.messages('/swarm/robots').at(-1).json);
+    pilot.close();
 
     // The node stops: the edge's Foxglove clients are told and let go (1001).
     const closed = new Promise((resolve) => viaEdge.ws.on('close', (code) => resolve(code)));

@@ -127,7 +127,7 @@ test('FoxgloveClient watches the swarm: robots as a point cloud that matches the
     assert.equal(byId.walls.lines[1].points.length, 2 * scenario.world.walls.length);
     assert.equal(byId.obstacles.lines.length, (scenario.world.obstacles ?? []).length);
     assert.deepEqual(byId.route.lines[0].points.map((p) => [p.x, p.y]),
-      scenario.route.map(([x, y]) => [x, y]));
+      scenario.route.map((w) => (Array.isArray(w) ? [w[0], w[1]] : w.at)));
 
     // The newer subprotocol name is answered in kind; no subprotocol keeps the native protocol.
     const sdk = await connectFoxglove(wsUrl(server), ['foxglove.sdk.v1']);

@@ -35,14 +35,56 @@ TEST(AdvertisedUrls, AreHttpUrlsWithAHostAndNothingAfterThePath) {
     EXPECT_TRUE(advertised_url_problem("http://" + std::string(250, 'a') + "/"));
 }
 
-TEST(ClusterSubjects, AreMadeAndReadInOnePlace) {
-    const std::string frame = subjects::mission("node-a", 12, "frame");
-    EXPECT_EQ(frame, "swarmpilot.node.node-a.m.12.frame");
-    EXPECT_EQ(subjects::token(frame, 2), "node-a");
-    EXPECT_EQ(subjects::token(frame, 4), "12");
-    EXPECT_EQ(subjects::token(frame, 5), "frame");
-    EXPECT_EQ(subjects::token(frame, 6), "");
-    EXPECT_EQ(subjects::edge_client("e-1", 7) + ".ctl", "swarmpilot.edge.e-1.7.ctl");
+TEST(ClusterSubjects, WhatTheBuildersMakeTheReadersReadBack) {
+    // The readers' views point into the subject they read: each subject is kept while read.
+    const std::string frame_subject = subjects::mission("node-a", 12, "frame");
+    const auto frame = subjects::mission_subject(frame_subject);
+    ASSERT_TRUE(frame);
+    EXPECT_EQ(frame->node, "node-a");
+    EXPECT_EQ(frame->mission, 12);
+    EXPECT_EQ(frame->what, "frame");
+    const std::string to_client = subjects::to_edge_client("e-1", 7, "ctl");
+    EXPECT_EQ(to_client, "swarmpilot.edge.e-1.7.ctl");
+    const auto client = subjects::edge_client_subject(to_client);
+    ASSERT_TRUE(client);
+    EXPECT_EQ(client->edge, "e-1");
+    EXPECT_EQ(client->client, 7);
+    EXPECT_EQ(client->what, "ctl");
+    const std::string from_subject = subjects::from_edge("node-a", "e-1", "leave");
+    const auto from = subjects::from_edge_subject(from_subject);
+    ASSERT_TRUE(from);
+    EXPECT_EQ(from->node, "node-a");
+    EXPECT_EQ(from->edge, "e-1");
+    EXPECT_EQ(from->verb, "leave");
+    const std::string announce = subjects::announce("node-a"), bye = subjects::bye("node-a"),
+                      alive = subjects::alive("e-1");
+    EXPECT_EQ(subjects::node_saying(announce, "announce"), "node-a");
+    EXPECT_EQ(subjects::node_saying(bye, "bye"), "node-a");
+    EXPECT_EQ(subjects::alive_edge(alive), "e-1");
+    EXPECT_EQ(subjects::api("node-a"), "swarmpilot.node.node-a.api");
+    EXPECT_EQ(subjects::foxglove_admission("node-a"), "swarmpilot.node.node-a.foxglove");
+    EXPECT_EQ(subjects::for_edge("e-1"), "swarmpilot.edge.e-1.>");
+    EXPECT_EQ(subjects::from_edges("node-a"), "swarmpilot.node.node-a.edge.>");
+}
+
+// Every reader checks the whole shape: the prefix, the fixed words, the count, the ids.
+TEST(ClusterSubjects, ReadersRefuseSubjectsOfAnotherShape) {
+    for (const char* bad : {"swarmpilot.node.a.m.12", "swarmpilot.node.a.m.12.frame.x",
+                            "swarmpilot.node.a.x.12.frame", "swarmpilot.node.a.m.twelve.frame",
+                            "swarmpilot.node.a.m.0.frame", "swarmpilot.node.a.m.-3.frame",
+                            "swarmpilot.edge.a.m.12.frame", "other.node.a.m.12.frame",
+                            "swarmpilot.node..m.12.frame", "swarmpilot.node.a.m.12."})
+        EXPECT_FALSE(subjects::mission_subject(bad)) << bad;
+    for (const char* bad : {"swarmpilot.edge.e.alive", "swarmpilot.edge.e.x.ctl",
+                            "swarmpilot.node.e.7.ctl", "swarmpilot.edge.e.7"})
+        EXPECT_FALSE(subjects::edge_client_subject(bad)) << bad;
+    for (const char* bad : {"swarmpilot.node.a.edge.e", "swarmpilot.node.a.edges.e.in",
+                            "swarmpilot.edge.a.edge.e.in", "swarmpilot.node.a.edge..in"})
+        EXPECT_FALSE(subjects::from_edge_subject(bad)) << bad;
+    EXPECT_FALSE(subjects::node_saying("swarmpilot.node.a.bye", "announce"));
+    EXPECT_FALSE(subjects::node_saying("swarmpilot.node.a.announce.x", "announce"));
+    EXPECT_FALSE(subjects::alive_edge("swarmpilot.node.e.alive"));
+    EXPECT_FALSE(subjects::alive_edge("swarmpilot.edge.e.7.alive"));
 }
 
 namespace {

@@ -62,7 +62,8 @@ TEST(Contacts, ADenseCrowdNeverOverlapsAtAnyTick) {
 }
 
 TEST(Contacts, TheResultIsTheSameOnOneAndTwoThreads) {
-    sim::WorkerPool pool(2);
+    sim::WorkerPool pool(2, 1);  // every range split, however small
+    ASSERT_EQ(pool.threads(), 2) << "this test needs a machine with two cores";
     sim::Simulation one(dense_crowd(3)), two(dense_crowd(3), {pool.parallel_for()});
     for (int t = 0; t < 200; ++t) {
         one.step({0, 0, t % 10 == 0 ? -10.0 : 0.0});

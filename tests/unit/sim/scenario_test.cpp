@@ -1,5 +1,7 @@
 #include "sim/scenario.hpp"
 
+#include "sim/simulation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -118,6 +120,23 @@ TEST(Scenario, MalformedFilesNameTheKeyAndTheProblem) {
          "bad.json: route[1][2]: zone scale must be within swarm.zone_scale"},
         {with("/route/0", {60, 6, 1.0}), "bad.json: route[0]: must lie inside world.bounds"},
         {with("/goal/box", {15, 30, 25, 48}), "bad.json: goal.box: must lie inside world.bounds"},
+        {with("/route/1", {{"at", {20, 35}}, {"speed", 3.0}}),
+         "bad.json: route[1].speed: must be in [0, 2], got 3"},
+        {with("/route/1", {{"at", {20, 35}}, {"passage", "yes"}}),
+         "bad.json: route[1].passage: must be true or false"},
+        {with("/route/1", {{"at", {20, 35}}, {"pasage", true}}),
+         "bad.json: route[1].pasage: unknown key"},
+        {with("/route/1", {{"zone_scale", 1.0}}), "bad.json: route[1].at: is required"},
+        {with("/route/1", {{"at", {20, 35}}, {"zone_scale", 9.0}}),
+         "bad.json: route[1].zone_scale: zone scale must be within swarm.zone_scale"},
+        {with("/route/0", {{"at", {6, 6}}, {"passage", true}}),
+         "bad.json: route[0].passage: the first waypoint has no way to it"},
+        {with("/route/1", "here"),
+         "bad.json: route[1]: must be [x, y, zone_scale] or {\"at\": [x, y], ...}"},
+        {with("/swarm/spawn", {{"points", {{2, 2}, {3, 3}}}}),
+         "bad.json: swarm.spawn.points: must have one point a robot (10), got 2"},
+        {with("/swarm/spawn", {{"box", {2, 2, 10, 10}}, {"points", {{2, 2}}}}),
+         "bad.json: swarm.spawn: must have exactly one of \"box\" or \"points\""},
         {with("/world/walls/0/2", "x"), "bad.json: world.walls[0][2]: must be a finite number"},
         {with("/goal/time_limit_s", 0),
          "bad.json: goal.time_limit_s: must be in [0.001, 86400], got 0"},
@@ -148,5 +167,40 @@ TEST(Scenario, MissingFileIsAClearError) {
     } catch (const sim::ScenarioError& e) {
         EXPECT_NE(std::string(e.what()).find("no_such_scenario: no such scenario file"),
                   std::string::npos);
+    }
+}
+
+TEST(Scenario, AWaypointMaySetASpeedAndMarkAPassage) {
+    const auto s = sim::parse_scenario(
+        with("/route", {{6, 6, 1.0},
+                        {{"at", {20, 35}}, {"zone_scale", 0.5}, {"speed", 0.3}, {"passage", true}},
+                        {{"at", {30, 35}}}}));
+    ASSERT_EQ(s.route.size(), 3u);
+    EXPECT_FALSE(s.route[0].speed);
+    EXPECT_FALSE(s.route[0].passage);
+    EXPECT_EQ(s.route[1].position, sim::Vec2(20, 35));
+    EXPECT_EQ(s.route[1].zone_scale, 0.5);
+    EXPECT_EQ(*s.route[1].speed, 0.3);
+    EXPECT_TRUE(s.route[1].passage);
+    EXPECT_EQ(s.route[2].zone_scale, 1.0);  // the default
+    EXPECT_FALSE(s.route[2].passage);
+}
+
+TEST(Scenario, RobotsMayStartAtGivenPoints) {
+    nlohmann::json points = nlohmann::json::array();
+    for (int k = 0; k < 10; ++k)
+        points.push_back({2.0 + k, 3.0});
+    const auto s = sim::parse_scenario(with("/swarm/spawn", {{"points", points}}));
+    ASSERT_EQ(s.swarm.spawn_points.size(), 10u);
+    const sim::Simulation simulation(s);
+    EXPECT_EQ(simulation.robots()[4].position, sim::Vec2(6, 3));
+    points[5] = {6.1, 3.0};  // touching robot 4
+    try {
+        sim::Simulation overlapping(
+            sim::parse_scenario(with("/swarm/spawn", {{"points", points}})));
+        ADD_FAILURE() << "two robots on one spot accepted";
+    } catch (const sim::ScenarioError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "swarm.spawn.points[5]: robot 5 would touch a wall or another robot there");
     }
 }

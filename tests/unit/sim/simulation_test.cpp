@@ -38,7 +38,8 @@ TEST(Simulation, AnotherSeedAnotherHash) {
 }
 
 TEST(Simulation, TwoThreadsGiveBitIdenticalResults) {
-    sim::WorkerPool pool(2);
+    sim::WorkerPool pool(2, 1);  // every range split, however small
+    ASSERT_EQ(pool.threads(), 2) << "this test needs a machine with two cores";
     sim::SimulationOptions two;
     two.parallel_for = pool.parallel_for();
     for (int count : {1, 7, 200}) {

@@ -1,4 +1,4 @@
-#include "sim/pilots.hpp"
+#include "sim/script_pilot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,37 +7,6 @@
 #include <stdexcept>
 
 namespace sim {
-
-RoutePilot::RoutePilot(std::vector<Waypoint> route, double dt)
-    : RoutePilot(std::move(route), dt, Params{}) {}
-
-RoutePilot::RoutePilot(std::vector<Waypoint> route, double dt, Params params)
-    : route_(std::move(route)),
-      params_(params),
-      period_ticks_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(1.0 / (params.command_hz * dt))))) {}
-
-std::optional<ManualCommand> RoutePilot::command(const SwarmView& view) {
-    if (route_.empty() || view.tick % period_ticks_ != 0)
-        return std::nullopt;
-    while (next_ + 1 < route_.size() &&
-           (route_[next_].position - view.centroid).norm() < params_.arrive_m) {
-        ++next_;
-    }
-    const Waypoint& target = route_[next_];
-    ManualCommand command;
-    const Vec2 to_target = target.position - view.centroid;
-    if (view.mean_direction.squaredNorm() > 0.0 && to_target.norm() > 1e-9) {
-        const double error_deg = rad_to_deg(signed_angle(view.mean_direction, to_target));
-        command.d_angle_deg =
-            std::clamp(params_.gain * error_deg, -params_.max_angle_deg, params_.max_angle_deg);
-    }
-    const double wanted = target.zone_scale / view.mean_zone_scale - 1.0;
-    command.d_zones = std::clamp(wanted, -params_.max_zone_step, params_.max_zone_step);
-    if (std::abs(command.d_zones) < 1e-3)
-        command.d_zones = 0.0;
-    return command;
-}
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "sim/pilots.hpp"
+#include "sim/script_pilot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,35 +36,4 @@ TEST(ScriptPilot, MalformedLinesNameTheLineAndField) {
     EXPECT_EQ(error(R"({"tick": 1, "d_speed": "up"})"), "line 1: d_speed: must be a number");
     EXPECT_EQ(error(R"({"tick": 1, "d_angle_deg": 90})"),
               "line 1: d_angle_deg: must be within [-45, 45], got 90");
-}
-
-TEST(RoutePilot, CommandsAtFifteenHertzBoundedAndTowardTheWaypoint) {
-    const std::vector<sim::Waypoint> route = {{{10, 0}, 1.0}, {{10, 10}, 0.5}};
-    sim::RoutePilot pilot(route, 1.0 / 30.0);
-    sim::SwarmView view;
-    view.centroid = {0, 0};
-    view.mean_direction = {0, 1};  // heading north, the waypoint is east: turn right
-    view.mean_zone_scale = 1.0;
-    int commands = 0;
-    for (view.tick = 0; view.tick < 30; ++view.tick) {
-        const auto c = pilot.command(view);
-        if (!c)
-            continue;
-        ++commands;
-        EXPECT_LT(c->d_angle_deg, 0.0);
-        EXPECT_GE(c->d_angle_deg, -20.0);
-        EXPECT_EQ(sim::validate_command(*c), "");
-    }
-    EXPECT_EQ(commands, 15);  // the console's rate
-    // Near the first waypoint it moves on and starts shrinking toward the second's scale.
-    view.tick = 30;
-    view.centroid = {9.5, 0};
-    const auto c = pilot.command(view);
-    ASSERT_TRUE(c);
-    EXPECT_EQ(pilot.waypoint(), 1u);
-    EXPECT_LT(c->d_zones, 0.0);
-    EXPECT_NEAR(
-        c->d_angle_deg,
-        sim::RoutePilot::Params{}.gain * sim::rad_to_deg(sim::signed_angle({0, 1}, {0.5, 10})),
-        1e-9);
 }
