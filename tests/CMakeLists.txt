@@ -80,12 +80,13 @@ add_test(NAME layering.module_boundaries
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.module_boundaries PROPERTIES LABELS unit)
-# ... and the check itself catches what it must: a tree that breaks the server's two new boundaries.
+# ... and the check itself catches what it must: a tree that breaks the server's boundaries (review
+# with Beast, live with the CLI, a transport file with the cluster, a mission file with Foxglove).
 add_test(NAME layering.violations_are_caught
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/violations -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.violations_are_caught PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/|uses_cli.cpp.*server/live must not use cli/.*uses_beast.cpp.*server/review must not use boost/")
+  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/.*http_connection.cpp.*the transport must not use .live/cluster_.*mission_rules.cpp.*the missions must not use .live/foxglove_")
 
 # Browser end-to-end tests: node's test runner driving Debian's Chromium with playwright-core.
 find_program(NODE_EXECUTABLE node REQUIRED)

@@ -30,6 +30,6 @@ target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
 # them. Debug builds only: release keeps its optimisation everywhere.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(websocket_session.cpp http_connection.cpp boost_sources.cpp
-                              foxglove_connection.cpp websocket_connection.cpp
+                              foxglove_connection.cpp node_socket.cpp edge_socket.cpp
                               PROPERTIES COMPILE_OPTIONS -O0)
 endif()

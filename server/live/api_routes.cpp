@@ -8,7 +8,6 @@
 
 #include "db/session_store.hpp"
 #include "live/build_id.hpp"
-#include "live/cluster_edge.hpp"
 #include "live/operator_access.hpp"
 #include "live/request_target.hpp"
 #include "review/mcap_export.hpp"
@@ -27,21 +26,21 @@ ApiReply plain_reply(int status, std::string content_type, std::string body) {
     return reply;
 }
 
-ApiReply json_reply(int status, const json& body) {
+}  // namespace
+
+ApiReply api_json(int status, const json& body) {
     return plain_reply(status, "application/json", body.dump() + "\n");
 }
 
-ApiReply error_reply(int status, const std::string& message) {
-    return json_reply(status, {{"error", message}});
+ApiReply api_error(int status, const std::string& message) {
+    return api_json(status, {{"error", message}});
 }
 
-ApiReply method_not_allowed(const std::string& allow) {
-    ApiReply reply = error_reply(405, "method not allowed; use " + allow);
+ApiReply api_method_not_allowed(const std::string& allow) {
+    ApiReply reply = api_error(405, "method not allowed; use " + allow);
     reply.allow = allow;
     return reply;
 }
-
-}  // namespace
 
 json mission_status_json(const MissionStatus& s) {
     return {{"id", s.info.id},
@@ -93,24 +92,24 @@ bool is_operator(const ApiRequest& request, Hub& hub) {
 // POST /api/missions {"scenario": "zigzag" | {...}, "name"?: "...", "seed"?: N}
 ApiReply create_mission(const ApiRequest& request, Hub& hub) {
     if (!hub.allows_origin(request.origin))
-        return error_reply(403, "origin " + request.origin + " is not allowed");
+        return api_error(403, "origin " + request.origin + " is not allowed");
     if (!is_operator(request, hub))
-        return error_reply(401, "needs the operator token: Authorization: Bearer TOKEN");
+        return api_error(401, "needs the operator token: Authorization: Bearer TOKEN");
     const json body = json::parse(request.body, nullptr, false);
     if (!body.is_object())
-        return error_reply(400, "body: must be a JSON object");
+        return api_error(400, "body: must be a JSON object");
     for (const auto& [key, value] : body.items()) {
         if (key != "scenario" && key != "name" && key != "seed")
-            return error_reply(400, "body." + key + ": unknown field");
+            return api_error(400, "body." + key + ": unknown field");
     }
     if (!body.contains("scenario"))
-        return error_reply(400, "body.scenario: is required (a shipped name or a scenario object)");
+        return api_error(400, "body.scenario: is required (a shipped name or a scenario object)");
     const json& scenario_field = body["scenario"];
     if (body.contains("name") &&
         (!body["name"].is_string() || body["name"].get<std::string>().size() > 64))
-        return error_reply(400, "body.name: must be a string of at most 64 bytes");
+        return api_error(400, "body.name: must be a string of at most 64 bytes");
     if (body.contains("seed") && !body["seed"].is_number_unsigned())
-        return error_reply(400, "body.seed: must be an integer >= 0");
+        return api_error(400, "body.seed: must be an integer >= 0");
     try {
         sim::Scenario scenario;
         if (scenario_field.is_string()) {
@@ -118,17 +117,17 @@ ApiReply create_mission(const ApiRequest& request, Hub& hub) {
         } else if (scenario_field.is_object()) {
             scenario = sim::parse_scenario(scenario_field.dump(), "body.scenario");
         } else {
-            return error_reply(400, "body.scenario: must be a name or a scenario object");
+            return api_error(400, "body.scenario: must be a name or a scenario object");
         }
         if (body.contains("seed"))
             scenario.seed = body["seed"].get<std::uint64_t>();
         auto mission =
             hub.missions().create(std::move(scenario), body.value("name", std::string()));
-        return json_reply(201, mission_status_json(mission->status()));
+        return api_json(201, mission_status_json(mission->status()));
     } catch (const sim::ScenarioError& e) {
-        return error_reply(400, e.what());
+        return api_error(400, e.what());
     } catch (const MissionRefused& e) {
-        return error_reply(e.status, e.what());
+        return api_error(e.status, e.what());
     }
 }
 
@@ -136,31 +135,31 @@ ApiReply mission_detail(const std::string& id_text, Hub& hub) {
     const auto id = parse_id(id_text);
     const auto mission = id ? hub.missions().find(*id) : nullptr;
     if (!mission)
-        return error_reply(404, "no mission " + id_text);
+        return api_error(404, "no mission " + id_text);
     json reply = mission_status_json(mission->status());
     reply["scenario_json"] = json::parse(mission->scenario().source_json, nullptr, false);
-    return json_reply(200, reply);
+    return api_json(200, reply);
 }
 
 ApiReply list_sessions(const std::string& target, db::SessionStore& store) {
     const auto offset = query_integer(target, "offset", 0, 0, kMaxOffset);
     const auto limit = query_integer(target, "limit", 50, 1, 500);
     if (offset.problem || limit.problem)
-        return error_reply(400, offset.problem.value_or(limit.problem.value_or("")));
+        return api_error(400, offset.problem.value_or(limit.problem.value_or("")));
     const auto page = store.page(offset.value, limit.value);
     json sessions = json::array();
     for (const auto& s : page.sessions)
         sessions.push_back(session_json(s));
-    return json_reply(200, {{"total", page.total},
-                            {"offset", offset.value},
-                            {"limit", limit.value},
-                            {"sessions", sessions}});
+    return api_json(200, {{"total", page.total},
+                          {"offset", offset.value},
+                          {"limit", limit.value},
+                          {"sessions", sessions}});
 }
 
 ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
     auto log = store.load(id);
     if (!log)
-        return error_reply(404, "no recorded session " + std::to_string(id));
+        return api_error(404, "no recorded session " + std::to_string(id));
     json reply = session_json(log->session);
     json events = json::array();
     for (const auto& e : log->events) {
@@ -181,7 +180,7 @@ ApiReply session_detail(std::int64_t id, db::SessionStore& store) {
     reply["keyframes"] = log->keyframe_ticks.size();
     reply["hashes"] = log->hashes.size();
     reply["scenario_json"] = json::parse(log->session.scenario_json, nullptr, false);
-    return json_reply(200, reply);
+    return api_json(200, reply);
 }
 
 // export.csv (every 30 ticks unless ?every=N) or export.mcap (every tick unless ?every=N).
@@ -189,7 +188,7 @@ ApiReply session_export(std::int64_t id, const std::string& target, db::SessionS
                         const std::string& format) {
     const auto every = query_integer(target, "every", format == "mcap" ? 1 : 30, 1, 1000000);
     if (every.problem)
-        return error_reply(400, *every.problem);
+        return api_error(400, *every.problem);
     static std::atomic<int> counter{0};
     const auto file = std::filesystem::temp_directory_path() /
                       ("swarmpilot-export-" + std::to_string(::getpid()) + "-" +
@@ -201,7 +200,7 @@ ApiReply session_export(std::int64_t id, const std::string& target, db::SessionS
                   {static_cast<int>(every.value), "swarmpilot " + std::string(build_id())}, file)
             : export_session_csv(store, id, static_cast<int>(every.value), file);
     if (!found)
-        return error_reply(404, "no recorded session " + std::to_string(id));
+        return api_error(404, "no recorded session " + std::to_string(id));
     ApiReply reply = plain_reply(
         200, format == "mcap" ? "application/octet-stream" : "text/csv; charset=utf-8", "");
     reply.file = file;
@@ -218,52 +217,30 @@ ApiReply session_route(const std::string& path, const std::string& target,
     const auto id = parse_id(rest.substr(0, slash));
     const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
     if (!id)
-        return error_reply(404, "no recorded session " + rest.substr(0, slash));
+        return api_error(404, "no recorded session " + rest.substr(0, slash));
     if (tail.empty())
         return session_detail(*id, store);
     if (tail == "/series") {
         auto series = session_series(store, *id);
         if (!series)
-            return error_reply(404, "no recorded session " + std::to_string(*id));
+            return api_error(404, "no recorded session " + std::to_string(*id));
         return plain_reply(200, "application/json", *series + "\n");
     }
     if (tail == "/export.csv")
         return session_export(*id, target, store, "csv");
     if (tail == "/export.mcap")
         return session_export(*id, target, store, "mcap");
-    return error_reply(404, "no API route " + path);
-}
-
-// An edge lists the missions its nodes announce; they are created on a node.
-ApiReply edge_missions(const ApiRequest& request, ClusterEdge& edge) {
-    if (request.method != "GET" && request.method != "HEAD") {
-        return error_reply(405, "an edge creates no mission; POST /api/missions to a node");
-    }
-    return json_reply(200, edge.missions_json());
-}
-
-// The edges a console may reconnect to when its own goes: every edge that advertises a URL.
-ApiReply edge_list(const ApiRequest& request, ClusterEdge& edge) {
-    if (request.method != "GET" && request.method != "HEAD")
-        return method_not_allowed("GET, HEAD");
-    return json_reply(200, edge.edges_json());
+    return api_error(404, "no API route " + path);
 }
 
 }  // namespace
 
 std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
     const std::string path = path_of(request.target);
-    ClusterEdge* edge = hub.edge();
-    // An edge asks the node for a mission's scenario document too: it has only the list.
-    if (edge && path.starts_with("/api/missions/") &&
-        (request.method == "GET" || request.method == "HEAD"))
-        return [edge, request] { return edge->relay_api(request); };
     if (path != "/api/sessions" && !path.starts_with("/api/sessions/"))
         return std::nullopt;
     if (request.method != "GET" && request.method != "HEAD")
-        return [] { return method_not_allowed("GET, HEAD"); };
-    if (edge)
-        return [edge, request] { return edge->relay_api(request); };
+        return [] { return api_method_not_allowed("GET, HEAD"); };
     return [path, target = request.target, db_path = hub.options().db_path] {
         try {
             db::SessionStore store(db_path);
@@ -271,7 +248,7 @@ std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
                 return list_sessions(target, store);
             return session_route(path, target, store);
         } catch (const std::exception& e) {
-            return error_reply(500, std::string("session store: ") + e.what());
+            return api_error(500, std::string("session store: ") + e.what());
         }
     };
 }
@@ -281,12 +258,12 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     const bool get = request.method == "GET" || request.method == "HEAD";
     if (path == "/healthz") {
         if (!get)
-            return method_not_allowed("GET, HEAD");
+            return api_method_not_allowed("GET, HEAD");
         return plain_reply(200, "text/plain; charset=utf-8", "ok\n");
     }
     if (path == "/metrics") {
         if (!get)
-            return method_not_allowed("GET, HEAD");
+            return api_method_not_allowed("GET, HEAD");
         std::vector<MissionMetrics> missions;
         for (const auto& m : hub.missions().all())
             missions.push_back(m->metrics());
@@ -306,28 +283,24 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
             200, "text/plain; version=0.0.4; charset=utf-8",
             render_metrics(hub.metrics(), missions, recorder) + hub.cluster_metrics());
     }
-    if (hub.edge() && path == "/api/missions")
-        return edge_missions(request, *hub.edge());
-    if (hub.edge() && path == "/api/edges")
-        return edge_list(request, *hub.edge());
     if (path == "/api/missions") {
         if (request.method == "POST")
             return create_mission(request, hub);
         if (!get)
-            return method_not_allowed("GET, HEAD, POST");
+            return api_method_not_allowed("GET, HEAD, POST");
         json list = json::array();
         for (const auto& m : hub.missions().all())
             list.push_back(mission_status_json(m->status()));
-        return json_reply(200, list);
+        return api_json(200, list);
     }
     static constexpr std::string_view kMissionPrefix = "/api/missions/";
     if (path.starts_with(kMissionPrefix)) {
         if (!get)
-            return method_not_allowed("GET, HEAD");
+            return api_method_not_allowed("GET, HEAD");
         return mission_detail(path.substr(kMissionPrefix.size()), hub);
     }
     if (path == "/api" || path.starts_with("/api/"))
-        return error_reply(404, "no API route " + path);
+        return api_error(404, "no API route " + path);
     return std::nullopt;
 }
 

@@ -1,33 +1,20 @@
 #pragma once
-// The HTTP API beside the static console: /healthz, /metrics and /api/missions. Transport-free:
-// http_connection.cpp turns a request into an ApiRequest, http_responses.cpp the ApiReply into a
-// response.
-#include <filesystem>
-#include <functional>
+// The HTTP API of a server that runs missions (node_role.cpp answers with it): /healthz,
+// /metrics, /api/missions and the recorded sessions; an edge answers its own routes and the rest
+// with these (edge_role.cpp). Transport-free (api_exchange.hpp).
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 
+#include "live/api_exchange.hpp"
 #include "live/hub.hpp"
 
 namespace server {
 
-struct ApiRequest {
-    std::string method;  // "GET", "POST", ...
-    std::string target;  // path and query, as sent
-    std::string body;
-    std::string authorization;  // the Authorization header, "" when absent
-    std::string origin;         // the Origin header, "" when absent
-};
-
-struct ApiReply {
-    int status = 200;
-    std::string content_type = "application/json";
-    std::string body;
-    std::string allow;           // the Allow header of a 405
-    std::filesystem::path file;  // when set, the body is this file's contents (deleted once open)
-    std::string download_name;   // Content-Disposition: attachment; filename=...
-};
+// Replies of every route: a JSON body, a JSON {"error": message}, a 405 naming what is allowed.
+ApiReply api_json(int status, const nlohmann::json& body);
+ApiReply api_error(int status, const std::string& message);
+ApiReply api_method_not_allowed(const std::string& allow);
 
 // A mission as GET /api/missions lists it (and as a cluster node announces it).
 nlohmann::json mission_status_json(const MissionStatus& status);
@@ -37,7 +24,6 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub);
 
 // The recorded-session routes (/api/sessions...) read the store and may re-simulate: they come as
 // a job for the work pool. nullopt when the target is not one of them.
-using ApiJob = std::function<ApiReply()>;
 std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub);
 
 }  // namespace server

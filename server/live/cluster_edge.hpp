@@ -2,7 +2,7 @@
 // An edge of the cluster (`swarmpilot edge --nats URL`): no simulation and no database. It learns
 // the nodes' missions from their announcements, carries its WebSocket clients' messages to the
 // node that owns their mission and fans that mission's frames, received once over NATS, out to
-// them (EdgeConnection in websocket_connection.cpp). The node decides everything a message means;
+// them (the edge socket, edge_socket.cpp). The node decides everything a message means;
 // the edge only routes, applies a client's view to the frames, and tells clients when their node
 // has gone (stopped, or silent for 3 s while the edge is connected). Edges tell each other the URL
 // browsers reach them at, so that a console can move to another edge when its own goes away.
@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "live/api_routes.hpp"
+#include "live/api_exchange.hpp"
 #include "live/foxglove_mission.hpp"
 #include "live/mission.hpp"
 #include "proto/messages.hpp"

@@ -26,7 +26,7 @@ fg::StatusLevel level_of(std::string_view code) {
                                                          : fg::StatusLevel::error;
 }
 
-class FoxgloveConnection : public WebSocketSession {
+class FoxgloveConnection : public WebSocketSession, public MissionClient {
 public:
     FoxgloveConnection(Transport&& transport, std::shared_ptr<Hub> hub, FoxgloveSetup setup)
         : WebSocketSession(std::move(transport), std::move(hub), WireProtocol::foxglove),
@@ -73,7 +73,7 @@ private:
             {id(),
              std::string("foxglove ") + (setup_.operator_role ? "operator " : "observer ") +
                  std::to_string(id()),
-             role, weak_from_this(), std::nullopt, std::nullopt, true},
+             role, std::weak_ptr<MissionClient>(self()), std::nullopt, std::nullopt, true},
             gone_callback());
     }
 
@@ -292,6 +292,19 @@ void serve_foxglove(Transport transport,
     auto subprotocol = setup.subprotocol;
     std::make_shared<FoxgloveConnection>(std::move(transport), std::move(hub), std::move(setup))
         ->start(std::move(request), std::move(subprotocol), std::move(hold));
+}
+
+FoxgloveAnswer foxglove_answer(std::shared_ptr<Hub> hub, const std::string& subprotocol,
+                               FoxgloveAdmission admission) {
+    FoxgloveAnswer answer{admission.status, admission.error, {}};
+    if (!admission.mission)
+        return answer;
+    FoxgloveSetup setup{subprotocol, std::move(admission.mission), admission.operator_role};
+    answer.serve = [hub = std::move(hub), setup](Transport transport, UpgradeRequest request,
+                                                 ConnectionLimits::Hold hold) {
+        serve_foxglove(std::move(transport), std::move(request), hub, setup, std::move(hold));
+    };
+    return answer;
 }
 
 }  // namespace server

@@ -3,7 +3,7 @@
 // offered the subprotocol foxglove.websocket.v1 (or foxglove.sdk.v1). It joins a mission like a
 // native client, as an observer or, with the operator token, as an operator that may publish
 // commands on /swarm/command; the mission is this server's or, on an edge, a node's
-// (foxglove_mission.hpp). Included by http_connection.cpp only.
+// (foxglove_mission.hpp). Included by the two roles only (node_role.cpp, edge_role.cpp).
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <memory>
@@ -11,6 +11,7 @@
 
 #include "live/foxglove_mission.hpp"
 #include "live/hub.hpp"
+#include "live/server_role.hpp"
 #include "live/transport.hpp"
 
 namespace server {
@@ -25,5 +26,10 @@ struct FoxgloveSetup {
 void serve_foxglove(Transport transport,
                     boost::beast::http::request<boost::beast::http::string_body> request,
                     std::shared_ptr<Hub> hub, FoxgloveSetup setup, ConnectionLimits::Hold hold);
+
+// What a role answers a Foxglove upgrade once `admission` is decided: the refusal, or serving the
+// client with the mission admitted.
+FoxgloveAnswer foxglove_answer(std::shared_ptr<Hub> hub, const std::string& subprotocol,
+                               FoxgloveAdmission admission);
 
 }  // namespace server

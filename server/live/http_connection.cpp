@@ -20,14 +20,11 @@
 #include <chrono>
 #include <optional>
 
-#include "live/api_routes.hpp"
-#include "live/cluster_edge.hpp"
-#include "live/foxglove_connection.hpp"
 #include "live/http_responses.hpp"
 #include "live/request_target.hpp"
+#include "live/server_role.hpp"
 #include "live/static_files.hpp"
 #include "live/transport.hpp"
-#include "live/websocket_connection.hpp"
 #include "proto/foxglove_protocol.hpp"
 
 namespace server {
@@ -82,7 +79,7 @@ private:
         const Asked asked{request.version(), request.keep_alive(), request.method()};
         if (beast::websocket::is_upgrade(request))
             return upgrade(std::move(request), asked);
-        if (auto job = session_api_job(api_request(request), *hub_))
+        if (auto job = hub_->role().answer_later(api_request(request), *hub_))
             return run_job(std::move(*job), asked);
         write(respond(request, asked), asked.keep_alive);
     }
@@ -125,65 +122,41 @@ private:
             return upgrade_to_foxglove(std::move(request), asked, *subprotocol);
         tcp().expires_never();
         hold_->upgraded();
-        serve_websocket(take_transport(), std::move(request), hub_, std::move(hold_));
+        hub_->role().serve_native(take_transport(), std::move(request), hub_, std::move(hold_));
     }
 
     // A Foxglove client says in the URL what a native one says in its hello: ?mission=ID
-    // (default: the first mission) and ?token=T for the operator role. A wrong token or mission
-    // is refused before the upgrade, with the reason in the body.
+    // (default: the first mission) and ?token=T for the operator role; on an edge ?node=NAME
+    // where ids repeat. A wrong token or mission is refused before the upgrade, with the reason
+    // in the body.
     void upgrade_to_foxglove(Request request, const Asked& asked, const std::string& subprotocol) {
         const auto target = RequestTarget::parse(request.target());
         const auto query = [&](std::string_view key) {
             return target ? target->query_value(key) : std::nullopt;
         };
-        if (hub_->edge())
-            return upgrade_to_remote_foxglove(std::move(request), asked, subprotocol, query);
-        auto admission = admit_foxglove(*hub_, query("mission"), query("token"));
-        if (!admission.mission)
-            return refuse_foxglove(asked, admission.status, admission.error);
-        upgrade_foxglove(std::move(request),
-                         {subprotocol, std::move(admission.mission), admission.operator_role});
-    }
-
-    // On an edge, the mission's node admits the client (off the socket threads: it is asked over
-    // NATS) and sends the mission's scenario; ?node=NAME names it where ids repeat.
-    template <typename Query>
-    void upgrade_to_remote_foxglove(Request request, const Asked& asked,
-                                    const std::string& subprotocol, const Query& query) {
-        proto::Hello hello;
-        hello.node = query("node");
-        if (const auto mission = query("mission"))
-            hello.mission = parse_id(*mission);
-        if (query("mission") && !hello.mission)
-            return refuse_foxglove(asked, 404, "mission: no mission " + *query("mission"));
+        FoxgloveAsk ask{subprotocol, query("mission"), query("token"), query("node")};
         auto request_ptr = std::make_shared<Request>(std::move(request));
-        hub_->jobs().post([self = this->shared_from_this(), request_ptr, asked, subprotocol, hello,
-                           token = query("token")] {
-            auto admitted = std::make_shared<FoxgloveAdmission>(
-                self->hub_->edge()->admit_foxglove(hello, token));
-            asio::post(
-                self->stream_.get_executor(), [self, request_ptr, asked, subprotocol, admitted] {
-                    if (!admitted->mission)
-                        return self->refuse_foxglove(asked, admitted->status, admitted->error);
-                    self->upgrade_foxglove(std::move(*request_ptr), {subprotocol, admitted->mission,
-                                                                     admitted->operator_role});
-                });
-        });
+        hub_->role().admit_foxglove(
+            hub_, std::move(ask),
+            [self = this->shared_from_this(), request_ptr, asked](auto answer) {
+                asio::post(self->stream_.get_executor(),
+                           [self, request_ptr, asked, answer = std::move(answer)] {
+                               if (!answer.serve)
+                                   return self->refuse_foxglove(asked, answer.status, answer.error);
+                               self->tcp().expires_never();
+                               self->hold_->upgraded();
+                               answer.serve(self->take_transport(), std::move(*request_ptr),
+                                            std::move(self->hold_));
+                           });
+            });
     }
 
     void refuse_foxglove(const Asked& asked, int status, const std::string& error) {
         write(text_response(asked, static_cast<http::status>(status), error + "\n"), false);
     }
 
-    void upgrade_foxglove(Request request, FoxgloveSetup setup) {
-        tcp().expires_never();
-        hold_->upgraded();
-        serve_foxglove(take_transport(), std::move(request), hub_, std::move(setup),
-                       std::move(hold_));
-    }
-
     http::message_generator respond(const Request& request, const Asked& asked) {
-        if (auto reply = handle_api(api_request(request), *hub_))
+        if (auto reply = hub_->role().answer(api_request(request), *hub_))
             return api_response(asked, *reply);
         if (path_of(request.target()) == "/ws")
             return text_response(asked, http::status::upgrade_required, "WebSocket only\n");

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "live/api_routes.hpp"
+#include "live/api_exchange.hpp"
 
 namespace server {
 

@@ -12,9 +12,11 @@
 
 #include "live/cluster_edge.hpp"
 #include "live/cluster_node.hpp"
+#include "live/edge_role.hpp"
 #include "live/http_connection.hpp"
 #include "live/hub.hpp"
 #include "live/listener.hpp"
+#include "live/node_role.hpp"
 #include "live/origin_policy.hpp"
 
 namespace server {
@@ -53,9 +55,10 @@ struct HttpServer::Impl {
             auto edge = std::make_shared<ClusterEdge>(io, options.nats_url, options.cluster_name);
             edge->advertise(advertised_url(options, listener.port()));
             hub->set_cluster_metrics([edge] { return edge->metrics_text(); });
-            hub->set_edge(std::move(edge));
+            hub->set_role(make_edge_role(std::move(edge)));
             return;
         }
+        hub->set_role(make_node_role());
         hub->missions().create(sim::load_scenario(options.scenario), "", false);
         if (!options.nats_url.empty()) {
             node = std::make_unique<ClusterNode>(io, hub, options.nats_url, options.cluster_name);

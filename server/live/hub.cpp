@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "live/cluster_edge.hpp"
+#include "live/server_role.hpp"
 #include "live/tls_context.hpp"
 
 namespace server {
@@ -28,7 +28,7 @@ db::RecorderOptions recorder_options(const ServerOptions& server) {
 }  // namespace
 
 bool Hub::allows_origin(std::string_view origin) const {
-    return origins_.allows(origin) || (edge_ && edge_->peer_origin(origin));
+    return origins_.allows(origin) || (role_ && role_->allows_peer_origin(origin));
 }
 
 Hub::Hub(boost::asio::io_context& io, ServerOptions options, std::uint16_t bound_port)

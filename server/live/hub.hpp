@@ -25,7 +25,7 @@ class context;
 
 namespace server {
 
-class ClusterEdge;
+class ServerRole;
 
 class Hub {
 public:
@@ -36,8 +36,8 @@ public:
     // --- for connections (all thread-safe) ---
     const ServerOptions& options() const { return options_; }
     ServerMetrics& metrics() { return metrics_; }
-    // The Origin policy; on an edge, also the origins the cluster's other edges advertise (a
-    // console served by one of them moves here when its own edge goes away).
+    // The Origin policy, and the origins the role allows besides (an edge: those the cluster's
+    // other edges advertise, so that a console served by one of them moves here).
     bool allows_origin(std::string_view origin) const;
     std::int64_t new_client_id() { return next_client_id_.fetch_add(1); }
     // False when the server is full (--max-clients) or shutting down: the caller closes.
@@ -53,13 +53,13 @@ public:
     db::RecorderStats recorder_stats() const {
         return recorder_ ? recorder_->stats() : db::RecorderStats{};
     }
-    // On an edge (`swarmpilot edge`): the cluster's routing; else null.
-    ClusterEdge* edge() const { return edge_.get(); }
+    // A node or an edge (server_role.hpp): what an upgrade becomes and who answers the API.
+    ServerRole& role() const { return *role_; }
     // Lines for /metrics about the cluster link ("" outside a cluster).
     std::string cluster_metrics() const { return cluster_metrics_ ? cluster_metrics_() : ""; }
 
     // --- for the owner, before serving ---
-    void set_edge(std::shared_ptr<ClusterEdge> edge) { edge_ = std::move(edge); }
+    void set_role(std::shared_ptr<ServerRole> role) { role_ = std::move(role); }
     void set_cluster_metrics(std::function<std::string()> lines) {
         cluster_metrics_ = std::move(lines);
     }
@@ -78,7 +78,7 @@ private:
     OriginPolicy origins_;
     std::unique_ptr<db::Recorder> recorder_;  // null on an edge, which has no store
     MissionRegistry missions_;
-    std::shared_ptr<ClusterEdge> edge_;
+    std::shared_ptr<ServerRole> role_;
     std::function<std::string()> cluster_metrics_;
     ConnectionSet connections_;
     ConnectionLimits limits_;

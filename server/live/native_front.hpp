@@ -1,6 +1,6 @@
 #pragma once
 // What every endpoint of the native protocol does alike before a message means anything to it:
-// a node's own socket (NativeSession) and an edge's (EdgeConnection, which forwards the rest to
+// a node's own socket (NativeSession) and an edge's (edge_socket.cpp, which forwards the rest to
 // the node). A message that does not parse is refused with its code and `ref_seq`; a hello goes
 // to the endpoint's own handling; anything else before an accepted hello is refused; a ping is
 // answered here. What is left is the endpoint's.

@@ -2,7 +2,7 @@
 // What a client's messages mean in the native protocol (PROTOCOL.md): the hello (role, token,
 // mission or recording), and where each later message goes (its mission, its replay, or a pong at
 // once). One per client, whoever carries its bytes: a WebSocket of this server
-// (websocket_connection.cpp), or a client of an edge reached over NATS (cluster_node.cpp), so that
+// (node_socket.cpp), or a client of an edge reached over NATS (cluster_node.cpp), so that
 // both obey exactly the same rules. Call it from one thread or strand at a time.
 #include <cstdint>
 #include <functional>

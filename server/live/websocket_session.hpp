@@ -16,15 +16,14 @@
 #include <string>
 
 #include "live/hub.hpp"
-#include "live/mission.hpp"
+#include "live/outbound_queue.hpp"
 #include "live/rate_limiter.hpp"
 #include "live/transport.hpp"
+#include "proto/error.hpp"
 
 namespace server {
 
-class WebSocketSession : public MissionClient,
-                         public Closable,
-                         public std::enable_shared_from_this<WebSocketSession> {
+class WebSocketSession : public Closable, public std::enable_shared_from_this<WebSocketSession> {
 public:
     using Request = boost::beast::http::request<boost::beast::http::string_body>;
     using CloseCode = boost::beast::websocket::close_code;
