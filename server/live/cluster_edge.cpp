@@ -63,4 +63,45 @@ void ClusterEdge::stop() {
     impl_->stop();
 }
 
+std::optional<EdgeRoute> ClusterEdge::Impl::route(const proto::Hello& hello,
+                                                  std::string& problem) const {
+    std::lock_guard lock(mutex);
+    if (nodes.empty()) {
+        problem = error_text(proto::ErrorCode::not_found,
+                             "hello: no node of the cluster has announced itself yet");
+        return std::nullopt;
+    }
+    if (hello.node && !nodes.contains(*hello.node)) {
+        problem = error_text(proto::ErrorCode::not_found,
+                             "hello.node: no node " + *hello.node + " in the cluster");
+        return std::nullopt;
+    }
+    const auto named = [&](const std::string& name) { return !hello.node || *hello.node == name; };
+    if (hello.replay)
+        return EdgeRoute{hello.node.value_or(nodes.begin()->first), 0};
+    std::vector<EdgeRoute> found;
+    for (const auto& [name, node] : nodes) {
+        for (const auto& mission : node.missions) {
+            const auto id = mission.value("id", std::int64_t{0});
+            if (named(name) && (!hello.mission || id == *hello.mission))
+                found.push_back({name, id});
+        }
+    }
+    if (found.size() == 1 || (!found.empty() && !hello.mission))
+        return found.front();
+    if (found.empty()) {
+        const std::string where = hello.node ? " on node " + *hello.node : "";
+        problem = error_text(
+            proto::ErrorCode::not_found,
+            hello.mission ? "hello.mission: no mission " + std::to_string(*hello.mission) + where
+                          : "hello: no mission runs" + where);
+    } else {
+        problem = error_text(proto::ErrorCode::bad_value,
+                             "hello.mission: mission " + std::to_string(*hello.mission) +
+                                 " runs on several nodes (" + found[0].node + ", " + found[1].node +
+                                 "); name one in hello.node");
+    }
+    return std::nullopt;
+}
+
 }  // namespace server

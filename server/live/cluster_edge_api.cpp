@@ -46,4 +46,45 @@ std::optional<std::string> ClusterEdge::Impl::node_for(const std::string& target
     return nodes.begin()->first;
 }
 
+json ClusterEdge::Impl::edges_json() const {
+    std::lock_guard lock(mutex);
+    std::map<std::string, std::pair<std::string, bool>> all;
+    for (const auto& [edge, peer] : peers)
+        all[edge] = {peer.url, false};
+    if (!own_url.empty())
+        all[id] = {own_url, true};
+    json list = json::array();
+    for (const auto& [edge, entry] : all)
+        list.push_back({{"edge", edge}, {"url", entry.first}, {"self", entry.second}});
+    return list;
+}
+
+json ClusterEdge::Impl::missions_json() const {
+    std::lock_guard lock(mutex);
+    json list = json::array();
+    for (const auto& [name, node] : nodes) {
+        for (json mission : node.missions) {
+            mission["node"] = name;
+            list.push_back(std::move(mission));
+        }
+    }
+    return list;
+}
+
+std::string ClusterEdge::Impl::metrics_text() const {
+    std::size_t node_count = 0, client_count = 0;
+    {
+        std::lock_guard lock(mutex);
+        node_count = nodes.size();
+        client_count = clients.size();
+    }
+    std::ostringstream text;
+    text << nats_metrics_text(link, "edge");
+    prometheus::single(text, "swarmpilot_edge_nodes", "gauge",
+                       "Nodes whose announcements this edge hears", node_count);
+    prometheus::single(text, "swarmpilot_edge_routed_clients", "gauge", "Clients routed to a node",
+                       client_count);
+    return text.str();
+}
+
 }  // namespace server

@@ -86,7 +86,13 @@ void ClusterEdge::Impl::join_foxglove(std::int64_t client, const EdgeRoute& rout
                                       std::function<void(const std::string&)> gone,
                                       const std::string& join) {
     std::lock_guard lock(mutex);
-    clients[client] = {route, std::move(to), std::move(gone), false, false, true, std::nullopt};
+    if (const auto found = clients.find(client); found != clients.end())
+        erase_client(found);
+    auto& c = clients[client];
+    c.to = std::move(to);
+    c.gone = std::move(gone);
+    c.foxglove = true;
+    place(client, c, route, false);
     send(client, route.node, join, "fox");
 }
 

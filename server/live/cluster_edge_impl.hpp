@@ -1,6 +1,7 @@
 #pragma once
-// The inside of a ClusterEdge (cluster_edge.hpp): its directory of nodes and peers, routing and
-// fan-out here; the Foxglove clients in cluster_edge_foxglove.cpp, the API relay in
+// The inside of a ClusterEdge (cluster_edge.hpp): its directory of nodes and peers, the clients'
+// routes and the fan-out here, the choice of a route in cluster_edge.cpp, the Foxglove clients
+// in cluster_edge_foxglove.cpp, the API relay and what the API and /metrics show in
 // cluster_edge_api.cpp. Private to those files; Asio stays in them and this header.
 #include "live/cluster_edge.hpp"
 
@@ -40,6 +41,7 @@ inline std::string error_text(proto::ErrorCode code, const std::string& message)
 }
 
 struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
+    using MissionKey = std::pair<std::string, std::int64_t>;  // a node's name, a mission's id
     struct Client {
         EdgeRoute route;
         std::weak_ptr<MissionClient> to;
@@ -122,18 +124,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         return peer_origins.contains(origin_of(origin));
     }
 
-    json edges_json() const {
-        std::lock_guard lock(mutex);
-        std::map<std::string, std::pair<std::string, bool>> all;
-        for (const auto& [edge, peer] : peers)
-            all[edge] = {peer.url, false};
-        if (!own_url.empty())
-            all[id] = {own_url, true};
-        json list = json::array();
-        for (const auto& [edge, entry] : all)
-            list.push_back({{"edge", edge}, {"url", entry.first}, {"self", entry.second}});
-        return list;
-    }
+    json edges_json() const;
 
     void on_announce(std::string_view subject, std::string_view data) {
         const auto node = subjects::node_saying(subject, "announce");
@@ -180,12 +171,14 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     std::vector<std::function<void()>> drop_clients_of(const std::string& node,
                                                        const std::string& why) {
         std::vector<std::function<void()>> notices;
-        std::erase_if(clients, [&](const auto& entry) {
-            if (entry.second.route.node != node)
-                return false;
-            notices.push_back([gone = entry.second.gone, why] { gone(why); });
-            return true;
-        });
+        for (auto it = clients.begin(); it != clients.end();) {
+            const auto next = std::next(it);
+            if (it->second.route.node == node) {
+                notices.push_back([gone = it->second.gone, why] { gone(why); });
+                erase_client(it);
+            }
+            it = next;
+        }
         return notices;
     }
 
@@ -219,69 +212,114 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
 
     // --- what nodes send ------------------------------------------------------------------------
 
-    // swarmpilot.node.NODE.m.ID.frame | .ctl: for every live client of that mission.
+    // swarmpilot.node.NODE.m.ID.frame | .ctl | .fox: for every live client of that mission. The
+    // members are looked up under the lock by (node, mission) and sent to after it, so that a
+    // mission's fan-out costs its own members only and never holds up routing.
     void on_mission_message(std::string_view subject, std::string_view data) {
         const auto parsed = subjects::mission_subject(subject);
         if (!parsed)
             return;
         const auto [node, mission, what] = *parsed;
-        std::lock_guard lock(mutex);
-        const auto is_member = [&](const Client& c) {
-            return c.live && c.route.mission == mission && c.route.node == node;
-        };
-        if (what == "fox") {
-            const LiveFrame extras{nullptr, nullptr, decode_foxglove_tick(data)};
-            if (extras.foxglove)
-                last_extras[{std::string(node), mission}] = extras;
-            for (const auto& [client, c] : clients) {
-                if (auto to = c.to.lock(); to && extras.foxglove && c.foxglove && is_member(c))
-                    to->send_frame(extras);
-            }
-            return;
-        }
+        const MissionKey key{std::string(node), mission};
         if (what == "ctl") {
             const SharedBytes message = make_shared_bytes(std::string(data));
-            for (const auto& [client, c] : clients) {
-                if (auto to = c.to.lock(); to && is_member(c))
-                    to->send_control(message);
-            }
-            return;
+            for (const auto& member : members_of(key, Audience::everyone))
+                member.to->send_control(message);
+        } else if (what == "fox") {
+            const LiveFrame extras{nullptr, nullptr, decode_foxglove_tick(data)};
+            if (!extras.foxglove)
+                return;
+            for (const auto& member : members_of(key, Audience::foxglove, &extras))
+                member.to->send_frame(extras);
+        } else if (what == "frame") {
+            LiveFrame frame{nullptr, make_shared_bytes(std::string(data)), nullptr};
+            const auto members = members_of(key, Audience::native, &frame);
+            for (const auto& member : members)
+                send_frame(member.to, member.view, frame);
         }
-        if (what != "frame")
-            return;
-        LiveFrame& frame = last_frames[{std::string(node), mission}];
-        frame = {nullptr, make_shared_bytes(std::string(data)), nullptr};
-        for (const auto& [client, c] : clients) {
-            if (is_member(c) && !c.foxglove)
-                send_frame(c, frame);
+    }
+
+    enum class Audience { everyone, native, foxglove };
+    struct Member {
+        std::shared_ptr<MissionClient> to;
+        std::optional<proto::ViewRequest> view;
+    };
+
+    // The live members of a mission that `audience` takes in, copied under the lock; `newest`,
+    // when given, becomes the mission's newest frame (native) or Foxglove extras there too.
+    std::vector<Member> members_of(const MissionKey& key, Audience audience,
+                                   const LiveFrame* newest = nullptr) {
+        std::vector<Member> members;
+        std::lock_guard lock(mutex);
+        if (newest)
+            (audience == Audience::foxglove ? last_extras : last_frames)[key] = *newest;
+        const auto found = live_members.find(key);
+        if (found == live_members.end())
+            return members;
+        members.reserve(found->second.size());
+        for (const std::int64_t id : found->second) {
+            const Client& c = clients.at(id);
+            if ((audience == Audience::native && c.foxglove) ||
+                (audience == Audience::foxglove && !c.foxglove))
+                continue;
+            if (auto to = c.to.lock())
+                members.push_back({std::move(to), c.view});
         }
+        return members;
+    }
+
+    // --- the fan-out index: every live client under its (node, mission), kept by these alone ---
+
+    // Under the lock: the client's route and whether it watches live.
+    void place(std::int64_t id, Client& c, EdgeRoute route, bool live) {
+        unindex(id, c);
+        c.route = std::move(route);
+        c.live = live;
+        if (c.live)
+            live_members[{c.route.node, c.route.mission}].insert(id);
+    }
+
+    void unindex(std::int64_t id, const Client& c) {
+        if (!c.live)
+            return;
+        const auto found = live_members.find({c.route.node, c.route.mission});
+        if (found == live_members.end())
+            return;
+        found->second.erase(id);
+        if (found->second.empty())
+            live_members.erase(found);
+    }
+
+    void erase_client(std::map<std::int64_t, Client>::iterator found) {
+        unindex(found->first, found->second);
+        clients.erase(found);
     }
 
     // Under the lock: what a client that just joined sees first. The node relays its newest
     // frame (and Foxglove extras) on every join, just before it says "joined", so that a
     // paused mission is seen at once: here it is.
     void send_newest(const Client& c) {
-        const std::pair<std::string, std::int64_t> key{c.route.node, c.route.mission};
+        const MissionKey key{c.route.node, c.route.mission};
+        auto to = c.to.lock();
+        if (!to)
+            return;
         if (c.foxglove) {
-            const auto extras = last_extras.find(key);
-            auto to = c.to.lock();
-            if (to && extras != last_extras.end())
+            if (const auto extras = last_extras.find(key); extras != last_extras.end())
                 to->send_frame(extras->second);
             return;
         }
         if (const auto frame = last_frames.find(key); frame != last_frames.end())
-            send_frame(c, frame->second);
+            send_frame(to, c.view, frame->second);
     }
 
-    // Under the lock: the frame as the client wants it, whole or through its view.
-    static void send_frame(const Client& c, LiveFrame& frame) {
-        auto to = c.to.lock();
-        if (!to)
-            return;
-        if (c.view && !frame.state)
+    // The frame as the client wants it, whole or through its view (decoded once per frame, for
+    // the first member with a view).
+    static void send_frame(const std::shared_ptr<MissionClient>& to,
+                           const std::optional<proto::ViewRequest>& view, LiveFrame& frame) {
+        if (view && !frame.state)
             frame.state = decode(*frame.bytes);
-        if (c.view && frame.state)
-            to->send_view_frame(frame, *c.view);
+        if (view && frame.state)
+            to->send_view_frame(frame, *view);
         else
             to->send_frame(frame);
     }
@@ -306,7 +344,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         Client& c = found->second;
         if (what == "joined") {
             c.joined = true;
-            c.live = data != proto::role_name(proto::Role::replay);
+            place(parsed->client, c, c.route, data != proto::role_name(proto::Role::replay));
             if (c.live)
                 send_newest(c);
             return;
@@ -322,47 +360,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
 
     // --- what clients send ----------------------------------------------------------------------
 
-    std::optional<EdgeRoute> route(const proto::Hello& hello, std::string& problem) const {
-        std::lock_guard lock(mutex);
-        if (nodes.empty()) {
-            problem = error_text(proto::ErrorCode::not_found,
-                                 "hello: no node of the cluster has announced itself yet");
-            return std::nullopt;
-        }
-        if (hello.node && !nodes.contains(*hello.node)) {
-            problem = error_text(proto::ErrorCode::not_found,
-                                 "hello.node: no node " + *hello.node + " in the cluster");
-            return std::nullopt;
-        }
-        const auto named = [&](const std::string& name) {
-            return !hello.node || *hello.node == name;
-        };
-        if (hello.replay)
-            return EdgeRoute{hello.node.value_or(nodes.begin()->first), 0};
-        std::vector<EdgeRoute> found;
-        for (const auto& [name, node] : nodes) {
-            for (const auto& mission : node.missions) {
-                const auto id = mission.value("id", std::int64_t{0});
-                if (named(name) && (!hello.mission || id == *hello.mission))
-                    found.push_back({name, id});
-            }
-        }
-        if (found.size() == 1 || (!found.empty() && !hello.mission))
-            return found.front();
-        if (found.empty()) {
-            const std::string where = hello.node ? " on node " + *hello.node : "";
-            problem = error_text(proto::ErrorCode::not_found,
-                                 hello.mission ? "hello.mission: no mission " +
-                                                     std::to_string(*hello.mission) + where
-                                               : "hello: no mission runs" + where);
-        } else {
-            problem = error_text(proto::ErrorCode::bad_value,
-                                 "hello.mission: mission " + std::to_string(*hello.mission) +
-                                     " runs on several nodes (" + found[0].node + ", " +
-                                     found[1].node + "); name one in hello.node");
-        }
-        return std::nullopt;
-    }
+    std::optional<EdgeRoute> route(const proto::Hello& hello, std::string& problem) const;
 
     std::optional<EdgeRoute> joined_route(std::int64_t client) const {
         std::lock_guard lock(mutex);
@@ -378,7 +376,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         auto& c = clients[client];
         if (!c.route.node.empty() && c.route.node != route.node)
             leave(client, c.route.node);  // a hello refused there, now for another node
-        c.route = route;
+        place(client, c, route, c.live);
         c.to = std::move(to);
         c.gone = std::move(gone);
         send(client, route.node, hello);
@@ -415,7 +413,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         if (found == clients.end())
             return;
         leave(client, found->second.route.node);
-        clients.erase(found);
+        erase_client(found);
     }
 
     // As on a node, the newest frame goes again at once through the new view, also while paused.
@@ -427,42 +425,18 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         Client& c = found->second;
         c.view = std::move(view);
         const auto last = last_frames.find({c.route.node, c.route.mission});
-        if (c.live && last != last_frames.end())
-            send_frame(c, last->second);
+        auto to = c.to.lock();
+        if (to && c.live && last != last_frames.end())
+            send_frame(to, c.view, last->second);
     }
 
-    // --- the API relay (cluster_edge_api.cpp)
-    // -----------------------------------------------------
+    // --- the API relay and what the API shows (cluster_edge_api.cpp) ---------------------------
     ApiReply relay_api(const ApiRequest& request);
     std::optional<std::string> node_for(const std::string& target) const;
 
-    json missions_json() const {
-        std::lock_guard lock(mutex);
-        json list = json::array();
-        for (const auto& [name, node] : nodes) {
-            for (json mission : node.missions) {
-                mission["node"] = name;
-                list.push_back(std::move(mission));
-            }
-        }
-        return list;
-    }
+    json missions_json() const;
 
-    std::string metrics_text() const {
-        std::size_t node_count = 0, client_count = 0;
-        {
-            std::lock_guard lock(mutex);
-            node_count = nodes.size();
-            client_count = clients.size();
-        }
-        std::ostringstream text;
-        text << nats_metrics_text(link, "edge");
-        prometheus::single(text, "swarmpilot_edge_nodes", "gauge",
-                           "Nodes whose announcements this edge hears", node_count);
-        prometheus::single(text, "swarmpilot_edge_routed_clients", "gauge",
-                           "Clients routed to a node", client_count);
-        return text.str();
-    }
+    std::string metrics_text() const;
 
     void stop() { timer.cancel(); }
 
@@ -477,8 +451,10 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     // pages are still open in browsers, and their consoles reconnect here.
     std::set<std::string> peer_origins;
     // Each mission's newest frame, for a view that changes between frames.
-    std::map<std::pair<std::string, std::int64_t>, LiveFrame> last_frames;
-    std::map<std::pair<std::string, std::int64_t>, LiveFrame> last_extras;  // Foxglove's
+    std::map<MissionKey, LiveFrame> last_frames;
+    std::map<MissionKey, LiveFrame> last_extras;  // Foxglove's
+    // The clients that watch each mission live (joined, not a replay): the fan-out's index.
+    std::map<MissionKey, std::set<std::int64_t>> live_members;
     NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses
 };
 

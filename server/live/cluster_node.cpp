@@ -122,7 +122,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         link.subscribe(subjects::api(name),
                        [weak](std::string_view, std::string_view data, std::string_view reply) {
                            if (auto self = weak.lock(); self && !reply.empty())
-                               self->answer_api(data, std::string(reply));
+                               self->answer_api_later(std::string(data), std::string(reply));
                        });
         link.subscribe(subjects::foxglove_admission(name),
                        [weak](std::string_view, std::string_view data, std::string_view reply) {
@@ -194,8 +194,16 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         entry->session->on_text(text);
     }
 
-    // An edge's /api/sessions... request, answered on the subscription's own thread (a series
-    // or an export may take a while; it holds up nothing else).
+    // An edge's /api/sessions... or /api/missions/ID request, answered on the work pool: a series
+    // or an export may take a while, and the NATS thread must not wait for it.
+    void answer_api_later(std::string data, std::string reply_to) {
+        hub->jobs().post(
+            [weak = weak_from_this(), data = std::move(data), reply_to = std::move(reply_to)] {
+                if (auto self = weak.lock())
+                    self->answer_api(data, reply_to);
+            });
+    }
+
     void answer_api(std::string_view data, const std::string& reply_to) {
         const auto request = decode_relayed_request(data);
         std::optional<ApiJob> job;

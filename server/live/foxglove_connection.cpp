@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "live/build_id.hpp"
+#include "live/foxglove_control.hpp"
 #include "live/websocket_session.hpp"
 #include "proto/foxglove_protocol.hpp"
 #include "proto/foxglove_topics.hpp"
@@ -19,13 +20,6 @@ using json = nlohmann::json;
 
 namespace {
 
-// The native error codes (by their wire names) that a client can fix by waiting or by asking
-// for the seat are warnings; the others say the message itself was wrong.
-fg::StatusLevel level_of(std::string_view code) {
-    return code == "forbidden" || code == "rate_limited" ? fg::StatusLevel::warning
-                                                         : fg::StatusLevel::error;
-}
-
 class FoxgloveConnection : public WebSocketSession, public MissionClient {
 public:
     FoxgloveConnection(Transport&& transport, std::shared_ptr<Hub> hub, FoxgloveSetup setup)
@@ -35,7 +29,7 @@ public:
 
     // MissionClient: any thread.
     void send_control(SharedBytes message) override {
-        post_to_strand([self = self(), m = std::move(message)] { self->translate(*m); });
+        post_to_strand([self = self(), m = std::move(message)] { self->translate(m); });
     }
     void send_frame(const LiveFrame& frame) override {
         post_to_strand([self = self(), frame] { self->on_frame(frame); });
@@ -97,7 +91,7 @@ private:
 
     void refuse(proto::ErrorCode code, const std::string& message) override {
         hub().metrics().count_rejection(code);
-        status_text(fg::make_status(level_of(proto::error_code_name(code)), message));
+        status_text(fg::make_status(foxglove_level_of(proto::error_code_name(code)), message));
     }
 
     void status_text(std::string text) { queue_control(make_shared_bytes(std::move(text))); }
@@ -138,19 +132,15 @@ private:
             queue_frame(std::move(parts));
     }
 
-    // The mission speaks the native protocol to its members: errors become status messages,
-    // events go out on /swarm/events; welcome, acks and presence have no Foxglove counterpart.
-    void translate(const std::string& text) {
-        const json j = json::parse(text, nullptr, false);
-        const std::string type = j.is_object() ? j.value("type", "") : "";
-        if (type == "error") {
-            status_text(fg::make_status(level_of(j.value("code", "")), j.value("message", "")));
-        } else if (type == "event") {
+    // The mission speaks the native protocol to its members (foxglove_control.hpp).
+    void translate(const SharedBytes& message) {
+        const auto control = foxglove_control_of(message);
+        if (control->kind == FoxgloveControl::Kind::status) {
+            status_text(fg::make_status(control->level, control->status));
+        } else if (control->kind == FoxgloveControl::Kind::event) {
             if (auto sub = subscription_of(fg::events)) {
-                const auto tick = j.value("tick", std::uint64_t{0});
                 queue_control(make_shared_bytes(fg::make_message_data(
-                                  *sub, fg::time_ns(tick, dt_),
-                                  fg::event_message(tick, j.value("kind", ""), text))),
+                                  *sub, fg::time_ns(control->tick, dt_), control->event_json)),
                               true);
             }
         }

@@ -5,7 +5,7 @@
 #include <mutex>
 #include <string>
 
-#include "live/outbound_queue.hpp"
+#include "live/shared_bytes.hpp"
 #include "proto/foxglove_topics.hpp"
 #include "proto/view_frame.hpp"
 

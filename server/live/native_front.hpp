@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "live/outbound_queue.hpp"
+#include "live/shared_bytes.hpp"
 #include "proto/error.hpp"
 #include "proto/messages.hpp"
 

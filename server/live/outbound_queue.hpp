@@ -12,14 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "live/shared_bytes.hpp"
+
 namespace server {
-
-// A message to send, shared by every connection it goes to: JSON text or binary.
-using SharedBytes = std::shared_ptr<const std::string>;
-
-inline SharedBytes make_shared_bytes(std::string bytes) {
-    return std::make_shared<const std::string>(std::move(bytes));
-}
 
 struct Outgoing {
     SharedBytes data;

@@ -371,7 +371,15 @@ TEST(Cluster, TwoNodesRunningMissionOneAreToldApartByTheHellosNode) {
     EXPECT_EQ(error_message(client), "hello.mission: no mission 2 on node node-b");
     client.send_text(R"({"type":"hello","mission":1,"node":"node-b"})");
     EXPECT_EQ(client.read_type("welcome")["mission"]["scenario"], scenario_b);
-    client.read_frame();
+    // The edge fans each mission out to its own members only: mission 1 of node-a (open_field,
+    // 30 robots) beside mission 1 of node-b (zigzag, 10), on the same edge.
+    WsClient watcher_a(edge->port());
+    watcher_a.send_text(R"({"type":"hello","mission":1,"node":"node-a"})");
+    watcher_a.read_type("welcome");
+    for (int k = 0; k < 10; ++k) {
+        EXPECT_EQ(decode(client.read_frame()).robots.size(), 10u);
+        EXPECT_EQ(decode(watcher_a.read_frame()).robots.size(), 30u);
+    }
 
     // A replay and the session API go to the node named, each node's own store.
     WsClient viewer(edge->port());
