@@ -86,7 +86,7 @@ add_test(NAME layering.violations_are_caught
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/violations -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.violations_are_caught PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/.*http_connection.cpp.*the transport must not use .live/cluster_.*mission_rules.cpp.*the missions must not use .live/foxglove_")
+  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/.*transport/http_connection.cpp.*server/live/transport must not use live/cluster/.*missions/mission_rules.cpp.*server/live/missions must not use live/foxglove/")
 
 # Browser end-to-end tests: node's test runner driving Debian's Chromium with playwright-core.
 find_program(NODE_EXECUTABLE node REQUIRED)

@@ -12,10 +12,10 @@
 #include "cli/number_option.hpp"
 #include "db/database.hpp"
 #include "db/schema.hpp"
+#include "live/cluster/nats_link.hpp"
 #include "live/http_server.hpp"
-#include "live/nats_link.hpp"
 #include "live/operator_token.hpp"
-#include "live/origin_policy.hpp"
+#include "live/transport/origin_policy.hpp"
 #include "sim/scenario.hpp"
 
 namespace server {

@@ -1,7 +1,8 @@
-# swarm_live: HTTP + WebSocket (Boost.Beast/Asio), missions, replay viewers. Beast, Asio and
-# Boost.URL are compiled once, in boost_sources.cpp (separate compilation), and stay out of every
-# header that other modules include.
-file(GLOB LIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# swarm_live: HTTP + WebSocket (Boost.Beast/Asio), missions, replay viewers, the cluster; one
+# folder per job (ARCHITECTURE.md section 1), the composition root and the roles at the top.
+# Beast, Asio and Boost.URL are compiled once, in boost_sources.cpp (separate compilation), and
+# stay out of every header that other modules include.
+file(GLOB_RECURSE LIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The build id (live/build_id.hpp) is written at every build, not at configure time.
 set(BUILD_ID_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
 add_custom_target(swarm_build_id
@@ -29,7 +30,8 @@ target_compile_definitions(swarm_live PUBLIC BOOST_BEAST_SEPARATE_COMPILATION
 # preset's -O1 (about 105 s of a clean CI build on 2 cores), and the tests spend little time in
 # them. Debug builds only: release keeps its optimisation everywhere.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
-  set_source_files_properties(websocket_session.cpp http_connection.cpp boost_sources.cpp
-                              foxglove_connection.cpp node_socket.cpp edge_socket.cpp
+  set_source_files_properties(transport/websocket_session.cpp transport/http_connection.cpp
+                              boost_sources.cpp foxglove/foxglove_connection.cpp
+                              native/node_socket.cpp cluster/edge_socket.cpp
                               PROPERTIES COMPILE_OPTIONS -O0)
 endif()

@@ -2,11 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "live/api_routes.hpp"
-#include "live/cluster_edge.hpp"
-#include "live/edge_socket.hpp"
-#include "live/foxglove_connection.hpp"
-#include "live/request_target.hpp"
+#include "live/api/api_routes.hpp"
+#include "live/cluster/cluster_edge.hpp"
+#include "live/cluster/edge_socket.hpp"
+#include "live/foxglove/foxglove_connection.hpp"
+#include "live/transport/request_target.hpp"
 
 namespace server {
 namespace {

@@ -10,14 +10,14 @@
 #include <thread>
 #include <vector>
 
-#include "live/cluster_edge.hpp"
-#include "live/cluster_node.hpp"
+#include "live/cluster/cluster_edge.hpp"
+#include "live/cluster/cluster_node.hpp"
 #include "live/edge_role.hpp"
-#include "live/http_connection.hpp"
 #include "live/hub.hpp"
-#include "live/listener.hpp"
 #include "live/node_role.hpp"
-#include "live/origin_policy.hpp"
+#include "live/transport/http_connection.hpp"
+#include "live/transport/listener.hpp"
+#include "live/transport/origin_policy.hpp"
 
 namespace server {
 

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "live/server_role.hpp"
-#include "live/tls_context.hpp"
+#include "live/transport/tls_context.hpp"
 
 namespace server {
 namespace {

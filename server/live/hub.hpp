@@ -11,13 +11,13 @@
 #include <string_view>
 
 #include "db/recorder.hpp"
+#include "live/api/metrics.hpp"
 #include "live/background_jobs.hpp"
-#include "live/connection_limits.hpp"
-#include "live/connection_set.hpp"
-#include "live/metrics.hpp"
-#include "live/mission_registry.hpp"
-#include "live/origin_policy.hpp"
+#include "live/missions/mission_registry.hpp"
 #include "live/server_options.hpp"
+#include "live/transport/connection_limits.hpp"
+#include "live/transport/connection_set.hpp"
+#include "live/transport/origin_policy.hpp"
 
 namespace boost::asio::ssl {
 class context;

@@ -1,8 +1,8 @@
 #include "live/node_role.hpp"
 
-#include "live/api_routes.hpp"
-#include "live/foxglove_connection.hpp"
-#include "live/node_socket.hpp"
+#include "live/api/api_routes.hpp"
+#include "live/foxglove/foxglove_connection.hpp"
+#include "live/native/node_socket.hpp"
 
 namespace server {
 namespace {

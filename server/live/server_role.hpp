@@ -13,8 +13,8 @@
 #include <string_view>
 
 #include "live/api_exchange.hpp"
-#include "live/connection_limits.hpp"
-#include "live/transport.hpp"
+#include "live/transport/connection_limits.hpp"
+#include "live/transport/transport.hpp"
 
 namespace server {
 

@@ -51,7 +51,11 @@ test('an exported one-minute session opens in @mcap/core, seeks by time and hold
     assert.match(response.headers.get('content-disposition'), /session-1\.mcap/);
     const live = await openMcap(new Uint8Array(await response.arrayBuffer()));
     assert.ok(live.statistics.messageCount > 180n);
+    // The pilot leaves, and the server has seen it go (a stop right after the close could come
+    // first) before it stops: the recording ends with a free seat.
     pilot.close();
+    const seated = async () => (await (await fetch(`${server.url}api/missions/1`)).json()).pilot;
+    while ((await seated()) !== null) await sleep(100);
   } finally {
     await server.stop();
   }

@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "live/cluster_subjects.hpp"
-#include "live/nats_link.hpp"
-#include "live/relayed_api.hpp"
-#include "live/relayed_foxglove.hpp"
+#include "live/cluster/cluster_subjects.hpp"
+#include "live/cluster/nats_link.hpp"
+#include "live/cluster/relayed_api.hpp"
+#include "live/cluster/relayed_foxglove.hpp"
 #include "server_process.hpp"
 
 using namespace server;

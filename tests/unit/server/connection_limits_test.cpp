@@ -1,4 +1,4 @@
-#include "live/connection_limits.hpp"
+#include "live/transport/connection_limits.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // judged by the period, and no burst after a long stall.
 #include <gtest/gtest.h>
 
-#include "live/drift_free_schedule.hpp"
+#include "live/missions/drift_free_schedule.hpp"
 
 using namespace std::chrono_literals;
 using server::DriftFreeSchedule;

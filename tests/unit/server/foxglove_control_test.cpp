@@ -1,6 +1,6 @@
 // A mission's native control messages as its Foxglove clients get them, and that each message is
 // translated once however many clients receive it.
-#include "live/foxglove_control.hpp"
+#include "live/foxglove/foxglove_control.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The /metrics histogram and its Prometheus text.
 #include <gtest/gtest.h>
 
-#include "live/metrics.hpp"
+#include "live/api/metrics.hpp"
 
 using namespace server;
 

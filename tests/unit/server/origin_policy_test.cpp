@@ -1,7 +1,7 @@
 // Which pages may open the WebSocket, and the one loopback test behind it.
 #include <gtest/gtest.h>
 
-#include "live/origin_policy.hpp"
+#include "live/transport/origin_policy.hpp"
 
 using namespace server;
 

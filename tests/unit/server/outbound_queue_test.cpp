@@ -1,7 +1,7 @@
 // A connection's send queue: control messages kept, only the newest frame.
 #include <gtest/gtest.h>
 
-#include "live/outbound_queue.hpp"
+#include "live/transport/outbound_queue.hpp"
 
 using namespace server;
 

@@ -1,5 +1,5 @@
 // The pilot seat's rules, without a socket: one pilot, an operator, hand-over by taking.
-#include "live/pilot_seat.hpp"
+#include "live/missions/pilot_seat.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 
 #include <chrono>
 
-#include "live/rate_limiter.hpp"
+#include "live/transport/rate_limiter.hpp"
 
 using namespace server;
 

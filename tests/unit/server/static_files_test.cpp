@@ -1,10 +1,10 @@
-#include "live/static_files.hpp"
+#include "live/transport/static_files.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "live/request_target.hpp"
+#include "live/transport/request_target.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;

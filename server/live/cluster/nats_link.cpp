@@ -1,0 +1,304 @@
+#include "live/cluster/nats_link.hpp"
+
+#include <nats/nats.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <iostream>
+#include <list>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "live/api/prometheus_text.hpp"
+
+namespace server {
+namespace {
+
+std::string status_text(natsStatus status) {
+    const char* last = nats_GetLastError(nullptr);
+    return std::string(natsStatus_GetText(status)) +
+           (last && *last ? std::string(": ") + last : "");
+}
+
+void check(natsStatus status, const char* what) {
+    if (status != NATS_OK)
+        throw std::runtime_error(std::string("NATS: ") + what + ": " + status_text(status));
+}
+
+const char* env(const char* name) {
+    const char* value = std::getenv(name);
+    return value && *value ? value : nullptr;
+}
+
+// Credentials belong in the environment: a URL is printed, logged and seen in `ps`.
+void refuse_credentials_in(const std::string& url) {
+    std::size_t start = 0;
+    while (start <= url.size()) {
+        const std::size_t end = std::min(url.find(',', start), url.size());
+        const std::string one = url.substr(start, end - start);
+        const std::size_t scheme = one.find("://");
+        if (one.empty() || scheme == std::string::npos || scheme == 0)
+            throw std::invalid_argument("--nats: '" + one + "' is not nats://HOST:PORT");
+        if (one.find('@', scheme) != std::string::npos)
+            throw std::invalid_argument(
+                "--nats: no credentials in the URL; set SWARMPILOT_NATS_TOKEN, or "
+                "SWARMPILOT_NATS_USER and SWARMPILOT_NATS_PASSWORD, or SWARMPILOT_NATS_CREDS");
+        start = end + 1;
+    }
+}
+
+void set_credentials(natsOptions* options) {
+    const char* user = env("SWARMPILOT_NATS_USER");
+    const char* password = env("SWARMPILOT_NATS_PASSWORD");
+    if ((user == nullptr) != (password == nullptr))
+        throw std::invalid_argument(
+            "SWARMPILOT_NATS_USER and SWARMPILOT_NATS_PASSWORD go together");
+    if (user)
+        check(natsOptions_SetUserInfo(options, user, password), "user and password");
+    if (const char* token = env("SWARMPILOT_NATS_TOKEN"))
+        check(natsOptions_SetToken(options, token), "token");
+    if (const char* creds = env("SWARMPILOT_NATS_CREDS"))
+        check(natsOptions_SetUserCredentialsFromFiles(options, creds, nullptr), "credentials file");
+}
+
+}  // namespace
+
+struct NatsLink::Impl {
+    struct Subscription {
+        Handler handler;
+        natsSubscription* sub = nullptr;
+    };
+
+    static void connected_cb(natsConnection* nc, void* closure) {
+        char url[256] = "";
+        natsConnection_GetConnectedUrl(nc, url, sizeof url);
+        auto* impl = static_cast<Impl*>(closure);
+        std::cerr << "swarmpilot: NATS connected to " << url << " as " << impl->name << "\n";
+        impl->on_connected();
+    }
+    static void disconnected_cb(natsConnection*, void* closure) {
+        if (!static_cast<Impl*>(closure)->closing)
+            std::cerr << "swarmpilot: NATS connection lost; reconnecting every 250 ms\n";
+    }
+    // Asynchronous errors (a slow consumer, a permission violation), at most one line a second.
+    static void error_cb(natsConnection*, natsSubscription*, natsStatus status, void* closure) {
+        auto* impl = static_cast<Impl*>(closure);
+        const auto now = std::chrono::steady_clock::now();
+        std::lock_guard lock(impl->mutex);
+        if (now - impl->last_error_report < std::chrono::seconds(1))
+            return;
+        impl->last_error_report = now;
+        std::cerr << "swarmpilot: NATS: " << natsStatus_GetText(status) << "\n";
+    }
+    static void message_cb(natsConnection*, natsSubscription*, natsMsg* msg, void* closure) {
+        const auto* s = static_cast<Subscription*>(closure);
+        const char* reply = natsMsg_GetReply(msg);
+        s->handler(natsMsg_GetSubject(msg),
+                   std::string_view(natsMsg_GetData(msg),
+                                    static_cast<std::size_t>(natsMsg_GetDataLength(msg))),
+                   reply ? reply : "");
+        natsMsg_Destroy(msg);
+    }
+
+    static void complete_cb(void* closure) {
+        auto* impl = static_cast<Impl*>(closure);
+        std::lock_guard lock(impl->mutex);
+        --impl->open_subscriptions;
+        impl->completed.notify_all();
+    }
+
+    // A handler may still be running when Unsubscribe returns: the completion callbacks say when
+    // the last one has.
+    ~Impl() {
+        closing = true;
+        if (connection) {
+            for (auto& s : subscriptions)
+                natsSubscription_Unsubscribe(s.sub);
+            std::unique_lock lock(mutex);
+            completed.wait_for(lock, std::chrono::seconds(5),
+                               [this] { return open_subscriptions == 0; });
+            lock.unlock();
+            natsConnection_Close(connection);
+            for (auto& s : subscriptions)
+                natsSubscription_Destroy(s.sub);
+            natsConnection_Destroy(connection);
+        }
+        if (options)
+            natsOptions_Destroy(options);
+    }
+
+    natsOptions* options = nullptr;
+    natsConnection* connection = nullptr;
+    std::string name;
+    std::function<void()> on_connected;
+    std::atomic<bool> closing{false};
+    std::chrono::steady_clock::time_point last_error_report;
+    std::mutex mutex;  // subscriptions, open_subscriptions
+    std::condition_variable completed;
+    std::list<Subscription> subscriptions;
+    int open_subscriptions = 0;
+};
+
+NatsLink::NatsLink(const std::string& url, const std::string& name,
+                   std::function<void()> on_connected)
+    : impl_(std::make_unique<Impl>()) {
+    refuse_credentials_in(url);
+    impl_->on_connected = std::move(on_connected);
+    impl_->name = name;
+    check(natsOptions_Create(&impl_->options), "options");
+    natsOptions* o = impl_->options;
+    check(natsOptions_SetURL(o, url.c_str()), "--nats");
+    check(natsOptions_SetName(o, name.c_str()), "name");
+    set_credentials(o);
+    check(natsOptions_SetMaxReconnect(o, -1), "reconnect");
+    check(natsOptions_SetReconnectWait(o, 250), "reconnect wait");
+    // A dead server is noticed within 2 s: pings every second, two unanswered.
+    check(natsOptions_SetPingInterval(o, 1000), "ping interval");
+    check(natsOptions_SetMaxPingsOut(o, 2), "pings out");
+    // While disconnected, publishes fail at once rather than pile up stale frames.
+    check(natsOptions_SetReconnectBufSize(o, 64 * 1024), "reconnect buffer");
+    check(natsOptions_SetReconnectedCB(o, &Impl::connected_cb, impl_.get()), "reconnected");
+    check(natsOptions_SetDisconnectedCB(o, &Impl::disconnected_cb, impl_.get()), "disconnected");
+    check(natsOptions_SetErrorHandler(o, &Impl::error_cb, impl_.get()), "errors");
+}
+
+NatsLink::~NatsLink() = default;
+
+// A server that is not up yet is waited for in the background; any other failure (credentials
+// refused, a TLS mismatch) is a mistake in the set-up, and said at once.
+void NatsLink::start() {
+    natsStatus status = natsConnection_Connect(&impl_->connection, impl_->options);
+    if (status == NATS_NO_SERVER) {
+        check(natsOptions_SetRetryOnFailedConnect(impl_->options, true, &Impl::connected_cb,
+                                                  impl_.get()),
+              "connect retry");
+        status = natsConnection_Connect(&impl_->connection, impl_->options);
+    }
+    if (status == NATS_OK)
+        return Impl::connected_cb(impl_->connection, impl_.get());
+    if (status == NATS_NOT_YET_CONNECTED) {
+        std::cerr << "swarmpilot: NATS does not answer yet; connecting in the background\n";
+        return;
+    }
+    check(status, "connect");
+}
+
+void NatsLink::subscribe(const std::string& subject, Handler handler) {
+    std::lock_guard lock(impl_->mutex);
+    auto& s = impl_->subscriptions.emplace_back();
+    s.handler = std::move(handler);
+    check(
+        natsConnection_Subscribe(&s.sub, impl_->connection, subject.c_str(), &Impl::message_cb, &s),
+        subject.c_str());
+    check(natsSubscription_SetOnCompleteCB(s.sub, &Impl::complete_cb, impl_.get()),
+          subject.c_str());
+    ++impl_->open_subscriptions;
+}
+
+bool NatsLink::publish(const std::string& subject, std::string_view data,
+                       const std::string& reply) {
+    const auto size = static_cast<int>(data.size());
+    if (reply.empty())
+        return natsConnection_Publish(impl_->connection, subject.c_str(), data.data(), size) ==
+               NATS_OK;
+    return natsConnection_PublishRequest(impl_->connection, subject.c_str(), reply.c_str(),
+                                         data.data(), size) == NATS_OK;
+}
+
+bool NatsLink::request_parts(const std::string& subject, std::string_view data, int timeout_ms,
+                             const std::function<bool(std::string_view)>& part) {
+    natsInbox* inbox = nullptr;
+    natsSubscription* inbox_sub = nullptr;
+    bool answered = natsInbox_Create(&inbox) == NATS_OK &&
+                    natsConnection_SubscribeSync(&inbox_sub, impl_->connection, inbox) == NATS_OK;
+    // A long answer arrives faster than it is stored: let the parts wait here, not be dropped.
+    answered =
+        answered && natsSubscription_SetPendingLimits(inbox_sub, 1 << 16, 1 << 30) == NATS_OK;
+    answered = answered &&
+               natsConnection_PublishRequest(impl_->connection, subject.c_str(), inbox, data.data(),
+                                             static_cast<int>(data.size())) == NATS_OK;
+    for (bool more = answered; more;) {
+        natsMsg* message = nullptr;
+        if (natsSubscription_NextMsg(&message, inbox_sub, timeout_ms) != NATS_OK) {
+            answered = false;
+            break;
+        }
+        more = part(std::string_view(natsMsg_GetData(message),
+                                     static_cast<std::size_t>(natsMsg_GetDataLength(message))));
+        natsMsg_Destroy(message);
+    }
+    natsSubscription_Destroy(inbox_sub);
+    natsInbox_Destroy(inbox);
+    return answered;
+}
+
+bool NatsLink::connected() const {
+    return impl_->connection &&
+           natsConnection_Status(impl_->connection) == NATS_CONN_STATUS_CONNECTED;
+}
+
+NatsCounts NatsLink::counts() const {
+    NatsCounts c;
+    natsStatistics* stats = nullptr;
+    if (!impl_->connection || natsStatistics_Create(&stats) != NATS_OK)
+        return c;
+    if (natsConnection_GetStats(impl_->connection, stats) == NATS_OK) {
+        natsStatistics_GetCounts(stats, &c.messages_in, &c.bytes_in, &c.messages_out, &c.bytes_out,
+                                 &c.reconnects);
+    }
+    natsStatistics_Destroy(stats);
+    return c;
+}
+
+std::string nats_metrics_text(const NatsLink& link, std::string_view role) {
+    const NatsCounts c = link.counts();
+    const std::string label = "{role=\"" + std::string(role) + "\"}";
+    std::ostringstream text;
+    const auto line = [&](const char* name, const char* type, const char* help,
+                          std::uint64_t value) {
+        prometheus::family(text, name, type, help);
+        prometheus::sample(text, name + label, value);
+    };
+    line("swarmpilot_nats_connected", "gauge", "1 while the NATS connection is up",
+         link.connected() ? 1 : 0);
+    line("swarmpilot_nats_messages_in_total", "counter", "NATS messages received", c.messages_in);
+    line("swarmpilot_nats_bytes_in_total", "counter", "NATS payload bytes received", c.bytes_in);
+    line("swarmpilot_nats_messages_out_total", "counter", "NATS messages sent", c.messages_out);
+    line("swarmpilot_nats_bytes_out_total", "counter", "NATS payload bytes sent", c.bytes_out);
+    line("swarmpilot_nats_reconnects_total", "counter", "NATS reconnections", c.reconnects);
+    return text.str();
+}
+
+std::optional<std::string> cluster_name_problem(std::string_view name) {
+    if (name.empty() || name.size() > 64)
+        return "must be 1 to 64 characters";
+    for (const char c : name) {
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                        (c >= '0' && c <= '9') || c == '_' || c == '-';
+        if (!ok)
+            return std::string("'") + c + "' is not one of A-Z a-z 0-9 _ -";
+    }
+    return std::nullopt;
+}
+
+std::optional<std::string> advertised_url_problem(std::string_view url) {
+    if (url.size() > 256)
+        return "longer than 256 characters";
+    const std::size_t scheme = url.starts_with("https://") ? 8 : url.starts_with("http://") ? 7 : 0;
+    if (scheme == 0)
+        return "must start with http:// or https://";
+    if (url.size() == scheme || url[scheme] == '/' || url[scheme] == ':')
+        return "has no host";
+    for (const char c : url) {
+        if (c <= ' ' || c > '~' || std::string_view("?#@\\\"<>").find(c) != std::string_view::npos)
+            return std::string("'") + c + "' has no place in it";
+    }
+    if (!url.ends_with('/'))
+        return "must end in /";
+    return std::nullopt;
+}
+
+}  // namespace server

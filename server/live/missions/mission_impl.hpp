@@ -1,0 +1,439 @@
+#pragma once
+// The inside of a Mission (mission.hpp), for mission.cpp (its life: recording, ticking, sending,
+// members) and mission_rules.cpp (what each member's message does). Private to those two; Asio
+// stays in server .cpp files and this header.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "db/keyframe.hpp"
+#include "db/recorder.hpp"
+#include "live/build_id.hpp"
+#include "live/missions/drift_free_schedule.hpp"
+#include "live/missions/mission.hpp"
+#include "live/missions/pilot_seat.hpp"
+#include "live/wall_clock.hpp"
+#include "proto/frame.hpp"
+#include "sim/simulation.hpp"
+#include "sim/worker_pool.hpp"
+
+namespace server {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+inline nlohmann::json optional_id(std::optional<std::int64_t> id) {
+    return id ? nlohmann::json(*id) : nlohmann::json(nullptr);
+}
+
+// What the operator sees of one tick: the frame and the telemetry of the robots someone focuses,
+// which a delayed downlink brings back together.
+struct Picture {
+    LiveFrame frame;
+    std::map<std::int64_t, SharedBytes> telemetry;
+};
+
+struct Mission::Impl : std::enable_shared_from_this<Impl> {
+    Impl(asio::io_context& io, MissionConfig c, ServerMetrics& m)
+        : strand(asio::make_strand(io)),
+          timer(strand),
+          config(std::move(c)),
+          metrics(m),
+          schedule_times(std::chrono::duration_cast<Clock::duration>(
+              std::chrono::duration<double>(config.scenario.dt))),
+          tick_seconds(tick_duration_buckets()) {
+        // 1/dt to a millionth: dt = 0.0333333333333333 is meant as 30 Hz.
+        info = {config.id, config.name, config.scenario.name,
+                std::round(1e6 / config.scenario.dt) / 1e6};
+        if (config.sim_threads > 1)
+            pool = std::make_unique<sim::WorkerPool>(config.sim_threads);
+        make_simulation();
+        begin_session();
+        publish_frame();
+        update_status();
+    }
+
+    // --- recording ---------------------------------------------------------------------------
+
+    void begin_session() {
+        if (!config.recorder)
+            return;
+        session = config.recorder->begin_session({config.name, config.scenario.source_json,
+                                                  config.scenario.seed, std::string(build_id()),
+                                                  info.tick_hz, config.scenario.swarm.count});
+        session_open = true;
+        keyframe_due = true;
+        record_tick();
+    }
+
+    void end_session(const std::string& reason) {
+        if (!config.recorder || !session_open)
+            return;
+        config.recorder->end_session(session, reason);
+        session_open = false;
+    }
+
+    // The hash of every tick; a keyframe when one is due and the recorder is not behind (else it
+    // stays due and is offered again next tick).
+    void record_tick() {
+        if (!config.recorder)
+            return;
+        const auto tick = simulation->tick();
+        config.recorder->hash(session, tick, simulation->state_hash());
+        if (tick % static_cast<std::uint64_t>(config.keyframe_every_ticks) == 0)
+            keyframe_due = true;
+        if (keyframe_due)
+            keyframe_due =
+                !config.recorder->keyframe(session, tick, db::encode_keyframe(simulation->state()));
+    }
+
+    // What changes nothing in the simulation; the state-changing inputs have typed calls.
+    void record_event(const std::string& kind, const json& fields) {
+        if (config.recorder)
+            config.recorder->event(session, simulation->tick(), kind, fields.dump());
+    }
+
+    void record_action(db::MissionAction action, std::int64_t by) {
+        if (config.recorder)
+            config.recorder->mission_action(session, simulation->tick(), action, by);
+    }
+
+    // --- ticking -----------------------------------------------------------------------------
+
+    void make_simulation() {
+        sim::SimulationOptions options;
+        if (pool)
+            options.parallel_for = pool->parallel_for();
+        simulation = std::make_unique<sim::Simulation>(config.scenario, options);
+        downlink.clear();
+        pending = {};
+        group_tick.reset();
+    }
+
+    void schedule() {
+        timer.expires_at(schedule_times.next());
+        timer.async_wait([self = shared_from_this(), generation = generation](auto ec) {
+            if (ec || self->stopped || generation != self->generation)
+                return;
+            self->tick();
+        });
+    }
+
+    void restart_schedule() {
+        ++generation;  // a wait already due from before pause/resume must not tick twice
+        schedule_times.restart(Clock::now());
+        schedule();
+    }
+
+    void tick() {
+        const auto began = Clock::now();
+        if (schedule_times.late(began))
+            ticks_late.fetch_add(1, std::memory_order_relaxed);
+        schedule_times.catch_up(began);
+        simulation->step(pending);
+        pending = {};
+        record_tick();
+        ticks.fetch_add(1, std::memory_order_relaxed);
+        publish_frame();
+        broadcast_frame();
+        if (presence_dirty)
+            broadcast_presence();
+        update_status();
+        tick_seconds.observe(std::chrono::duration<double>(Clock::now() - began).count());
+        schedule();
+    }
+
+    // --- sending -----------------------------------------------------------------------------
+
+    void publish_frame() {
+        auto state = std::make_shared<proto::StateFrame>(
+            proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused));
+        state->sent_at = unix_now();
+        auto bytes = std::make_shared<std::string>();
+        proto::encode_frame(*state, *bytes);
+        Picture fresh{{std::move(state), std::move(bytes),
+                       foxglove_members > 0 ? make_foxglove_tick() : nullptr},
+                      watched_telemetry()};
+        Picture shown = downlink_picture(std::move(fresh));
+        last = std::move(shown.frame);
+        last_telemetry = std::move(shown.telemetry);
+    }
+
+    // The `robot` message of each robot someone focuses, once per robot, of this tick.
+    std::map<std::int64_t, SharedBytes> watched_telemetry() const {
+        std::map<std::int64_t, SharedBytes> telemetry;
+        for (const auto& member : members) {
+            if (member.focus && !telemetry.contains(*member.focus))
+                telemetry.emplace(*member.focus, make_shared_bytes(focus_telemetry(*member.focus)));
+        }
+        return telemetry;
+    }
+
+    std::string focus_telemetry(std::int64_t robot) const {
+        return proto::make_robot_telemetry(
+            proto::robot_telemetry(*simulation, static_cast<std::size_t>(robot)));
+    }
+
+    // What the viewers see: the newest picture, or with a delayed downlink (control.link.downlink)
+    // the newest the radio has brought back by now; the pictures on their way wait in `downlink`.
+    // A paused mission shows its newest: the radio does not pause with it.
+    Picture downlink_picture(Picture fresh) {
+        if (!downlink_delays()) {
+            downlink.clear();
+            return fresh;
+        }
+        downlink.push_back(std::move(fresh));
+        const std::uint64_t seen = simulation->radio()->seen_tick(simulation->tick());
+        while (downlink.size() > 1 && downlink.front().frame.state->tick < seen)
+            downlink.pop_front();
+        return downlink.front();
+    }
+
+    bool downlink_delays() const { return simulation->radio() && !paused; }
+
+    // The largest group is recomputed every kGroupEveryTicks ticks: at 10,000 robots it costs
+    // 4-5 ms, too much for every tick. The sample says which tick its value is of.
+    static constexpr std::uint64_t kGroupEveryTicks = 10;
+
+    std::shared_ptr<const FoxgloveTick> make_foxglove_tick() {
+        auto extras = std::make_shared<FoxgloveTick>();
+        proto::foxglove::pack_robot_points(*simulation, extras->points);
+        const auto tick = simulation->tick();
+        const bool due = !group_tick || tick - *group_tick >= kGroupEveryTicks;
+        extras->sample = proto::foxglove::swarm_sample(
+            *simulation, due ? std::nullopt : std::optional<double>(group_fraction));
+        if (due) {
+            group_tick = tick;
+            group_fraction = extras->sample.largest_group_fraction;
+        }
+        extras->sample.largest_group_tick = *group_tick;
+        extras->sample.pilot = seat.pilot();
+        extras->sample.paused = paused;
+        return extras;
+    }
+
+    // The latest frame as `to` wants it: whole, or through its view. A relayed member's frames
+    // go through the relay.
+    void send_frame(const MissionMember& to) {
+        if (to.relayed)
+            return;
+        auto client = to.client.lock();
+        if (client && to.view)
+            client->send_view_frame(last, *to.view);
+        else if (client)
+            client->send_frame(last);
+    }
+
+    void broadcast_frame() {
+        for (const auto& member : members) {
+            send_frame(member);
+            if (member.focus)
+                send_telemetry(member);
+        }
+        if (relay && relayed_members > 0)
+            relay->relay_frame(last);
+    }
+
+    // The focused robot as of the frame shown. Through a delayed downlink, a robot focused since
+    // that picture was taken is told of when a picture with it arrives.
+    void send_telemetry(const MissionMember& to) {
+        auto client = to.client.lock();
+        if (!client)
+            return;
+        if (const auto it = last_telemetry.find(*to.focus); it != last_telemetry.end())
+            client->send_control(it->second);
+        else if (!downlink_delays())
+            client->send_control(make_shared_bytes(focus_telemetry(*to.focus)));
+    }
+
+    void broadcast_control(const std::string& text) {
+        const SharedBytes message = make_shared_bytes(text);
+        for (const auto& member : members) {
+            auto client = member.client.lock();
+            if (client && !member.relayed)
+                client->send_control(message);
+        }
+        if (relay && relayed_members > 0)
+            relay->relay_broadcast(message);
+    }
+
+    void broadcast_presence() {
+        presence_dirty = false;
+        std::vector<proto::ClientInfo> clients;
+        clients.reserve(members.size());
+        for (const auto& m : members)
+            clients.push_back({m.id, m.name, m.role});
+        broadcast_control(proto::make_presence(clients, seat.pilot()));
+    }
+
+    // Presence goes out with the next tick, so that a crowd joining at once costs one message a
+    // tick rather than one per join; a paused mission has no ticks and sends it at once.
+    void presence_changed() {
+        presence_dirty = true;
+        if (paused)
+            broadcast_presence();
+    }
+
+    void announce(const std::string& kind, const json& fields) {
+        broadcast_control(proto::make_event(kind, simulation->tick(), fields));
+    }
+
+    void event(const std::string& kind, const json& fields) {
+        record_event(kind, fields);
+        announce(kind, fields);
+    }
+
+    MissionMember* find(std::int64_t id) {
+        for (auto& m : members) {
+            if (m.id == id)
+                return &m;
+        }
+        return nullptr;
+    }
+
+    void reply(const MissionMember& to, const std::string& text) {
+        if (auto client = to.client.lock())
+            client->send_control(make_shared_bytes(text));
+    }
+
+    void refuse(const MissionMember& to, proto::ErrorCode code, const std::string& message,
+                std::optional<std::int64_t> ref_seq = std::nullopt) {
+        metrics.count_rejection(code);
+        reply(to, proto::make_error_message(code, message, ref_seq));
+    }
+
+    void update_status() {
+        std::lock_guard lock(status_mutex);
+        status.info = info;
+        status.seed = config.scenario.seed;
+        status.session = session;
+        status.tick = simulation->tick();
+        status.time = simulation->time();
+        status.paused = paused;
+        status.robots = simulation->robots().size();
+        status.clients = members.size();
+        status.pilot = seat.pilot();
+    }
+
+    // --- members -----------------------------------------------------------------------------
+
+    void join(MissionMember member) {
+        members.push_back(member);
+        if (member.foxglove && foxglove_members++ == 0)
+            last.foxglove = make_foxglove_tick();
+        relayed_members += member.relayed ? 1 : 0;
+        record_event("join", {{"client", member.id},
+                              {"name", member.name},
+                              {"role", proto::role_name(member.role)}});
+        reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
+        // The link panel's last change, which the scenario the console reads does not show.
+        if (const sim::RadioLink* radio = simulation->radio()) {
+            reply(member,
+                  proto::make_event("link_conditions", simulation->tick(),
+                                    json::parse(sim::link_conditions_json(radio->conditions()))));
+        }
+        send_frame(member);
+        if (member.relayed && relay)
+            relay->relay_frame(last);  // the newest frame again, for a paused mission too
+        presence_changed();
+        update_status();
+    }
+
+    void leave(std::int64_t id) {
+        std::erase_if(members, [&](const MissionMember& m) {
+            if (m.id != id)
+                return false;
+            foxglove_members -= m.foxglove ? 1 : 0;
+            relayed_members -= m.relayed ? 1 : 0;
+            return true;
+        });
+        record_event("leave", {{"client", id}});
+        if (seat.leave(id)) {
+            event("release_control", {{"previous", id}, {"reason", "disconnected"}});
+        }
+        presence_changed();
+        update_status();
+    }
+
+    // --- what members ask --------------------------------------------------------------------
+
+    bool require_pilot(const MissionMember& m, const char* what,
+                       std::optional<std::int64_t> ref_seq = std::nullopt) {
+        if (seat.may_steer(m.id))
+            return true;
+        refuse(m, proto::ErrorCode::forbidden,
+               std::string(what) + ": only the pilot may do this; an operator sends take_control",
+               ref_seq);
+        return false;
+    }
+
+    // The command rules, one per message (mission_rules.cpp).
+    void on(MissionMember& m, const proto::Command& c);
+    void teleop(MissionMember& m, const proto::Command& c);
+    void on(MissionMember& m, const proto::TakeControl&);
+    void on(MissionMember& m, const proto::ReleaseControl&);
+    void on(MissionMember& m, const proto::SetLinks& links);
+    void on(MissionMember& m, const proto::SetLinkConditions& change);
+    void on(MissionMember& m, const proto::GoTo& g);
+    void on(MissionMember& m, const proto::MissionAction& a);
+    void on(MissionMember& m, const proto::Focus& f);
+    void on(MissionMember& m, const proto::View& v);
+
+    template <class Other>
+    void on(MissionMember& m, const Other&) {
+        refuse(m, proto::ErrorCode::forbidden, "this message is not for a live mission");
+    }
+
+    // Outside the tick (paused, or a reset): a frame now, so that viewers see the change.
+    void show_now() {
+        publish_frame();
+        broadcast_frame();
+        if (presence_dirty)
+            broadcast_presence();
+        update_status();
+    }
+
+    asio::strand<asio::io_context::executor_type> strand;
+    asio::steady_timer timer;
+    MissionConfig config;
+    ServerMetrics& metrics;
+    proto::MissionInfo info;
+
+    std::unique_ptr<sim::WorkerPool> pool;
+    std::unique_ptr<sim::Simulation> simulation;
+    sim::ManualCommand pending;  // what the next tick applies
+    std::vector<MissionMember> members;
+    PilotSeat seat;
+    LiveFrame last;  // the latest frame, with its bytes and Foxglove extras
+    std::map<std::int64_t, SharedBytes> last_telemetry;  // `last`'s tick: the focused robots
+    std::deque<Picture> downlink;  // pictures still on their way to the viewers, oldest first
+    int foxglove_members = 0;      // members that want LiveFrame::foxglove
+    int relayed_members = 0;       // members served through `relay`
+    std::shared_ptr<MissionRelay> relay;
+    std::optional<std::uint64_t> group_tick;  // when group_fraction was computed
+    double group_fraction = 0;
+    bool presence_dirty = false;
+    std::int64_t session = 0;
+    bool session_open = false;
+    bool keyframe_due = false;
+    bool paused = false;
+    bool stopped = false;
+    DriftFreeSchedule schedule_times;  // the tick timer's expiries
+    std::uint64_t generation = 0;
+
+    Histogram tick_seconds;
+    std::atomic<std::uint64_t> ticks{0}, ticks_late{0};
+    mutable std::mutex status_mutex;
+    MissionStatus status;
+};
+
+}  // namespace server

@@ -1,0 +1,104 @@
+#include "live/native/native_session.hpp"
+
+#include "db/session_store.hpp"
+#include "live/missions/replay_viewer.hpp"
+#include "live/operator_access.hpp"
+
+namespace server {
+
+NativeSession::NativeSession(Hub& hub, std::int64_t client_id, std::weak_ptr<MissionClient> client,
+                             std::function<void(SharedBytes)> reply,
+                             std::function<void(proto::Role)> greeted, bool relayed)
+    : hub_(hub),
+      id_(client_id),
+      client_(std::move(client)),
+      reply_(std::move(reply)),
+      greeted_(std::move(greeted)),
+      relayed_(relayed),
+      front_{[this](proto::ErrorCode code, const std::string& why,
+                    std::optional<std::int64_t> seq) { refuse(code, why, seq); },
+             [this](SharedBytes message) { reply_(std::move(message)); },
+             [this](const proto::Hello& hello, std::string_view) { on_hello(hello); }} {}
+
+NativeSession::~NativeSession() {
+    if (mission_)
+        mission_->leave(id_);
+}
+
+void NativeSession::refuse(proto::ErrorCode code, const std::string& message,
+                           std::optional<std::int64_t> ref_seq) {
+    hub_.metrics().count_rejection(code);
+    reply_(make_shared_bytes(proto::make_error_message(code, message, ref_seq)));
+}
+
+void NativeSession::on_text(std::string_view text) {
+    auto parsed = pre_dispatch(text, greeted(), front_);
+    if (!parsed)
+        return;
+    auto& message = *parsed;
+    if (auto* control = std::get_if<proto::ReplayControl>(&message)) {
+        if (!replay_) {
+            return refuse(proto::ErrorCode::forbidden,
+                          "replay: this connection watches a live mission, not a recording");
+        }
+        return replay_->control(*control);
+    }
+    if (auto* focus = std::get_if<proto::Focus>(&message); focus && replay_)
+        return replay_->focus(*focus);
+    if (auto* view = std::get_if<proto::View>(&message); view && replay_)
+        return replay_->view(*view);
+    if (replay_) {
+        return refuse(
+            proto::ErrorCode::forbidden,
+            "this connection watches a recording; only replay, focus, view and ping apply");
+    }
+    mission_->receive(id_, std::move(message));
+}
+
+void NativeSession::on_hello(const proto::Hello& hello) {
+    if (greeted())
+        return refuse(proto::ErrorCode::bad_value, "hello: already sent on this connection");
+    const bool in_cluster = !hub_.options().nats_url.empty();
+    if (hello.node && (!in_cluster || *hello.node != hub_.options().cluster_name)) {
+        return refuse(proto::ErrorCode::not_found,
+                      !in_cluster ? "hello.node: this server is not part of a cluster"
+                                  : "hello.node: this is node " + hub_.options().cluster_name);
+    }
+    if (hello.replay)
+        return open_replay(*hello.replay);
+    if (hello.role == proto::Role::operator_ &&
+        !is_operator_token(hub_, hello.token.value_or(""), TokenVia::native)) {
+        return refuse(proto::ErrorCode::forbidden, "hello.token: not the operator token");
+    }
+    auto mission = mission_asked(hub_, hello.mission);
+    if (!mission) {
+        return refuse(proto::ErrorCode::not_found,
+                      "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
+    }
+    const bool operator_role = hello.role == proto::Role::operator_;
+    const std::string name = hello.name.value_or(
+        std::string(operator_role ? "operator " : "observer ") + std::to_string(id_));
+    greeted_(hello.role);
+    mission_ = std::move(mission);
+    MissionMember member{id_, name, hello.role, client_, std::nullopt, std::nullopt, false};
+    member.relayed = relayed_;
+    mission_->join(std::move(member));
+}
+
+void NativeSession::open_replay(std::int64_t session) {
+    bool exists = false;
+    try {
+        exists = db::SessionStore(hub_.options().db_path).find(session).has_value();
+    } catch (const std::exception&) {
+        exists = false;  // an unreadable store has no session to show
+    }
+    if (!exists) {
+        return refuse(proto::ErrorCode::not_found,
+                      "hello.replay: no recorded session " + std::to_string(session));
+    }
+    greeted_(proto::Role::replay);
+    replay_ =
+        std::make_unique<ReplayViewer>(hub_.jobs(), hub_.options().db_path, session, id_, client_);
+}
+
+}  // namespace server

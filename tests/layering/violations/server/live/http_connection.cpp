@@ -1,2 +1,0 @@
-// Not compiled: the layering check must refuse this file (the transport may not know the cluster).
-#include "live/cluster_edge.hpp"

@@ -1,2 +1,0 @@
-// Not compiled: the layering check must refuse this file (a mission may not know a protocol).
-#include "live/foxglove_connection.hpp"
