@@ -81,12 +81,13 @@ add_test(NAME layering.module_boundaries
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.module_boundaries PROPERTIES LABELS unit)
 # ... and the check itself catches what it must: a tree that breaks the server's boundaries (review
-# with Beast, live with the CLI, a transport file with the cluster, a mission file with Foxglove).
+# with Beast, live with the CLI, the CLI with the shared context, a transport file with the cluster,
+# a mission file with Foxglove).
 add_test(NAME layering.violations_are_caught
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/violations -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(layering.violations_are_caught PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/.*transport/http_connection.cpp.*server/live/transport must not use live/cluster/.*missions/mission_rules.cpp.*server/live/missions must not use live/foxglove/")
+  PASS_REGULAR_EXPRESSION "uses_beast.cpp.*server/review must not use boost/.*uses_cli.cpp.*server/live must not use cli/.*cli/uses_hub.cpp.*server/cli must not use live/hub.*transport/http_connection.cpp.*server/live/transport must not use live/cluster/.*missions/mission_rules.cpp.*server/live/missions must not use live/foxglove/")
 
 # Browser end-to-end tests: node's test runner driving Debian's Chromium with playwright-core.
 find_program(NODE_EXECUTABLE node REQUIRED)

@@ -12,10 +12,8 @@
 #include "cli/number_option.hpp"
 #include "db/database.hpp"
 #include "db/schema.hpp"
-#include "live/cluster/nats_link.hpp"
 #include "live/http_server.hpp"
-#include "live/operator_token.hpp"
-#include "live/transport/origin_policy.hpp"
+#include "live/option_checks.hpp"
 #include "sim/scenario.hpp"
 
 namespace server {
@@ -40,8 +38,8 @@ ChosenToken choose_token(const std::string& given) {
             chosen = {env, "SWARMPILOT_OPERATOR_TOKEN"};
     }
     if (chosen.token.empty())
-        return {generate_operator_token(), ""};
-    if (const auto problem = operator_token_problem(chosen.token)) {
+        return {option_checks::new_operator_token(), ""};
+    if (const auto problem = option_checks::operator_token(chosen.token)) {
         std::cerr << "swarmpilot serve: " << chosen.source << ": " << *problem << "\n";
         return {"", chosen.source};
     }
@@ -89,7 +87,8 @@ std::string default_cluster_name() {
 
 CLI::Validator cluster_name_validator() {
     return CLI::Validator(
-        [](const std::string& name) { return cluster_name_problem(name).value_or(""); }, "NAME");
+        [](const std::string& name) { return option_checks::cluster_name(name).value_or(""); },
+        "NAME");
 }
 
 // --advertise: a URL, given a final "/" when it lacks one.
@@ -98,13 +97,13 @@ CLI::Validator advertised_url_validator() {
         [](std::string& url) {
             if (!url.empty() && !url.ends_with('/'))
                 url += '/';
-            return advertised_url_problem(url).value_or("");
+            return option_checks::advertised_url(url).value_or("");
         },
         "URL");
 }
 
 void warn_beyond_loopback(const ServerOptions& options, std::uint16_t port) {
-    if (is_loopback_host(options.host))
+    if (option_checks::is_loopback_host(options.host))
         return;
     if (options.tls_cert.empty()) {
         std::cout << "warning: listening beyond loopback without TLS: the operator token and "
@@ -209,7 +208,7 @@ void add_socket_options(CLI::App* cmd, ServerOptions& o) {
                     "A further web origin allowed to connect, e.g. http://console.example:8080 "
                     "(loopback and the server's own origin always are)")
         ->check(CLI::Validator(
-            [](const std::string& origin) { return origin_problem(origin).value_or(""); },
+            [](const std::string& origin) { return option_checks::origin(origin).value_or(""); },
             "ORIGIN"));
     auto* cert = cmd->add_option("--tls-cert", o.tls_cert,
                                  "Serve https:// and wss:// (TLS 1.2+) with this certificate "

@@ -14,6 +14,10 @@ struct ApiRequest {
     std::string body;
     std::string authorization;  // the Authorization header, "" when absent
     std::string origin;         // the Origin header, "" when absent
+    std::string address;        // the client's IP as the server saw it
+
+    // GET or HEAD: a question that changes nothing.
+    bool is_read() const { return method == "GET" || method == "HEAD"; }
 };
 
 struct ApiReply {

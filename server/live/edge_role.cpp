@@ -11,10 +11,6 @@
 namespace server {
 namespace {
 
-bool is_read(const ApiRequest& request) {
-    return request.method == "GET" || request.method == "HEAD";
-}
-
 class EdgeRole : public ServerRole {
 public:
     explicit EdgeRole(std::shared_ptr<ClusterEdge> edge) : edge_(std::move(edge)) {}
@@ -49,7 +45,7 @@ public:
     std::optional<ApiJob> answer_later(const ApiRequest& request, Hub&) override {
         const std::string path = path_of(request.target);
         const bool sessions = path == "/api/sessions" || path.starts_with("/api/sessions/");
-        if (!is_read(request)) {
+        if (!request.is_read()) {
             if (sessions)
                 return [] { return api_method_not_allowed("GET, HEAD"); };
             return std::nullopt;
@@ -62,12 +58,12 @@ public:
     std::optional<ApiReply> answer(const ApiRequest& request, Hub& hub) override {
         const std::string path = path_of(request.target);
         if (path == "/api/missions") {
-            if (!is_read(request))
+            if (!request.is_read())
                 return api_error(405, "an edge creates no mission; POST /api/missions to a node");
             return api_json(200, edge_->missions_json());
         }
         if (path == "/api/edges") {
-            if (!is_read(request))
+            if (!request.is_read())
                 return api_method_not_allowed("GET, HEAD");
             return api_json(200, edge_->edges_json());
         }

@@ -58,7 +58,7 @@ struct HttpServer::Impl {
             hub->set_role(make_edge_role(std::move(edge)));
             return;
         }
-        hub->set_role(make_node_role());
+        hub->set_role(make_node_role(console_url(options, listener.port())));
         hub->missions().create(sim::load_scenario(options.scenario), "", false);
         if (!options.nats_url.empty()) {
             node = std::make_unique<ClusterNode>(io, hub, options.nats_url, options.cluster_name);

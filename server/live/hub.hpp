@@ -15,6 +15,7 @@
 #include "live/background_jobs.hpp"
 #include "live/missions/mission_registry.hpp"
 #include "live/server_options.hpp"
+#include "live/token_throttle.hpp"
 #include "live/transport/connection_limits.hpp"
 #include "live/transport/connection_set.hpp"
 #include "live/transport/origin_policy.hpp"
@@ -47,6 +48,8 @@ public:
     void forget(std::int64_t client) { connections_.remove(client); }
     MissionRegistry& missions() { return missions_; }
     BackgroundJobs& jobs() { return jobs_; }
+    // Who has been guessing the operator token (operator_access.hpp asks it).
+    TokenThrottle& token_throttle() { return token_throttle_; }
     ConnectionLimits& limits() { return limits_; }
     // The TLS settings when the server speaks TLS (--tls-cert), else null.
     boost::asio::ssl::context* tls() const { return tls_.get(); }
@@ -83,6 +86,7 @@ private:
     ConnectionSet connections_;
     ConnectionLimits limits_;
     BackgroundJobs jobs_;
+    TokenThrottle token_throttle_;
     std::atomic<std::int64_t> next_client_id_{1};
 };
 

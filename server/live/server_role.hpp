@@ -28,6 +28,7 @@ struct FoxgloveAsk {
     std::optional<std::string> mission;  // ?mission=ID; nullopt: the default mission
     std::optional<std::string> token;    // ?token=T; nullopt: an observer
     std::optional<std::string> node;     // ?node=NAME, on an edge where mission ids repeat
+    std::string address;                 // the client's IP, for the token throttle
 };
 
 // The answer to a Foxglove upgrade: refused (`serve` empty) with an HTTP status and the reason

@@ -145,7 +145,21 @@ export async function startNats() {
   };
 }
 
-export async function launchBrowser(extraArgs = []) {
+// What a page must never show in normal use: a console error, an uncaught exception, a request
+// that failed or was refused (HTTP 400 and above). Each is noted with the page it happened on.
+function watchForProblems(page, problems) {
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error on ${page.url()}: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`uncaught on ${page.url()}: ${e.message}`));
+  page.on('requestfailed', (r) => {
+    // A request the page itself gave up (it navigated, closed or aborted a fetch) is no fault.
+    if (r.failure()?.errorText !== 'net::ERR_ABORTED') problems.push(`request failed: ${r.method()} ${r.url()}: ${r.failure()?.errorText}`);
+  });
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.request().method()} ${r.url()}`); });
+}
+
+// Debian's Chromium. close() fails the test when any page of it had a problem (watchForProblems)
+// that `allow` (regular expressions) does not expect: a test that provokes an error says which.
+export async function launchBrowser(extraArgs = [], { allow = [] } = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'swarmpilot-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: '/usr/bin/chromium',
@@ -157,11 +171,17 @@ export async function launchBrowser(extraArgs = []) {
       ...extraArgs,
     ],
   });
+  const problems = [];
+  context.pages().forEach((page) => watchForProblems(page, problems));
+  context.on('page', (page) => watchForProblems(page, problems));
   return {
     context,
+    problems,
     async close() {
       await context.close();
       rmSync(profile, { recursive: true, force: true });
+      const unexpected = problems.filter((p) => !allow.some((pattern) => pattern.test(p)));
+      if (unexpected.length > 0) throw new Error(`the browser saw problems:\n  ${unexpected.join('\n  ')}`);
     },
   };
 }

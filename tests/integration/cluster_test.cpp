@@ -429,8 +429,11 @@ TEST(Cluster, EdgesListEachOtherForConsolesAndAcceptEachOthersPagesAfterTheyGo) 
     far->stop(SIGKILL);
     EXPECT_TRUE(listed(2)) << edges_of(c.edge1->port()).dump();
     EXPECT_EQ(websocket_upgrade_status(c.edge1->port(), "https://edge3.example.org:8443"), 101);
-    // A node lists no edges; a bad --advertise stops the edge with the reason.
-    EXPECT_EQ(http_get(c.node->port(), "/api/edges").status, 404);
+    // A node lists itself alone; a bad --advertise stops the edge with the reason.
+    const json node_edges = edges_of(c.node->port());
+    ASSERT_EQ(node_edges.size(), 1u) << node_edges.dump();
+    EXPECT_EQ(node_edges[0]["url"], "http://127.0.0.1:" + std::to_string(c.node->port()) + "/");
+    EXPECT_EQ(node_edges[0]["self"], true);
     const auto bad = run_swarmpilot("edge --nats " + c.nats.url() + " --advertise ftp://x/");
     EXPECT_NE(bad.exit_code, 0);
     EXPECT_NE(bad.output.find("--advertise: must start with http:// or https://"),

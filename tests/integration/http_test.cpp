@@ -110,3 +110,31 @@ TEST(Http, TheServerAcceptsAgainAfterRunningOutOfFileDescriptors) {
         << server.output();
     EXPECT_NE(server.output().find("accepting again after"), std::string::npos);
 }
+
+// The console's pages run only their own code, may not be framed by another site, and send no
+// Referer that could carry the operator token; every response says what it is.
+TEST(Http, ResponsesCarryTheSecurityHeaders) {
+    ServerProcess server(server_args());
+    const auto page = http_get(server.port(), "/");
+    ASSERT_EQ(page.status, 200);
+    for (const char* header :
+         {"Content-Security-Policy: default-src 'self'; script-src 'self'; style-src 'self';",
+          "frame-ancestors 'none'", "X-Frame-Options: DENY", "Referrer-Policy: no-referrer",
+          "X-Content-Type-Options: nosniff"}) {
+        EXPECT_NE(page.headers.find(header), std::string::npos) << header << "\n" << page.headers;
+    }
+    const auto api = http_get(server.port(), "/api/missions");
+    EXPECT_NE(api.headers.find("Referrer-Policy: no-referrer"), std::string::npos) << api.headers;
+    EXPECT_NE(api.headers.find("X-Content-Type-Options: nosniff"), std::string::npos);
+}
+
+// A console asks every server for the edges it may reconnect through; one outside a cluster
+// lists itself, so that the question is never refused.
+TEST(Http, AServerOutsideAClusterListsItselfAsItsOnlyEdge) {
+    ServerProcess server(server_args());
+    const auto reply = http_get(server.port(), "/api/edges");
+    ASSERT_EQ(reply.status, 200) << reply.body;
+    EXPECT_EQ(json::parse(reply.body),
+              json::parse(R"([{"edge": "", "url": "http://127.0.0.1:)" +
+                          std::to_string(server.port()) + R"(/", "self": true}])"));
+}

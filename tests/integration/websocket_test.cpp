@@ -91,6 +91,39 @@ TEST(WebSocket, ObserversAreForbiddenToSteerAndTheConnectionGoesOn) {
               1);
 }
 
+// A client guessing the token is slowed: after five wrong tokens from its address in a minute,
+// every token it presents, the right one too, is refused unread for a minute, by every door.
+TEST(WebSocket, AnAddressThatGuessesTheTokenIsThrottled) {
+    ServerProcess server(server_args());
+    for (int k = 0; k < 5; ++k) {
+        WsClient guesser(server.port());
+        guesser.send_text(R"({"type":"hello","role":"operator","token":"guess-guess-guess-)" +
+                          std::to_string(k) + R"("})");
+        EXPECT_EQ(guesser.read_type("error")["code"], "forbidden") << k;
+    }
+    WsClient late(server.port());
+    late.send_text(R"({"type":"hello","role":"operator","token":")" + std::string(kTestToken) +
+                   R"("})");
+    const json throttled = late.read_type("error");
+    EXPECT_EQ(throttled["code"], "rate_limited");
+    EXPECT_NE(throttled["message"].get<std::string>().find("too many wrong tokens"),
+              std::string::npos)
+        << throttled.dump();
+    EXPECT_EQ(hello_observer(late)["role"], "observer") << "watching needs no token";
+    const std::string body = R"({"scenario":"zigzag"})";
+    const auto api = http_raw(server.port(),
+                              "POST /api/missions HTTP/1.1\r\nHost: x\r\n"
+                              "Authorization: Bearer " +
+                                  std::string(kTestToken) +
+                                  "\r\nContent-Length: " + std::to_string(body.size()) +
+                                  "\r\nConnection: close\r\n\r\n" + body);
+    EXPECT_EQ(api.status, 429) << api.body;
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"native\"}"), 5);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_throttled_total{via=\"native\"}"),
+              1);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_throttled_total{via=\"api\"}"), 1);
+}
+
 TEST(WebSocket, AWrongTokenIsForbiddenAndHelloCanBeRetried) {
     ServerProcess server(server_args());
     WsClient client(server.port());
@@ -220,6 +253,25 @@ TEST(WebSocket, ThePilotPausesResumesResetsAndCutsLinks) {
     EXPECT_LT(decode(pilot.read_frame()).tick, 5u);
     const json missions = json::parse(http_get(server.port(), "/api/missions").body);
     EXPECT_EQ(missions[0]["pilot"], me);
+}
+
+// A reset ends the recorded session; its event goes out once that session's rows are stored, so
+// that an export asked for on the event has every tick up to the event's.
+TEST(WebSocket, AResetIsAnnouncedOnceTheEndedSessionIsStored) {
+    ServerProcess server(server_args({"--scenario", "open_field"}));
+    WsClient pilot(server.port());
+    become_pilot(pilot, "pilot");
+    for (int k = 0; k < 30; ++k)
+        pilot.read_frame();
+    pilot.send_text(R"({"type":"mission","action":"reset"})");
+    json reset;
+    do
+        reset = pilot.read_type("event");
+    while (reset["kind"] != "reset");
+    const json ended = json::parse(http_get(server.port(), "/api/sessions/1").body);
+    EXPECT_EQ(ended["end_reason"], "reset");
+    EXPECT_EQ(ended["last_tick"], reset["tick"]);
+    EXPECT_GE(reset["tick"].get<std::uint64_t>(), 30u);
 }
 
 TEST(WebSocket, MalformedMessagesGetErrorsAndTheConnectionGoesOn) {

@@ -4,8 +4,9 @@
 #   db:            Boost, sockets, NATS, CLI11, server headers
 #   server/review: Boost, sockets, NATS, CLI11, the live server's and the command line's headers
 #   server/live:   CLI11, the command line's headers
-#   server/cli:    Beast, Asio and the NATS client (it starts the live server through
-#                  live/http_server.hpp only)
+#   server/cli:    Beast, Asio, the NATS client and the live server's parts: it reaches the
+#                  server through the composition root (http_server, server_options,
+#                  option_checks, build_id) alone
 # and server/live by job, one folder each (ARCHITECTURE.md section 1); its root holds the
 # composition root, the shared context and the roles, and may use every folder:
 #   transport/ (HTTP, TLS, listener, limits, origin, static files, the WebSocket session and its
@@ -23,7 +24,7 @@ set(rules
   "db|boost/|sys/socket|nats/|CLI/|live/|review/|cli/"
   "server/review|boost/|sys/socket|nats/|CLI/|live/|cli/"
   "server/live|CLI/|cli/"
-  "server/cli|boost/beast|boost/asio|nats/"
+  "server/cli|boost/beast|boost/asio|nats/|live/transport/|live/missions/|live/native/|live/foxglove/|live/api/|live/cluster/|live/hub|live/operator_|live/node_role|live/edge_role|live/server_role"
   "server/live/transport|live/missions/|live/native/|live/foxglove/|live/api/|live/cluster/"
   "server/live/missions|live/transport/|live/native/|live/foxglove/|live/cluster/|live/api/api_routes"
   "server/live/native|live/foxglove/|live/cluster/"

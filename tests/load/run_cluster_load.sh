@@ -3,7 +3,8 @@
 # robots, EDGES edges (0: none, the observers connect to the node itself) and OBSERVERS load
 # clients split evenly across the edges, all counting for SECONDS at once. Prints, per server the
 # clients used, swarm_load's JSON report (frames kept, latency from the frame's sent_at to its
-# arrival, p50/p99) and, per edge, what it took from NATS a second.
+# arrival, p50/p99) and, per edge, what it took from NATS a second and the CPU time it spent
+# (user + system) a second of the window.
 # Usage: tests/load/run_cluster_load.sh ROBOTS OBSERVERS SECONDS EDGES
 set -euo pipefail
 robots=${1:?robots}; observers=${2:?observers}; seconds=${3:?seconds}; edges=${4:?edges}
@@ -40,16 +41,18 @@ nats=nats://$(grep -o 'client connections on [0-9.:]*' "$work/nats.log" | awk '{
   --max-clients $((observers + 16)) --max-http-connections $((observers + 16)) \
   --nats "$nats" --node-name bench > "$work/node.out" 2>&1 &
 pids+=($!)
-ports=()
+ports=(); served=()  # the servers the clients use, in the order of ports
 node_port=$(port_of "$work/node.out")
 if [ "$edges" -eq 0 ]; then
   ports=("$node_port")
+  served=("${pids[-1]}")
 else
   for e in $(seq "$edges"); do
     "$bin/server/swarmpilot" edge --port 0 --nats "$nats" --edge-name "edge$e" \
       --max-clients $((observers + 16)) --max-http-connections $((observers + 16)) \
       > "$work/edge$e.out" 2>&1 &
     pids+=($!)
+    served+=($!)
     ports+=("$(port_of "$work/edge$e.out")")
   done
   # Discovery: each edge hears the node's announcement within a second.
@@ -61,6 +64,8 @@ else
   done
 fi
 
+# The CPU time process $1 has used, in clock ticks (user + system, /proc/PID/stat fields 14-15).
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 nats_bytes() { curl -sf "http://127.0.0.1:$1/metrics" | awk '/^swarmpilot_nats_bytes_in_total/ {print $2}'; }
 share=$(( (observers + ${#ports[@]} - 1) / ${#ports[@]} ))
 clients=()
@@ -78,10 +83,12 @@ for i in "${!ports[@]}"; do
   done
 done
 before=(); for port in "${ports[@]}"; do before+=("$(nats_bytes "$port" || echo 0)"); done
+cpu_before=(); for pid in "${served[@]}"; do cpu_before+=("$(cpu_ticks "$pid")"); done
 started=$(date +%s.%N)
 status=0
 sleep "$(awk -v t="$seconds" 'BEGIN {print t * 0.9}')"  # within the clients' counting window
 after=(); for port in "${ports[@]}"; do after+=("$(nats_bytes "$port" || echo 0)"); done
+cpu_after=(); for pid in "${served[@]}"; do cpu_after+=("$(cpu_ticks "$pid")"); done
 elapsed=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')
 for pid in "${clients[@]}"; do wait "$pid" || status=1; done
 for i in "${!ports[@]}"; do
@@ -92,5 +99,7 @@ for i in "${!ports[@]}"; do
     awk -v a="${before[$i]}" -v b="${after[$i]:-0}" -v t="$elapsed" \
       'BEGIN {printf "NATS bytes in per second: %.0f\n", (b - a) / t}'
   fi
+  awk -v a="${cpu_before[$i]}" -v b="${cpu_after[$i]}" -v t="$elapsed" -v hz="$(getconf CLK_TCK)" \
+    'BEGIN {printf "CPU ms per second: %.0f\n", 1000 * (b - a) / hz / t}'
 done
 exit $status

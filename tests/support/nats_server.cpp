@@ -1,18 +1,16 @@
 #include "nats_server.hpp"
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "server_process.hpp"
-
-extern char** environ;
 
 namespace testing_support {
 
@@ -35,12 +33,8 @@ void NatsServer::start(const std::string& port_argument) {
         args.push_back("--auth");
         args.push_back(token_);
     }
-    std::vector<char*> argv;
-    for (auto& a : args)
-        argv.push_back(a.data());
-    argv.push_back(nullptr);
     const std::size_t from = read_file(log_path_).size();
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    if (!std::filesystem::exists(args[0]) || (pid_ = spawn_tied_child(std::move(args))) < 0)
         throw std::runtime_error("cannot start /usr/sbin/nats-server (package nats-server)");
     // "... Listening for client connections on 127.0.0.1:PORT", then "... Server is ready".
     const std::string listening = "Listening for client connections on 127.0.0.1:";

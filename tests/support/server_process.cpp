@@ -1,10 +1,11 @@
 #include "server_process.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +45,27 @@ std::string swarmpilot_binary() {
     return bin;
 }
 
+pid_t spawn_tied_child(std::vector<std::string> args, int out_fd) {
+    std::vector<char*> argv;
+    for (auto& a : args)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    // The child: only async-signal-safe calls until exec.
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
+        _exit(127);  // the parent is gone already
+    if (out_fd >= 0) {
+        dup2(out_fd, STDOUT_FILENO);
+        dup2(out_fd, STDERR_FILENO);
+        close(out_fd);
+    }
+    execve(argv[0], argv.data(), environ);
+    _exit(127);
+}
+
 ServerProcess::ServerProcess(std::vector<std::string> extra_args,
                              std::chrono::seconds startup_timeout)
     : ServerProcess("serve", std::move(extra_args), startup_timeout) {}
@@ -52,25 +74,15 @@ ServerProcess::ServerProcess(const std::string& subcommand, std::vector<std::str
                              std::chrono::seconds startup_timeout) {
     std::vector<std::string> args = {swarmpilot_binary(), subcommand, "--port", "0"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
-    std::vector<char*> argv;
-    for (auto& a : args)
-        argv.push_back(a.data());
-    argv.push_back(nullptr);
-
     int pipe_fds[2];
-    if (pipe(pipe_fds) != 0)
+    if (pipe2(pipe_fds, O_CLOEXEC) != 0)
         throw std::runtime_error("pipe failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
-    posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
-    const int rc = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
+    const std::string program = args[0];
+    pid_ = spawn_tied_child(std::move(args), pipe_fds[1]);
     close(pipe_fds[1]);
     stdout_fd_ = pipe_fds[0];
-    if (rc != 0)
-        throw std::runtime_error("cannot start " + args[0]);
+    if (pid_ < 0)
+        throw std::runtime_error("cannot start " + program);
 
     const auto deadline = std::chrono::steady_clock::now() + startup_timeout;
     while (!(port_ = announced_port(output_))) {

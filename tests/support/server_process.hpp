@@ -12,6 +12,11 @@ namespace testing_support {
 
 std::string swarmpilot_binary();
 
+// Starts `args` (args[0] a path) as a child that the kernel kills when this process dies, however
+// it dies (an ASan abort included), so that no server outlives its test. Its stdout and stderr
+// go to `out_fd` (-1: this process's). Returns its pid, -1 when it cannot start.
+pid_t spawn_tied_child(std::vector<std::string> args, int out_fd = -1);
+
 class ServerProcess {
 public:
     // Runs `swarmpilot serve --port 0 <extra>` and waits for it to print its console URL.

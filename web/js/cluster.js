@@ -11,7 +11,7 @@ export const nodeSuffix = (node) => (node ? `@${node}` : '');
 const REFRESH_EDGES_MS = 15000;
 
 // The edges a console may reach its mission through: the page's own edge first, then the others
-// its /api/edges lists (a node has no such list: the ring is the page's server alone). After a
+// its /api/edges lists (a node lists itself alone: the ring is the page's server). After a
 // lost connection the socket moves one step round the ring, so that when an edge goes away the
 // console reconnects through the next; the list is refreshed while the page's edge answers.
 export class EdgeRing {

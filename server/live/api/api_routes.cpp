@@ -80,20 +80,22 @@ QueryNumber query_integer(const std::string& target, std::string_view key, std::
                    std::to_string(max) + "], got '" + text->substr(0, 40) + "'"};
 }
 
-bool is_operator(const ApiRequest& request, Hub& hub) {
+TokenCheck operator_check(const ApiRequest& request, Hub& hub) {
     static constexpr std::string_view kBearer = "Bearer ";
     const std::string_view presented =
         request.authorization.starts_with(kBearer)
             ? std::string_view(request.authorization).substr(kBearer.size())
             : std::string_view();
-    return is_operator_token(hub, presented, TokenVia::api);
+    return check_operator_token(hub, presented, TokenVia::api, request.address);
 }
 
 // POST /api/missions {"scenario": "zigzag" | {...}, "name"?: "...", "seed"?: N}
 ApiReply create_mission(const ApiRequest& request, Hub& hub) {
     if (!hub.allows_origin(request.origin))
         return api_error(403, "origin " + request.origin + " is not allowed");
-    if (!is_operator(request, hub))
+    if (const auto check = operator_check(request, hub); check == TokenCheck::throttled)
+        return api_error(429, token_refusal(hub, check, request.address));
+    else if (check != TokenCheck::accepted)
         return api_error(401, "needs the operator token: Authorization: Bearer TOKEN");
     const json body = json::parse(request.body, nullptr, false);
     if (!body.is_object())
@@ -239,7 +241,7 @@ std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
     const std::string path = path_of(request.target);
     if (path != "/api/sessions" && !path.starts_with("/api/sessions/"))
         return std::nullopt;
-    if (request.method != "GET" && request.method != "HEAD")
+    if (!request.is_read())
         return [] { return api_method_not_allowed("GET, HEAD"); };
     return [path, target = request.target, db_path = hub.options().db_path] {
         try {
@@ -255,7 +257,7 @@ std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
 
 std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     const std::string path = path_of(request.target);
-    const bool get = request.method == "GET" || request.method == "HEAD";
+    const bool get = request.is_read();
     if (path == "/healthz") {
         if (!get)
             return api_method_not_allowed("GET, HEAD");

@@ -141,6 +141,13 @@ std::string render_metrics(const ServerMetrics& m, const std::vector<MissionMetr
             << token_via_name(static_cast<TokenVia>(k)) << "\"} " << m.token_refused[k].load()
             << '\n';
     }
+    family(out, "swarmpilot_operator_token_throttled_total", "counter",
+           "Operator tokens refused unread: their address had sent too many wrong ones of late.");
+    for (std::size_t k = 0; k < m.token_throttled.size(); ++k) {
+        out << "swarmpilot_operator_token_throttled_total{via=\""
+            << token_via_name(static_cast<TokenVia>(k)) << "\"} " << m.token_throttled[k].load()
+            << '\n';
+    }
     single(out, "swarmpilot_http_connections", "gauge",
            "Plain HTTP connections open now (keep-alive included; upgraded WebSockets not).",
            m.http_connections.load());

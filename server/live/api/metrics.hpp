@@ -64,6 +64,8 @@ struct ServerMetrics {
     std::atomic<std::uint64_t> refused_origin{0}, refused_full{0}, refused_token{0};
     // Wrong operator tokens by the way they came (operator_access.hpp's TokenVia).
     std::array<std::atomic<std::uint64_t>, kTokenViaCount> token_refused{};
+    // Tokens refused unread, their address throttled (token_throttle.hpp), by the way they came.
+    std::array<std::atomic<std::uint64_t>, kTokenViaCount> token_throttled{};
     std::atomic<std::uint64_t> refused_http_full{0}, refused_per_ip{0};  // answered 503
     std::atomic<std::int64_t> http_connections{0};                       // plain HTTP, not upgraded
     std::atomic<std::int64_t> queued_bytes{0};  // waiting in every connection's queue

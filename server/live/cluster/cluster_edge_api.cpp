@@ -49,8 +49,8 @@ std::optional<std::string> ClusterEdge::Impl::node_for(const std::string& target
 json ClusterEdge::Impl::edges_json() const {
     std::lock_guard lock(mutex);
     std::map<std::string, std::pair<std::string, bool>> all;
-    for (const auto& [edge, peer] : peers)
-        all[edge] = {peer.url, false};
+    for (const auto& [edge, url] : peers)
+        all[edge] = {url, false};
     if (!own_url.empty())
         all[id] = {own_url, true};
     json list = json::array();

@@ -17,6 +17,7 @@
 
 #include "live/api/prometheus_text.hpp"
 #include "live/cluster/cluster_subjects.hpp"
+#include "live/cluster/liveness.hpp"
 #include "live/cluster/nats_link.hpp"
 #include "live/cluster/relayed_api.hpp"
 #include "live/cluster/relayed_foxglove.hpp"
@@ -53,12 +54,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     };
     struct Node {
         std::string instance;
-        Clock::time_point seen;
         json missions;  // as announced, in the node's order
-    };
-    struct Peer {
-        std::string url;
-        Clock::time_point seen;
     };
 
     Impl(asio::io_context& io, const std::string& url, const std::string& name)
@@ -88,10 +84,8 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
 
     void on_connected() {
         std::lock_guard lock(mutex);
-        for (auto& [name, node] : nodes)
-            node.seen = Clock::now();
-        for (auto& [name, peer] : peers)
-            peer.seen = Clock::now();
+        nodes_heard.reconnected(Clock::now());
+        peers_heard.reconnected(Clock::now());
     }
 
     // --- other edges ----------------------------------------------------------------------------
@@ -106,11 +100,13 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         const json url = alive.is_object() ? alive.value("url", json()) : json();
         std::lock_guard lock(mutex);
         if (url.is_string() && !advertised_url_problem(url.get<std::string>())) {
-            peers[edge] = {url.get<std::string>(), Clock::now()};
+            peers[edge] = url.get<std::string>();
+            peers_heard.heard(edge, Clock::now());
             if (peer_origins.size() < kMaxPeerOrigins)
                 peer_origins.insert(origin_of(url.get<std::string>()));
         } else {
             peers.erase(edge);
+            peers_heard.forget(edge);
         }
     }
 
@@ -143,7 +139,8 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             const std::string instance = announced["instance"];
             if (!node.instance.empty() && node.instance != instance)
                 notices = drop_clients_of(name, "node " + name + " restarted");
-            node = {instance, Clock::now(), std::move(announced["missions"])};
+            node = {instance, std::move(announced["missions"])};
+            nodes_heard.heard(name, Clock::now());
         }
         for (auto& notice : notices)
             notice();
@@ -159,6 +156,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         {
             std::lock_guard lock(mutex);
             nodes.erase(name);
+            nodes_heard.forget(name);
             std::erase_if(last_frames, [&](const auto& f) { return f.first.first == name; });
             std::erase_if(last_extras, [&](const auto& f) { return f.first.first == name; });
             notices = drop_clients_of(name, "node " + name + " " + how);
@@ -188,12 +186,9 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             std::vector<std::string> silent;
             {
                 std::lock_guard lock(mutex);
-                for (const auto& [name, node] : nodes) {
-                    if (Clock::now() - node.seen > kSilence)
-                        silent.push_back(name);
-                }
-                std::erase_if(
-                    peers, [](const auto& p) { return Clock::now() - p.second.seen > kSilence; });
+                silent = nodes_heard.take_silent(Clock::now());
+                for (const auto& edge : peers_heard.take_silent(Clock::now()))
+                    peers.erase(edge);
             }
             for (const auto& name : silent)
                 node_gone(name, "stopped answering");
@@ -445,8 +440,9 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     mutable std::mutex mutex;  // what follows, up to the link
     std::map<std::string, Node> nodes;
     std::map<std::int64_t, Client> clients;
-    std::string own_url;                // advertised to the other edges; "" for none
-    std::map<std::string, Peer> peers;  // the other edges that advertise a URL
+    std::string own_url;                       // advertised to the other edges; "" for none
+    std::map<std::string, std::string> peers;  // the other edges that advertise a URL: theirs
+    Liveness nodes_heard{kSilence}, peers_heard{kSilence};
     // The origins of every URL an edge advertised in this run, kept after the edge has gone: its
     // pages are still open in browsers, and their consoles reconnect here.
     std::set<std::string> peer_origins;

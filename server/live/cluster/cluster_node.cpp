@@ -1,7 +1,10 @@
 #include "live/cluster/cluster_node.hpp"
 
+#include <atomic>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
 #include <charconv>
 #include <chrono>
 #include <map>
@@ -11,6 +14,7 @@
 
 #include "live/api/api_routes.hpp"
 #include "live/cluster/cluster_subjects.hpp"
+#include "live/cluster/liveness.hpp"
 #include "live/cluster/nats_link.hpp"
 #include "live/cluster/relayed_api.hpp"
 #include "live/cluster/relayed_foxglove.hpp"
@@ -31,6 +35,9 @@ namespace {
 constexpr auto kAnnounceEvery = std::chrono::seconds(1);
 constexpr auto kEdgeSilence = std::chrono::seconds(5);  // then its clients leave
 constexpr std::size_t kMaxRemoteClients = 100000;
+// The address the token throttle counts a relayed Foxglove client's tokens by: the edge does not
+// tell the node its clients' IPs, so guesses through any edge count together.
+constexpr const char* kRelayedAddress = "an edge";
 
 }  // namespace
 
@@ -39,8 +46,10 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     // subjects on the edge.
     class RemoteClient : public MissionClient {
     public:
-        RemoteClient(std::weak_ptr<Impl> node, std::string_view edge, std::int64_t client)
-            : node_(std::move(node)),
+        RemoteClient(asio::io_context& io, std::weak_ptr<Impl> node, std::string_view edge,
+                     std::int64_t client)
+            : strand(asio::make_strand(io)),
+              node_(std::move(node)),
               ctl_(subjects::to_edge_client(edge, client, "ctl")),
               frame_(subjects::to_edge_client(edge, client, "frame")),
               joined_(subjects::to_edge_client(edge, client, "joined")) {}
@@ -54,6 +63,9 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         // The role the node accepted the client's hello with.
         void say_joined(proto::Role role) { publish(joined_, proto::role_name(role)); }
 
+        // Where the client's messages are handled, one at a time and in order.
+        asio::strand<asio::io_context::executor_type> strand;
+        std::atomic<bool> left{false};  // set under the node's lock; then nothing more is handled
         // A native client has a session; a Foxglove client (verb "fox") its mission instead.
         std::unique_ptr<NativeSession> session;
         std::shared_ptr<FoxgloveMission> foxglove;
@@ -105,7 +117,8 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     };
 
     Impl(asio::io_context& io, std::shared_ptr<Hub> h, const std::string& url, std::string n)
-        : hub(std::move(h)),
+        : io(io),
+          hub(std::move(h)),
           name(std::move(n)),
           instance(subjects::random_hex()),
           timer(io),
@@ -143,15 +156,14 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     void on_connected() {
         // Whatever the edges said while this node was cut off is lost: the silence starts now.
         std::lock_guard lock(mutex);
-        for (auto& [edge, at] : edges_seen)
-            at = Clock::now();
+        edges_heard.reconnected(Clock::now());
     }
 
     void seen(std::string_view edge) {
         if (edge.empty())
             return;
         std::lock_guard lock(mutex);
-        edges_seen[std::string(edge)] = Clock::now();
+        edges_heard.heard(std::string(edge), Clock::now());
     }
 
     // swarmpilot.node.NODE.edge.EDGE.VERB, "CLIENT[ TEXT]"
@@ -165,33 +177,56 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         const std::string_view verb = from->verb;
         const std::string_view text =
             end < data.data() + data.size() ? data.substr(end - data.data() + 1) : "";
-        std::lock_guard lock(mutex);
-        if (stopped)
-            return;
-        edges_seen[edge] = Clock::now();
-        const auto key = std::make_pair(edge, client);
-        if (verb == "leave") {
-            clients.erase(key);
-            return;
+        std::shared_ptr<RemoteClient> remote;
+        {
+            std::lock_guard lock(mutex);
+            if (stopped)
+                return;
+            edges_heard.heard(edge, Clock::now());
+            const auto key = std::make_pair(edge, client);
+            if (verb == "leave") {
+                forget(key);
+                return;
+            }
+            if (verb != "in" && verb != "fox" && verb != "tele")
+                return;
+            auto& entry = clients[key];
+            if (!entry && !(entry = make_client(edge, client))) {
+                clients.erase(key);
+                return;
+            }
+            remote = entry;
         }
-        if (verb != "in" && verb != "fox" && verb != "tele")
-            return;
-        auto& entry = clients[key];
-        if (!entry && !(entry = make_client(edge, client))) {
-            clients.erase(key);
-            return;
-        }
+        // Each client's messages in order on its own strand, outside the lock and off the NATS
+        // thread: a replay hello opens a session's store, and a join waits for the mission.
+        asio::post(remote->strand, [self = shared_from_this(), remote, verb = std::string(verb),
+                                    text = std::string(text)] {
+            if (!remote->left)
+                self->on_client_message(remote, verb, text);
+        });
+    }
+
+    void on_client_message(const std::shared_ptr<RemoteClient>& remote, std::string_view verb,
+                           std::string_view text) {
         if (verb == "fox")
-            return join_foxglove(entry, text);
+            return join_foxglove(remote, text);
         if (verb == "tele")
-            return foxglove_command(*entry, text);
+            return foxglove_command(*remote, text);
         if (text.size() > hub->options().max_message_bytes) {
-            return entry->session->refuse(proto::ErrorCode::too_large,
-                                          "message larger than " +
-                                              std::to_string(hub->options().max_message_bytes) +
-                                              " bytes");
+            return remote->session->refuse(proto::ErrorCode::too_large,
+                                           "message larger than " +
+                                               std::to_string(hub->options().max_message_bytes) +
+                                               " bytes");
         }
-        entry->session->on_text(text);
+        remote->session->on_text(text);
+    }
+
+    // Under the lock: the client left or its edge went silent; what it had queued is dropped.
+    void forget(const std::pair<std::string, std::int64_t>& key) {
+        if (const auto it = clients.find(key); it != clients.end()) {
+            it->second->left = true;
+            clients.erase(it);
+        }
     }
 
     // An edge's /api/sessions... or /api/missions/ID request, answered on the work pool: a series
@@ -242,11 +277,11 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     FoxgloveAdmission admit(const FoxgloveJoinRequest& request) {
         return admit_foxglove(
             *hub, request.mission ? std::optional(std::to_string(*request.mission)) : std::nullopt,
-            request.token);
+            request.token, kRelayedAddress);
     }
 
-    // Under the lock. The Foxglove client an edge has upgraded joins as a relayed member whose
-    // ticks carry the Foxglove extras; the token is checked again here.
+    // On the client's strand. The Foxglove client an edge has upgraded joins as a relayed member
+    // whose ticks carry the Foxglove extras; the token is checked again here.
     void join_foxglove(const std::shared_ptr<RemoteClient>& remote, std::string_view text) {
         const auto request = decode_foxglove_join(text);
         if (remote->foxglove || remote->session->greeted() || !request)
@@ -271,7 +306,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         remote->say_joined(role);
     }
 
-    // Under the lock: a Foxglove operator's /swarm/command, as a native command.
+    // On the client's strand: a Foxglove operator's /swarm/command, as a native command.
     void foxglove_command(RemoteClient& remote, std::string_view text) {
         auto parsed = proto::parse_client_message(text);
         auto* command = std::get_if<proto::ClientMessage>(&parsed);
@@ -286,7 +321,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
     std::shared_ptr<RemoteClient> make_client(const std::string& edge, std::int64_t client) {
         if (clients.size() > kMaxRemoteClients)
             return nullptr;
-        auto remote = std::make_shared<RemoteClient>(weak_from_this(), edge, client);
+        auto remote = std::make_shared<RemoteClient>(io, weak_from_this(), edge, client);
         std::weak_ptr<RemoteClient> weak = remote;
         remote->session = std::make_unique<NativeSession>(
             *hub, hub->new_client_id(), weak,
@@ -298,7 +333,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                 if (auto r = weak.lock())
                     r->say_joined(role);
             },
-            true);
+            true, "edge " + edge);
         return remote;
     }
 
@@ -306,14 +341,13 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         if (!link.connected())
             return;  // a cut-off node hears nobody; that says nothing about the edges
         std::lock_guard lock(mutex);
-        const auto now = Clock::now();
-        for (auto it = edges_seen.begin(); it != edges_seen.end();) {
-            if (now - it->second < kEdgeSilence) {
-                ++it;
-                continue;
-            }
-            std::erase_if(clients, [&](const auto& c) { return c.first.first == it->first; });
-            it = edges_seen.erase(it);
+        for (const auto& edge : edges_heard.take_silent(Clock::now())) {
+            std::erase_if(clients, [&](const auto& c) {
+                if (c.first.first != edge)
+                    return false;
+                c.second->left = true;
+                return true;
+            });
         }
     }
 
@@ -357,6 +391,8 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             if (stopped)
                 return;
             stopped = true;
+            for (auto& [key, remote] : clients)
+                remote->left = true;
             clients.clear();
         }
         timer.cancel();
@@ -365,6 +401,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         link.publish(subjects::bye(name), json{{"node", name}, {"instance", instance}}.dump());
     }
 
+    asio::io_context& io;
     std::shared_ptr<Hub> hub;
     const std::string name, instance;
     asio::steady_timer timer;
@@ -372,7 +409,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
 
     std::mutex mutex;  // what follows, up to the link
     std::map<std::pair<std::string, std::int64_t>, std::shared_ptr<RemoteClient>> clients;
-    std::map<std::string, Clock::time_point> edges_seen;
+    Liveness edges_heard{kEdgeSilence};
     bool stopped = false;
 
     NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses

@@ -34,7 +34,8 @@ std::shared_ptr<FoxgloveMission> local_foxglove_mission(std::shared_ptr<Mission>
 }
 
 FoxgloveAdmission admit_foxglove(Hub& hub, const std::optional<std::string>& mission_text,
-                                 const std::optional<std::string>& token) {
+                                 const std::optional<std::string>& token,
+                                 const std::string& address) {
     FoxgloveAdmission admission;
     std::shared_ptr<Mission> mission;
     if (!mission_text) {
@@ -47,10 +48,12 @@ FoxgloveAdmission admit_foxglove(Hub& hub, const std::optional<std::string>& mis
         admission.error = "mission: no mission " + mission_text.value_or("");
         return admission;
     }
-    if (token && !is_operator_token(hub, *token, TokenVia::foxglove)) {
+    const auto check = token ? check_operator_token(hub, *token, TokenVia::foxglove, address)
+                             : TokenCheck::accepted;
+    if (check != TokenCheck::accepted) {
         hub.metrics().refused_token.fetch_add(1);  // an upgrade refused, besides the token
-        admission.status = 403;
-        admission.error = "token: not the operator token";
+        admission.status = check == TokenCheck::throttled ? 429 : 403;
+        admission.error = "token: " + token_refusal(hub, check, address);
         return admission;
     }
     admission.mission = local_foxglove_mission(std::move(mission));

@@ -36,11 +36,14 @@ std::shared_ptr<FoxgloveMission> local_foxglove_mission(std::shared_ptr<Mission>
 struct FoxgloveAdmission {
     std::shared_ptr<FoxgloveMission> mission;  // null when refused
     bool operator_role = false;
-    int status = 200;   // 404 no such mission, 403 not the operator token, 502/504 a node's fault
+    // 404 no such mission, 403 not the operator token, 429 too many wrong tokens from the
+    // client's address (token_throttle.hpp), 502/504 a node's fault
+    int status = 200;
     std::string error;  // why, for the refusal's body
 };
-// For a mission of this server.
+// For a mission of this server; `address` is the client's (its IP, or "an edge" relayed).
 FoxgloveAdmission admit_foxglove(Hub& hub, const std::optional<std::string>& mission_text,
-                                 const std::optional<std::string>& token);
+                                 const std::optional<std::string>& token,
+                                 const std::string& address);
 
 }  // namespace server

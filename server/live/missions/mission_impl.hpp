@@ -1,7 +1,7 @@
 #pragma once
-// The inside of a Mission (mission.hpp), for mission.cpp (its life: recording, ticking, sending,
-// members) and mission_rules.cpp (what each member's message does). Private to those two; Asio
-// stays in server .cpp files and this header.
+// The inside of a Mission (mission.hpp), for mission.cpp: its life (recording, ticking, sending,
+// members) around the pure command rules of mission_rules.hpp, whose outcomes it applies. Private
+// to mission.cpp; Asio stays in server .cpp files and this header.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -19,7 +19,7 @@
 #include "live/build_id.hpp"
 #include "live/missions/drift_free_schedule.hpp"
 #include "live/missions/mission.hpp"
-#include "live/missions/pilot_seat.hpp"
+#include "live/missions/mission_rules.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
 #include "sim/simulation.hpp"
@@ -30,10 +30,6 @@ namespace server {
 namespace asio = boost::asio;
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
-
-inline nlohmann::json optional_id(std::optional<std::int64_t> id) {
-    return id ? nlohmann::json(*id) : nlohmann::json(nullptr);
-}
 
 // What the operator sees of one tick: the frame and the telemetry of the robots someone focuses,
 // which a delayed downlink brings back together.
@@ -102,11 +98,6 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             config.recorder->event(session, simulation->tick(), kind, fields.dump());
     }
 
-    void record_action(db::MissionAction action, std::int64_t by) {
-        if (config.recorder)
-            config.recorder->mission_action(session, simulation->tick(), action, by);
-    }
-
     // --- ticking -----------------------------------------------------------------------------
 
     void make_simulation() {
@@ -115,7 +106,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             options.parallel_for = pool->parallel_for();
         simulation = std::make_unique<sim::Simulation>(config.scenario, options);
         downlink.clear();
-        pending = {};
+        steering.pending = {};
         group_tick.reset();
     }
 
@@ -139,8 +130,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         if (schedule_times.late(began))
             ticks_late.fetch_add(1, std::memory_order_relaxed);
         schedule_times.catch_up(began);
-        simulation->step(pending);
-        pending = {};
+        simulation->step(steering.pending);
+        steering.pending = {};
         record_tick();
         ticks.fetch_add(1, std::memory_order_relaxed);
         publish_frame();
@@ -156,7 +147,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     void publish_frame() {
         auto state = std::make_shared<proto::StateFrame>(
-            proto::frame_from_simulation(*simulation, proto::FrameKind::live, paused));
+            proto::frame_from_simulation(*simulation, proto::FrameKind::live, steering.paused));
         state->sent_at = unix_now();
         auto bytes = std::make_shared<std::string>();
         proto::encode_frame(*state, *bytes);
@@ -198,7 +189,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         return downlink.front();
     }
 
-    bool downlink_delays() const { return simulation->radio() && !paused; }
+    bool downlink_delays() const { return simulation->radio() && !steering.paused; }
 
     // The largest group is recomputed every kGroupEveryTicks ticks: at 10,000 robots it costs
     // 4-5 ms, too much for every tick. The sample says which tick its value is of.
@@ -216,8 +207,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             group_fraction = extras->sample.largest_group_fraction;
         }
         extras->sample.largest_group_tick = *group_tick;
-        extras->sample.pilot = seat.pilot();
-        extras->sample.paused = paused;
+        extras->sample.pilot = steering.seat.pilot();
+        extras->sample.paused = steering.paused;
         return extras;
     }
 
@@ -272,14 +263,14 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         clients.reserve(members.size());
         for (const auto& m : members)
             clients.push_back({m.id, m.name, m.role});
-        broadcast_control(proto::make_presence(clients, seat.pilot()));
+        broadcast_control(proto::make_presence(clients, steering.seat.pilot()));
     }
 
     // Presence goes out with the next tick, so that a crowd joining at once costs one message a
     // tick rather than one per join; a paused mission has no ticks and sends it at once.
     void presence_changed() {
         presence_dirty = true;
-        if (paused)
+        if (steering.paused)
             broadcast_presence();
     }
 
@@ -305,12 +296,6 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             client->send_control(make_shared_bytes(text));
     }
 
-    void refuse(const MissionMember& to, proto::ErrorCode code, const std::string& message,
-                std::optional<std::int64_t> ref_seq = std::nullopt) {
-        metrics.count_rejection(code);
-        reply(to, proto::make_error_message(code, message, ref_seq));
-    }
-
     void update_status() {
         std::lock_guard lock(status_mutex);
         status.info = info;
@@ -318,10 +303,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         status.session = session;
         status.tick = simulation->tick();
         status.time = simulation->time();
-        status.paused = paused;
+        status.paused = steering.paused;
         status.robots = simulation->robots().size();
         status.clients = members.size();
-        status.pilot = seat.pilot();
+        status.pilot = steering.seat.pilot();
     }
 
     // --- members -----------------------------------------------------------------------------
@@ -334,7 +319,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         record_event("join", {{"client", member.id},
                               {"name", member.name},
                               {"role", proto::role_name(member.role)}});
-        reply(member, proto::make_welcome(member.id, member.role, info, seat.pilot()));
+        reply(member, proto::make_welcome(member.id, member.role, info, steering.seat.pilot()));
         // The link panel's last change, which the scenario the console reads does not show.
         if (const sim::RadioLink* radio = simulation->radio()) {
             reply(member,
@@ -357,7 +342,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             return true;
         });
         record_event("leave", {{"client", id}});
-        if (seat.leave(id)) {
+        if (steering.seat.leave(id)) {
             event("release_control", {{"previous", id}, {"reason", "disconnected"}});
         }
         presence_changed();
@@ -366,32 +351,17 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     // --- what members ask --------------------------------------------------------------------
 
-    bool require_pilot(const MissionMember& m, const char* what,
-                       std::optional<std::int64_t> ref_seq = std::nullopt) {
-        if (seat.may_steer(m.id))
-            return true;
-        refuse(m, proto::ErrorCode::forbidden,
-               std::string(what) + ": only the pilot may do this; an operator sends take_control",
-               ref_seq);
-        return false;
+    MissionFacts facts() const {
+        const sim::RadioLink* radio = simulation->radio();
+        return {simulation->tick(), simulation->robots().size(),
+                radio ? std::optional(radio->conditions()) : std::nullopt,
+                config.scenario.world.bounds};
     }
 
-    // The command rules, one per message (mission_rules.cpp).
-    void on(MissionMember& m, const proto::Command& c);
-    void teleop(MissionMember& m, const proto::Command& c);
-    void on(MissionMember& m, const proto::TakeControl&);
-    void on(MissionMember& m, const proto::ReleaseControl&);
-    void on(MissionMember& m, const proto::SetLinks& links);
-    void on(MissionMember& m, const proto::SetLinkConditions& change);
-    void on(MissionMember& m, const proto::GoTo& g);
-    void on(MissionMember& m, const proto::MissionAction& a);
-    void on(MissionMember& m, const proto::Focus& f);
-    void on(MissionMember& m, const proto::View& v);
-
-    template <class Other>
-    void on(MissionMember& m, const Other&) {
-        refuse(m, proto::ErrorCode::forbidden, "this message is not for a live mission");
-    }
+    // The outcome of a member's message, in the order mission_rules.hpp gives (mission.cpp).
+    void apply(MissionMember& from, const RuleOutcome& outcome);
+    void record(const RecordedRow& row);
+    void change_run(RunChange run);
 
     // Outside the tick (paused, or a reset): a frame now, so that viewers see the change.
     void show_now() {
@@ -410,10 +380,9 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     std::unique_ptr<sim::WorkerPool> pool;
     std::unique_ptr<sim::Simulation> simulation;
-    sim::ManualCommand pending;  // what the next tick applies
     std::vector<MissionMember> members;
-    PilotSeat seat;
-    LiveFrame last;  // the latest frame, with its bytes and Foxglove extras
+    SteeringState steering;  // the pilot seat, the next tick's command, paused or not
+    LiveFrame last;          // the latest frame, with its bytes and Foxglove extras
     std::map<std::int64_t, SharedBytes> last_telemetry;  // `last`'s tick: the focused robots
     std::deque<Picture> downlink;  // pictures still on their way to the viewers, oldest first
     int foxglove_members = 0;      // members that want LiveFrame::foxglove
@@ -425,7 +394,6 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     std::int64_t session = 0;
     bool session_open = false;
     bool keyframe_due = false;
-    bool paused = false;
     bool stopped = false;
     DriftFreeSchedule schedule_times;  // the tick timer's expiries
     std::uint64_t generation = 0;

@@ -8,13 +8,15 @@ namespace server {
 
 NativeSession::NativeSession(Hub& hub, std::int64_t client_id, std::weak_ptr<MissionClient> client,
                              std::function<void(SharedBytes)> reply,
-                             std::function<void(proto::Role)> greeted, bool relayed)
+                             std::function<void(proto::Role)> greeted, bool relayed,
+                             std::string address)
     : hub_(hub),
       id_(client_id),
       client_(std::move(client)),
       reply_(std::move(reply)),
       greeted_(std::move(greeted)),
       relayed_(relayed),
+      address_(std::move(address)),
       front_{[this](proto::ErrorCode code, const std::string& why,
                     std::optional<std::int64_t> seq) { refuse(code, why, seq); },
              [this](SharedBytes message) { reply_(std::move(message)); },
@@ -66,9 +68,14 @@ void NativeSession::on_hello(const proto::Hello& hello) {
     }
     if (hello.replay)
         return open_replay(*hello.replay);
-    if (hello.role == proto::Role::operator_ &&
-        !is_operator_token(hub_, hello.token.value_or(""), TokenVia::native)) {
-        return refuse(proto::ErrorCode::forbidden, "hello.token: not the operator token");
+    if (hello.role == proto::Role::operator_) {
+        const auto check =
+            check_operator_token(hub_, hello.token.value_or(""), TokenVia::native, address_);
+        if (check != TokenCheck::accepted) {
+            return refuse(check == TokenCheck::throttled ? proto::ErrorCode::rate_limited
+                                                         : proto::ErrorCode::forbidden,
+                          "hello.token: " + token_refusal(hub_, check, address_));
+        }
     }
     auto mission = mission_asked(hub_, hello.mission);
     if (!mission) {

@@ -28,7 +28,7 @@ public:
     // through the mission's relay.
     NativeSession(Hub& hub, std::int64_t client_id, std::weak_ptr<MissionClient> client,
                   std::function<void(SharedBytes)> reply, std::function<void(proto::Role)> greeted,
-                  bool relayed);
+                  bool relayed, std::string address);
     ~NativeSession();  // leaves the mission, stops the replay
     NativeSession(const NativeSession&) = delete;
     NativeSession& operator=(const NativeSession&) = delete;
@@ -49,7 +49,8 @@ private:
     std::function<void(SharedBytes)> reply_;
     std::function<void(proto::Role)> greeted_;
     const bool relayed_;
-    const NativeFront front_;  // what comes before this session's own handling
+    const std::string address_;  // the client's IP, or "edge NAME": the token throttle counts by it
+    const NativeFront front_;    // what comes before this session's own handling
     std::shared_ptr<Mission> mission_;
     std::unique_ptr<ReplayViewer> replay_;
 };

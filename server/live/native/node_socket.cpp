@@ -19,7 +19,7 @@ private:
                 count_role(role);
                 greeted();
             },
-            false);
+            false, peer_address());
     }
 
     void on_finish() override { native_.reset(); }

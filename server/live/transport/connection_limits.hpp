@@ -25,6 +25,7 @@ public:
         Place& operator=(const Place&) = delete;
         // The connection became a WebSocket: it leaves the HTTP count, keeps its address's.
         void upgraded();
+        const std::string& address() const { return address_; }  // the client's, as text
 
     private:
         ConnectionLimits& limits_;

@@ -84,10 +84,13 @@ private:
         write(respond(request, asked), asked.keep_alive);
     }
 
-    static ApiRequest api_request(const Request& request) {
-        return {std::string(request.method_string()), std::string(request.target()), request.body(),
+    ApiRequest api_request(const Request& request) const {
+        return {std::string(request.method_string()),
+                std::string(request.target()),
+                request.body(),
                 std::string(request[http::field::authorization]),
-                std::string(request[http::field::origin])};
+                std::string(request[http::field::origin]),
+                hold_->address()};
     }
 
     // Off the socket threads: the answer may need a re-simulation.
@@ -134,7 +137,8 @@ private:
         const auto query = [&](std::string_view key) {
             return target ? target->query_value(key) : std::nullopt;
         };
-        FoxgloveAsk ask{subprotocol, query("mission"), query("token"), query("node")};
+        FoxgloveAsk ask{subprotocol, query("mission"), query("token"), query("node"),
+                        hold_->address()};
         auto request_ptr = std::make_shared<Request>(std::move(request));
         hub_->role().admit_foxglove(
             hub_, std::move(ask),

@@ -11,10 +11,31 @@ namespace server {
 namespace beast = boost::beast;
 namespace http = beast::http;
 
+namespace {
+
+// The console's pages run only their own scripts and styles, load only their own files, and may
+// not be framed by another site (which could trick a pilot into clicking its controls); their
+// sockets may reach the other edges of a cluster, whose origins change as edges come and go.
+constexpr std::string_view kContentSecurityPolicy =
+    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    "connect-src 'self' ws: wss:; object-src 'none'; base-uri 'none'; form-action 'self'; "
+    "frame-ancestors 'none'";
+
+// What every response says: who made it, that its type is what it says, and that a link from it
+// sends no Referer (the console's URL may carry the operator token).
+template <class Message>
+void identify(Message& response) {
+    response.set(http::field::server, "swarmpilot");
+    response.set("X-Content-Type-Options", "nosniff");
+    response.set("Referrer-Policy", "no-referrer");
+}
+
+}  // namespace
+
 Response text_response(const Asked& request, http::status status, std::string body,
                        std::string_view type) {
     Response response{status, request.version};
-    response.set(http::field::server, "swarmpilot");
+    identify(response);
     response.set(http::field::content_type, type);
     response.set(http::field::cache_control, "no-store");
     response.keep_alive(request.keep_alive);
@@ -30,7 +51,7 @@ http::message_generator file_response(const Asked& request, const Request& raw,
     const std::string tag = entity_tag(file);
     if (!tag.empty() && raw[http::field::if_none_match] == tag) {
         http::response<http::empty_body> unchanged{http::status::not_modified, request.version};
-        unchanged.set(http::field::server, "swarmpilot");
+        identify(unchanged);
         unchanged.set(http::field::etag, tag);
         unchanged.keep_alive(request.keep_alive);
         return unchanged;
@@ -42,13 +63,14 @@ http::message_generator file_response(const Asked& request, const Request& raw,
         return text_response(request, http::status::not_found, "not found\n");
     const auto size = body.size();
     auto headers = [&](auto& response) {
-        response.set(http::field::server, "swarmpilot");
+        identify(response);
         response.set(http::field::content_type, content_type_for(file));
+        response.set("Content-Security-Policy", kContentSecurityPolicy);
+        response.set("X-Frame-Options", "DENY");
         // The console is served from the working tree: revalidate (cheaply, by ETag) every time
         // so that an update shows at once.
         response.set(http::field::cache_control, "no-cache");
         response.set(http::field::etag, tag);
-        response.set("X-Content-Type-Options", "nosniff");
         response.content_length(size);
         response.keep_alive(request.keep_alive);
     };
@@ -78,7 +100,7 @@ http::message_generator file_reply(const Asked& asked, const ApiReply& reply) {
     http::response<http::file_body> response{std::piecewise_construct,
                                              std::make_tuple(std::move(body)),
                                              std::make_tuple(http::status::ok, asked.version)};
-    response.set(http::field::server, "swarmpilot");
+    identify(response);
     response.set(http::field::content_type, reply.content_type);
     response.set(http::field::content_disposition,
                  "attachment; filename=\"" + reply.download_name + "\"");

@@ -64,6 +64,7 @@ protected:
     }
     Hub& hub() { return *hub_; }
     std::int64_t id() const { return id_; }
+    const std::string& peer_address() const { return hold_->address(); }  // the client's IP
     bool closing() const { return closing_; }
     ProtocolMetrics& wire() { return hub_->metrics().of(protocol_); }
     // Moves the connection to the role gauge `gauge` (nullptr: none) from the one it had.

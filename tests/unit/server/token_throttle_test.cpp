@@ -1,0 +1,42 @@
+// A client guessing the operator token is slowed; nobody else is.
+#include "live/token_throttle.hpp"
+
+#include <gtest/gtest.h>
+
+using server::TokenThrottle;
+using namespace std::chrono_literals;
+
+TEST(TokenThrottle, FiveWrongTokensInAMinuteLockTheAddressOutForAMinute) {
+    TokenThrottle throttle;
+    const TokenThrottle::Clock::time_point t0{};
+    for (int k = 0; k < 4; ++k) {
+        throttle.wrong("10.0.0.1", t0 + k * 1s);
+        EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + k * 1s), 0) << k;
+    }
+    throttle.wrong("10.0.0.1", t0 + 4s);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 4s), 60);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 63500ms), 1);
+    EXPECT_EQ(throttle.wait_s("10.0.0.2", t0 + 5s), 0) << "another address is not held up";
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 64s), 0) << "the lockout ends";
+    throttle.wrong("10.0.0.1", t0 + 65s);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 65s), 0) << "and the count starts again";
+}
+
+TEST(TokenThrottle, WrongTokensFurtherApartThanTheWindowNeverLock) {
+    TokenThrottle throttle;
+    const TokenThrottle::Clock::time_point t0{};
+    for (int k = 0; k < 20; ++k) {
+        throttle.wrong("10.0.0.1", t0 + k * 16s);  // four a minute
+        EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + k * 16s), 0) << k;
+    }
+}
+
+TEST(TokenThrottle, ItsMemoryIsBoundedAndALockedAddressIsKeptOverStaleOnes) {
+    TokenThrottle throttle;
+    const TokenThrottle::Clock::time_point t0{};
+    for (int k = 0; k < 5; ++k)
+        throttle.wrong("guesser", t0);
+    for (std::size_t k = 0; k < 2 * TokenThrottle::kMaxAddresses; ++k)
+        throttle.wrong("a" + std::to_string(k), t0 + 1s);
+    EXPECT_GT(throttle.wait_s("guesser", t0 + 2s), 0);
+}
