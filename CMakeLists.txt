@@ -24,6 +24,17 @@ if(SWARM_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# Debian's ccache when it is installed (tests/packages.txt brings it; `make run` works without it):
+# a fresh clone, or the setup check's copy of the tree, reuses what an earlier build of the same
+# sources compiled. Paths are hashed relative to the source tree so that clones in different
+# folders share entries; the cache stays outside every tree (ccache's default, ~/.cache/ccache).
+option(SWARM_CCACHE "Compile through ccache when it is installed" ON)
+find_program(CCACHE_PROGRAM ccache)
+if(SWARM_CCACHE AND CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=true ${CCACHE_PROGRAM})
+endif()
+
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)

@@ -42,10 +42,10 @@ public:
     bool allows_origin(std::string_view origin) const;
     std::int64_t new_client_id() { return next_client_id_.fetch_add(1); }
     // False when the server is full (--max-clients) or shutting down: the caller closes.
-    bool admit(std::int64_t client, std::weak_ptr<Closable> connection) {
+    bool add_websocket(std::int64_t client, std::weak_ptr<Closable> connection) {
         return connections_.add(client, std::move(connection));
     }
-    void forget(std::int64_t client) { connections_.remove(client); }
+    void remove_websocket(std::int64_t client) { connections_.remove(client); }
     MissionRegistry& missions() { return missions_; }
     BackgroundJobs& jobs() { return jobs_; }
     // Who has been guessing the operator token (operator_access.hpp asks it).
@@ -68,7 +68,7 @@ public:
     }
 
     // --- for the owner ---
-    // Stops every mission and asks every WebSocket to close (1001); admits nobody after.
+    // Stops every mission and asks every WebSocket to close (1001); adds none after.
     void begin_shutdown();
     std::size_t open_connections() const { return connections_.size(); }
     // Once the io threads have stopped: ends the background jobs and the recorded sessions.

@@ -15,7 +15,7 @@ namespace server {
 class TokenThrottle {
 public:
     using Clock = std::chrono::steady_clock;
-    static constexpr int kMaxWrong = 5;
+    static constexpr int kMaxWrong = 10;
     static constexpr auto kWindow = std::chrono::seconds(60);
     static constexpr auto kLockout = std::chrono::seconds(60);
     static constexpr std::size_t kMaxAddresses = 4096;

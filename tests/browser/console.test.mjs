@@ -215,7 +215,8 @@ test('review: seeking moves the tick and the picture, the plots have data, every
 test('the live view reconnects by itself after the server restarts', async () => {
   const dir = mkdtempSync(join(tmpdir(), 'swarmpilot-restart-'));
   let server = await startServer([], { dir });
-  const browser = await launchBrowser();
+  // While the server is down, the console's socket and requests are refused: that is the fault.
+  const browser = await launchBrowser([], { allow: [/ERR_CONNECTION_REFUSED/] });
   try {
     const page = await openPage(browser, `${server.url}#/live/1`);
     await waitForHud(page, 'hud-tick', (t) => t > 30, 'no frames');

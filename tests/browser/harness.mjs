@@ -4,6 +4,7 @@ import { spawn } from 'node:child_process';
 import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { afterEach } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const artifactsDir = process.env.SWARM_ARTIFACTS ?? join(tmpdir(), 'swarmpilot-artifacts');
@@ -157,8 +158,19 @@ function watchForProblems(page, problems) {
   page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.request().method()} ${r.url()}`); });
 }
 
-// Debian's Chromium. close() fails the test when any page of it had a problem (watchForProblems)
-// that `allow` (regular expressions) does not expect: a test that provokes an error says which.
+// The browsers launched since the last test ended, each with what it saw and what it allows.
+const launched = [];
+
+// Every test fails, after its own clean-up, when a page of a browser it launched had a problem
+// (watchForProblems) that the browser's `allow` list did not expect.
+afterEach(() => {
+  const unexpected = launched.splice(0).flatMap(({ problems, allow }) =>
+    problems.filter((p) => !allow.some((pattern) => pattern.test(p))));
+  if (unexpected.length > 0) throw new Error(`the browser saw problems:\n  ${unexpected.join('\n  ')}`);
+});
+
+// Debian's Chromium. `allow`: regular expressions of the problems a test provokes on purpose (a
+// server it stops, a page it refuses); any other fails the test.
 export async function launchBrowser(extraArgs = [], { allow = [] } = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'swarmpilot-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
@@ -174,14 +186,13 @@ export async function launchBrowser(extraArgs = [], { allow = [] } = {}) {
   const problems = [];
   context.pages().forEach((page) => watchForProblems(page, problems));
   context.on('page', (page) => watchForProblems(page, problems));
+  launched.push({ problems, allow });
   return {
     context,
     problems,
     async close() {
       await context.close();
       rmSync(profile, { recursive: true, force: true });
-      const unexpected = problems.filter((p) => !allow.some((pattern) => pattern.test(p)));
-      if (unexpected.length > 0) throw new Error(`the browser saw problems:\n  ${unexpected.join('\n  ')}`);
     },
   };
 }

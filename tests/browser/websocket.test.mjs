@@ -51,7 +51,9 @@ test('a page from a foreign origin is refused the WebSocket (DNS rebinding)', as
   const server = await startServer();
   // A foreign name that resolves to loopback, as DNS rebinding arranges: the page really comes
   // from the server, yet its origin is http://evil.example:PORT, and the browser says so.
-  const browser = await launchBrowser(['--host-resolver-rules=MAP evil.example 127.0.0.1']);
+  // The refused handshake is what the test provokes; the browser logs it.
+  const browser = await launchBrowser(['--host-resolver-rules=MAP evil.example 127.0.0.1'],
+    { allow: [/ws:\/\/evil\.example:\d+\/ws' failed: .*403/] });
   try {
     const page = await browser.context.newPage();
     const foreign = server.url.replace('127.0.0.1', 'evil.example');
@@ -64,6 +66,27 @@ test('a page from a foreign origin is refused the WebSocket (DNS rebinding)', as
     assert.equal(outcome, 'closed 1006');  // the upgrade got 403, so no WebSocket ever opened
     const metrics = await (await fetch(server.url + 'metrics')).text();
     assert.match(metrics, /swarmpilot_connections_refused_total\{reason="origin"\} 1/);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});
+
+// The check every browser test relies on: a refused request and a console error on any page are
+// noted (and fail the test unless it allows them, as this one does).
+test('the harness notes every refused request and console error of a page', async () => {
+  const server = await startServer();
+  const browser = await launchBrowser([], { allow: [/no-such-file|deliberate|404/] });
+  try {
+    const page = await browser.context.newPage();
+    await page.goto(server.url);
+    await page.evaluate(async () => {
+      await fetch('/no-such-file');
+      console.error('deliberate');
+    });
+    await page.waitForTimeout(200);
+    assert.ok(browser.problems.some((p) => /HTTP 404: GET http:\/\/127\.0\.0\.1:\d+\/no-such-file/.test(p)), browser.problems.join('\n'));
+    assert.ok(browser.problems.some((p) => /console error on .*: deliberate/.test(p)), browser.problems.join('\n'));
   } finally {
     await browser.close();
     await server.stop();

@@ -123,9 +123,14 @@ TEST(Http, ResponsesCarryTheSecurityHeaders) {
           "X-Content-Type-Options: nosniff"}) {
         EXPECT_NE(page.headers.find(header), std::string::npos) << header << "\n" << page.headers;
     }
-    const auto api = http_get(server.port(), "/api/missions");
-    EXPECT_NE(api.headers.find("Referrer-Policy: no-referrer"), std::string::npos) << api.headers;
-    EXPECT_NE(api.headers.find("X-Content-Type-Options: nosniff"), std::string::npos);
+    for (const char* target : {"/api/missions", "/api/nothing", "/healthz"}) {
+        const auto api = http_get(server.port(), target);
+        for (const char* header : {"Content-Security-Policy: default-src 'self'",
+                                   "X-Frame-Options: DENY", "Referrer-Policy: no-referrer",
+                                   "X-Content-Type-Options: nosniff"}) {
+            EXPECT_NE(api.headers.find(header), std::string::npos) << target << ": " << header;
+        }
+    }
 }
 
 // A console asks every server for the edges it may reconnect through; one outside a cluster

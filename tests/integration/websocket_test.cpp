@@ -91,11 +91,11 @@ TEST(WebSocket, ObserversAreForbiddenToSteerAndTheConnectionGoesOn) {
               1);
 }
 
-// A client guessing the token is slowed: after five wrong tokens from its address in a minute,
+// A client guessing the token is slowed: after ten wrong tokens from its address in a minute,
 // every token it presents, the right one too, is refused unread for a minute, by every door.
 TEST(WebSocket, AnAddressThatGuessesTheTokenIsThrottled) {
     ServerProcess server(server_args());
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 10; ++k) {
         WsClient guesser(server.port());
         guesser.send_text(R"({"type":"hello","role":"operator","token":"guess-guess-guess-)" +
                           std::to_string(k) + R"("})");
@@ -118,7 +118,7 @@ TEST(WebSocket, AnAddressThatGuessesTheTokenIsThrottled) {
                                   "\r\nContent-Length: " + std::to_string(body.size()) +
                                   "\r\nConnection: close\r\n\r\n" + body);
     EXPECT_EQ(api.status, 429) << api.body;
-    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"native\"}"), 5);
+    EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_refused_total{via=\"native\"}"), 10);
     EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_throttled_total{via=\"native\"}"),
               1);
     EXPECT_EQ(metric(server.port(), "swarmpilot_operator_token_throttled_total{via=\"api\"}"), 1);

@@ -155,12 +155,13 @@ void Mission::Impl::change_run(RunChange run) {
             return;
         case RunChange::reset:
             end_session("reset");
-            // The reset event goes out once the ended session's rows are committed, so that an
-            // export asked for on the event has every tick. A commit takes milliseconds.
-            if (config.recorder)
-                config.recorder->flush();
             make_simulation();
             begin_session();
+            // The reset event goes out once the ended session's rows are committed, so that an
+            // export asked for on the event has every tick (a commit takes milliseconds). The new
+            // session's first rows go in the same batch: retention counts it among those kept.
+            if (config.recorder)
+                config.recorder->flush();
             return;
     }
 }

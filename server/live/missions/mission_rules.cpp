@@ -32,8 +32,10 @@ public:
             return;
         }
         state_.pending = merged;
-        out_.rows.push_back(CommandRow{facts_.tick + 1, c.seq,
-                                       std::to_string(sender_.id) + " " + sender_.name, c.command});
+        out_.rows.emplace_back(
+            std::in_place_type<CommandRow>,
+            CommandRow{facts_.tick + 1, c.seq, std::to_string(sender_.id) + " " + sender_.name,
+                       c.command});
         out_.command_accepted = true;
         reply(proto::make_ack(c.seq, facts_.tick + 1));
     }
@@ -90,7 +92,8 @@ public:
             }
         }
         const db::LinkChange change{links.robots, links.up, sender_.id};
-        out_.rows.push_back(LinkChangeRow{facts_.tick, change});
+        out_.rows.emplace_back(std::in_place_type<LinkChangeRow>,
+                               LinkChangeRow{facts_.tick, change});
         out_.links = change;
         announce("links", {{"robots", links.robots}, {"up", links.up}, {"by", sender_.id}});
         out_.show_now = state_.paused;
@@ -212,12 +215,14 @@ private:
     }
 
     void event(const std::string& kind, const json& fields) {
-        out_.rows.push_back(EventRow{facts_.tick, kind, fields.dump()});
+        out_.rows.emplace_back(std::in_place_type<EventRow>,
+                               EventRow{facts_.tick, kind, fields.dump()});
         announce(kind, fields);
     }
 
     void act(db::MissionAction action, RunChange run) {
-        out_.rows.push_back(ActionRow{facts_.tick, action, sender_.id});
+        out_.rows.emplace_back(std::in_place_type<ActionRow>,
+                               ActionRow{facts_.tick, action, sender_.id});
         out_.run = run;
     }
 

@@ -21,12 +21,15 @@ constexpr std::string_view kContentSecurityPolicy =
     "connect-src 'self' ws: wss:; object-src 'none'; base-uri 'none'; form-action 'self'; "
     "frame-ancestors 'none'";
 
-// What every response says: who made it, that its type is what it says, and that a link from it
-// sends no Referer (the console's URL may carry the operator token).
+// What every response says: who made it, that its type is what it says, what a page of it may
+// load and who may frame it, and that a link from it sends no Referer (the console's URL may
+// carry the operator token).
 template <class Message>
 void identify(Message& response) {
     response.set(http::field::server, "swarmpilot");
     response.set("X-Content-Type-Options", "nosniff");
+    response.set("Content-Security-Policy", kContentSecurityPolicy);
+    response.set("X-Frame-Options", "DENY");
     response.set("Referrer-Policy", "no-referrer");
 }
 
@@ -65,8 +68,6 @@ http::message_generator file_response(const Asked& request, const Request& raw,
     auto headers = [&](auto& response) {
         identify(response);
         response.set(http::field::content_type, content_type_for(file));
-        response.set("Content-Security-Policy", kContentSecurityPolicy);
-        response.set("X-Frame-Options", "DENY");
         // The console is served from the working tree: revalidate (cheaply, by ETag) every time
         // so that an update shows at once.
         response.set(http::field::cache_control, "no-cache");

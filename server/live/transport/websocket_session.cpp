@@ -52,7 +52,7 @@ void WebSocketSession::start(Request request, std::optional<std::string> subprot
                              ConnectionLimits::Hold hold) {
     using namespace std::chrono;
     hold_ = std::move(hold);
-    admitted_ = hub_->admit(id_, weak_from_this());
+    counted_ = hub_->add_websocket(id_, weak_from_this());
     on_ws([&](auto& ws) {
         beast::get_lowest_layer(ws).expires_never();  // the websocket's own timeouts take over
         ws.set_option(websocket::stream_base::timeout{seconds(hub_->options().handshake_timeout_s),
@@ -93,7 +93,7 @@ void WebSocketSession::on_accept(beast::error_code ec) {
     if (ec)
         return finish();
     accepted_ = true;
-    if (!admitted_) {
+    if (!counted_) {
         hub_->metrics().refused_full.fetch_add(1);
         return close_with(websocket::close_code::try_again_later);
     }
@@ -125,8 +125,8 @@ void WebSocketSession::finish() {
     if (finished_)
         return;
     finished_ = true;
-    if (admitted_)
-        hub_->forget(id_);
+    if (counted_)
+        hub_->remove_websocket(id_);
     greeting_deadline_.cancel();
     on_finish();
     count_as(nullptr);

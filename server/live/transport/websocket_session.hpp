@@ -110,7 +110,7 @@ private:
     bool writing_ = false;
     std::chrono::steady_clock::time_point write_started_;
     std::optional<CloseCode> close_after_write_;
-    bool admitted_ = false;
+    bool counted_ = false;  // in the hub's set of WebSockets (--max-clients)
     bool accepted_ = false;
     bool closing_ = false;
     bool finished_ = false;

@@ -6,20 +6,20 @@
 using server::TokenThrottle;
 using namespace std::chrono_literals;
 
-TEST(TokenThrottle, FiveWrongTokensInAMinuteLockTheAddressOutForAMinute) {
+TEST(TokenThrottle, TenWrongTokensInAMinuteLockTheAddressOutForAMinute) {
     TokenThrottle throttle;
     const TokenThrottle::Clock::time_point t0{};
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 9; ++k) {
         throttle.wrong("10.0.0.1", t0 + k * 1s);
         EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + k * 1s), 0) << k;
     }
-    throttle.wrong("10.0.0.1", t0 + 4s);
-    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 4s), 60);
-    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 63500ms), 1);
-    EXPECT_EQ(throttle.wait_s("10.0.0.2", t0 + 5s), 0) << "another address is not held up";
-    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 64s), 0) << "the lockout ends";
-    throttle.wrong("10.0.0.1", t0 + 65s);
-    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 65s), 0) << "and the count starts again";
+    throttle.wrong("10.0.0.1", t0 + 9s);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 9s), 60);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 68500ms), 1);
+    EXPECT_EQ(throttle.wait_s("10.0.0.2", t0 + 10s), 0) << "another address is not held up";
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 69s), 0) << "the lockout ends";
+    throttle.wrong("10.0.0.1", t0 + 70s);
+    EXPECT_EQ(throttle.wait_s("10.0.0.1", t0 + 70s), 0) << "and the count starts again";
 }
 
 TEST(TokenThrottle, WrongTokensFurtherApartThanTheWindowNeverLock) {
@@ -34,7 +34,7 @@ TEST(TokenThrottle, WrongTokensFurtherApartThanTheWindowNeverLock) {
 TEST(TokenThrottle, ItsMemoryIsBoundedAndALockedAddressIsKeptOverStaleOnes) {
     TokenThrottle throttle;
     const TokenThrottle::Clock::time_point t0{};
-    for (int k = 0; k < 5; ++k)
+    for (int k = 0; k < TokenThrottle::kMaxWrong; ++k)
         throttle.wrong("guesser", t0);
     for (std::size_t k = 0; k < 2 * TokenThrottle::kMaxAddresses; ++k)
         throttle.wrong("a" + std::to_string(k), t0 + 1s);
