@@ -11,7 +11,7 @@ import http from 'node:http';
 import https from 'node:https';
 import tls from 'node:tls';
 import { decodeFrame } from '../../../web/js/proto.js';
-import { scratchDir, startServer, steeringScenario, TEST_TOKEN } from '../harness.mjs';
+import { launchBrowser, scratchDir, startServer, steeringScenario, TEST_TOKEN } from '../harness.mjs';
 import { sleep, waitFor, WebSocket } from './peers.mjs';
 
 function selfSignedCertificate() {
@@ -138,4 +138,26 @@ test('a certificate without its key, or a missing file, stops the server with a 
   const wrong = run(['--tls-cert', cert, '--tls-key', cert]);
   assert.equal(wrong.code, 1);
   assert.match(wrong.output, /--tls-key/);
+});
+
+// Debian's Chromium, told to accept the test's self-signed certificate: the console over https
+// and wss runs under its Content-Security-Policy with no page problem (the harness fails the test
+// on any console error, CSP violations included, or refused request).
+test('the console over https shows the live mission under its Content-Security-Policy', async () => {
+  const { cert, key } = selfSignedCertificate();
+  const server = await startServer(['--tls-cert', cert, '--tls-key', key]);
+  const browser = await launchBrowser(['--ignore-certificate-errors']);
+  try {
+    const page = await browser.context.newPage();
+    const response = await page.goto(`${server.url}#/live/1`);
+    assert.match(response.headers()['content-security-policy'], /frame-ancestors 'none'/);
+    assert.equal(response.headers()['referrer-policy'], 'no-referrer');
+    await page.locator('#connection[data-state="live"]').waitFor({ timeout: 15000 });
+    await page.waitForFunction(() => Number(document.getElementById('hud-tick').textContent) > 30,
+      null, { timeout: 15000 });
+    assert.equal(await page.evaluate(() => location.protocol), 'https:');
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
 });
