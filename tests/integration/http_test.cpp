@@ -125,9 +125,9 @@ TEST(Http, ResponsesCarryTheSecurityHeaders) {
     }
     for (const char* target : {"/api/missions", "/api/nothing", "/healthz"}) {
         const auto api = http_get(server.port(), target);
-        for (const char* header : {"Content-Security-Policy: default-src 'self'",
-                                   "X-Frame-Options: DENY", "Referrer-Policy: no-referrer",
-                                   "X-Content-Type-Options: nosniff"}) {
+        for (const char* header :
+             {"Content-Security-Policy: default-src 'self'", "X-Frame-Options: DENY",
+              "Referrer-Policy: no-referrer", "X-Content-Type-Options: nosniff"}) {
             EXPECT_NE(api.headers.find(header), std::string::npos) << target << ": " << header;
         }
     }

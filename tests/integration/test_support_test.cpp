@@ -27,13 +27,15 @@ bool is_gone(pid_t pid) {
 }  // namespace
 
 TEST(TestSupport, AServerDiesWithTheTestThatStartedItEvenByAnAbort) {
+    // The scratch folder is made here, so that this process removes it: the aborting one cannot.
+    const auto args = server_args();
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
     const pid_t test = fork();
     ASSERT_GE(test, 0);
     if (test == 0) {
         close(fds[0]);
-        ServerProcess server(server_args());
+        ServerProcess server(args);
         const pid_t pid = server.pid();
         (void)!write(fds[1], &pid, sizeof pid);
         std::abort();  // no destructor runs
