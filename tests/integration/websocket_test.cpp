@@ -261,17 +261,21 @@ TEST(WebSocket, AResetIsAnnouncedOnceTheEndedSessionIsStored) {
     ServerProcess server(server_args({"--scenario", "open_field"}));
     WsClient pilot(server.port());
     become_pilot(pilot, "pilot");
-    for (int k = 0; k < 30; ++k)
-        pilot.read_frame();
-    pilot.send_text(R"({"type":"mission","action":"reset"})");
-    json reset;
-    do
-        reset = pilot.read_type("event");
-    while (reset["kind"] != "reset");
-    const json ended = json::parse(http_get(server.port(), "/api/sessions/1").body);
-    EXPECT_EQ(ended["end_reason"], "reset");
-    EXPECT_EQ(ended["last_tick"], reset["tick"]);
-    EXPECT_GE(reset["tick"].get<std::uint64_t>(), 30u);
+    // Ten times, since a recorder that commits a moment late still wins the race now and then.
+    for (int session = 1; session <= 10; ++session) {
+        for (int k = 0; k < 6; ++k)  // ticks 0 to 5 of the session
+            pilot.read_frame();
+        pilot.send_text(R"({"type":"mission","action":"reset"})");
+        json reset;
+        do
+            reset = pilot.read_type("event");
+        while (reset["kind"] != "reset");
+        const json ended =
+            json::parse(http_get(server.port(), "/api/sessions/" + std::to_string(session)).body);
+        EXPECT_EQ(ended.value("end_reason", json()), "reset") << "session " << session;
+        EXPECT_EQ(ended.value("last_tick", json()), reset["tick"]) << "session " << session;
+        EXPECT_GE(reset["tick"].get<std::uint64_t>(), 5u);
+    }
 }
 
 TEST(WebSocket, MalformedMessagesGetErrorsAndTheConnectionGoesOn) {

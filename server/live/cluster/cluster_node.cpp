@@ -1,6 +1,5 @@
 #include "live/cluster/cluster_node.hpp"
 
-#include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -65,7 +64,6 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
 
         // Where the client's messages are handled, one at a time and in order.
         asio::strand<asio::io_context::executor_type> strand;
-        std::atomic<bool> left{false};  // set under the node's lock; then nothing more is handled
         // A native client has a session; a Foxglove client (verb "fox") its mission instead.
         std::unique_ptr<NativeSession> session;
         std::shared_ptr<FoxgloveMission> foxglove;
@@ -185,7 +183,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             edges_heard.heard(edge, Clock::now());
             const auto key = std::make_pair(edge, client);
             if (verb == "leave") {
-                forget(key);
+                clients.erase(key);
                 return;
             }
             if (verb != "in" && verb != "fox" && verb != "tele")
@@ -198,12 +196,15 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             remote = entry;
         }
         // Each client's messages in order on its own strand, outside the lock and off the NATS
-        // thread: a replay hello opens a session's store, and a join waits for the mission.
-        asio::post(remote->strand, [self = shared_from_this(), remote, verb = std::string(verb),
-                                    text = std::string(text)] {
-            if (!remote->left)
-                self->on_client_message(remote, verb, text);
-        });
+        // thread: a replay hello opens a session's store, and a join waits for the mission. Only
+        // `clients` owns a client: one that left, or whose edge went silent, is gone, and what it
+        // had queued is dropped.
+        asio::post(remote->strand,
+                   [self = shared_from_this(), weak = std::weak_ptr<RemoteClient>(remote),
+                    verb = std::string(verb), text = std::string(text)] {
+                       if (auto client = weak.lock())
+                           self->on_client_message(client, verb, text);
+                   });
     }
 
     void on_client_message(const std::shared_ptr<RemoteClient>& remote, std::string_view verb,
@@ -219,14 +220,6 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                                                " bytes");
         }
         remote->session->on_text(text);
-    }
-
-    // Under the lock: the client left or its edge went silent; what it had queued is dropped.
-    void forget(const std::pair<std::string, std::int64_t>& key) {
-        if (const auto it = clients.find(key); it != clients.end()) {
-            it->second->left = true;
-            clients.erase(it);
-        }
     }
 
     // An edge's /api/sessions... or /api/missions/ID request, answered on the work pool: a series
@@ -342,12 +335,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             return;  // a cut-off node hears nobody; that says nothing about the edges
         std::lock_guard lock(mutex);
         for (const auto& edge : edges_heard.take_silent(Clock::now())) {
-            std::erase_if(clients, [&](const auto& c) {
-                if (c.first.first != edge)
-                    return false;
-                c.second->left = true;
-                return true;
-            });
+            std::erase_if(clients, [&](const auto& c) { return c.first.first == edge; });
         }
     }
 
@@ -391,8 +379,6 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             if (stopped)
                 return;
             stopped = true;
-            for (auto& [key, remote] : clients)
-                remote->left = true;
             clients.clear();
         }
         timer.cancel();
