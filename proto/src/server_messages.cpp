@@ -30,10 +30,16 @@ std::string make_ack(std::int64_t seq, std::uint64_t tick) {
 std::string make_presence(const std::vector<ClientInfo>& clients,
                           std::optional<std::int64_t> pilot) {
     json list = json::array();
-    for (const auto& c : clients)
+    std::size_t observers = 0;
+    for (const auto& c : clients) {
+        if (c.role == Role::observer && ++observers > kPresenceObserversNamed)
+            continue;
         list.push_back({{"id", c.id}, {"name", c.name}, {"role", c.role}});
-    return dump(
-        {{"type", "presence"}, {"clients", list}, {"pilot", pilot ? json(*pilot) : json(nullptr)}});
+    }
+    return dump({{"type", "presence"},
+                 {"clients", list},
+                 {"count", clients.size()},
+                 {"pilot", pilot ? json(*pilot) : json(nullptr)}});
 }
 
 std::string make_event(const std::string& kind, std::uint64_t tick, const json& fields) {

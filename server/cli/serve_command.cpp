@@ -56,11 +56,13 @@ std::string operator_url(const std::string& url, const ChosenToken& chosen) {
     return url + "?token=<the token from " + chosen.source + ">";
 }
 
-// Descriptors: one a connection (HTTP or WebSocket) and a few dozen for the server itself. The
+// Descriptors: one a connection (HTTP, WebSocket, or one being refused) and a few dozen for the
+// server itself. The
 // soft limit is raised towards the hard one when it is lower than that; a warning otherwise, since
 // connections beyond it wait in the kernel's backlog rather than being answered.
 void ensure_descriptors(const ServerOptions& options) {
-    const rlim_t wanted = options.max_clients + options.max_http_connections + 64;
+    const rlim_t wanted =
+        options.max_clients + options.max_http_connections + kMaxRefusingAtOnce + 64;
     rlimit limit{};
     if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur >= wanted)
         return;
@@ -68,7 +70,7 @@ void ensure_descriptors(const ServerOptions& options) {
     if (setrlimit(RLIMIT_NOFILE, &raised) == 0 && raised.rlim_cur >= wanted)
         return;
     std::cout << "note: the descriptor limit (" << std::min(raised.rlim_cur, limit.rlim_max)
-              << ") is below --max-clients + --max-http-connections + 64 (" << wanted
+              << ") is below --max-clients + --max-http-connections + 1088 (" << wanted
               << "); connections beyond it wait until others close\n";
 }
 

@@ -8,6 +8,11 @@
 
 namespace server {
 
+// Connections over the limits being answered 503 at once (each for at most a second). Room for a
+// burst of 1,000 beyond --max-http-connections to be told when to retry; one beyond this is closed
+// without an answer, so that refusing never takes many descriptors itself.
+constexpr std::size_t kMaxRefusingAtOnce = 1024;
+
 struct ServerOptions {
     std::string host = "127.0.0.1";         // loopback unless told otherwise
     std::uint16_t port = 8080;              // 0 picks a free port
@@ -47,7 +52,8 @@ struct ServerOptions {
     std::size_t max_per_ip = 1024;
 
     // WebSocket
-    std::size_t max_clients = 512;  // more get close 1013
+    // More get close 1013 with "retry after 5 s". Room for a burst of 1,000 observers at once.
+    std::size_t max_clients = 2048;
     // The kernel's send buffer per connection. Fixed rather than autotuned (up to 4 MiB), so that
     // a stalled client shows as stalled within a few frames and holds little memory.
     int send_buffer_bytes = 256 * 1024;

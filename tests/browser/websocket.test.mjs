@@ -92,3 +92,32 @@ test('the harness notes every refused request and console error of a page', asyn
     await server.stop();
   }
 });
+
+// A full server (--max-clients) closes with 1013 and says when to retry; the console waits that
+// long (plus up to a second at random, so a refused crowd does not return at once), says so, and
+// joins once a place is free, without a reload.
+test('a console refused by a full server retries after the time it is told, then joins', async () => {
+  const server = await startServer(['--max-clients', '1']);
+  const browser = await launchBrowser();
+  try {
+    const first = await browser.context.newPage();
+    await first.goto(server.url + '#/live/1');
+    await first.locator('#connection[data-state="live"]').waitFor();
+    const second = await browser.context.newPage();
+    await second.goto(server.url + '#/live/1');
+    const status = second.locator('#connection[data-state="reconnecting"]');
+    await status.waitFor();
+    const told = await status.textContent();
+    assert.match(told, /the server is full; retrying in (5\.\d|6\.0) s/);
+    const refusedAt = Date.now();
+    await first.close();
+    await second.locator('#connection[data-state="live"]').waitFor({ timeout: 15000 });
+    const waitedMs = Date.now() - refusedAt;
+    assert.ok(waitedMs >= 4000, `joined ${waitedMs} ms after the refusal: sooner than told`);
+    const metrics = await (await fetch(server.url + 'metrics')).text();
+    assert.match(metrics, /swarmpilot_connections_refused_total\{reason="full"\} 1\b/);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});

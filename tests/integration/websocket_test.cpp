@@ -347,6 +347,7 @@ TEST(WebSocket, TooManyClientsGetCloseTryAgainLater) {
     while (c.read(5s)) {
     }
     EXPECT_EQ(c.close_code(), 1013);
+    EXPECT_EQ(c.close_reason(), "the server is full (--max-clients); retry after 5 s");
     EXPECT_EQ(metric(server.port(), "swarmpilot_connections_refused_total{reason=\"full\"}"), 1);
 }
 

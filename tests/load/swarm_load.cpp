@@ -1,11 +1,14 @@
 // swarm_load: K WebSocket observers on one swarmpilot server for T seconds. Prints one JSON
 // object: frames per second per client, the share of ticks each client received, frame latency
 // (the frame's sent_at to its arrival, both on this machine's clock), drops, and the server's tick
-// duration p99 over the same window from /metrics.
+// duration p99 over the same window from /metrics. A refused observer retries as the server tells
+// it (see Observer); the report counts those retries and the observers that never got a frame.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <boost/asio/connect.hpp>
+#include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -15,6 +18,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 
 namespace asio = boost::asio;
@@ -46,34 +50,58 @@ struct ClientStats {
     std::uint64_t frames = 0, bytes = 0;
     std::uint64_t first_tick = 0, last_tick = 0;
     std::vector<float> latency_ms;
+    int retries = 0;  // refusals it was told to retry after (503 Retry-After, close 1013)
     bool failed = false;
     std::string error;
 };
 
-// One observer: connect, handshake, hello, then read frames; counts only while `counting`.
+// The seconds a full server's close 1013 asks the client to wait ("... retry after 5 s"); 1 when
+// its reason does not say.
+double retry_after_close(const std::string& reason) {
+    const auto at = reason.rfind("retry after ");
+    return at == std::string::npos ? 1.0 : std::atof(reason.c_str() + at + 12);
+}
+
+// One observer: connect, handshake, hello, then read frames; counts only while `counting`. A
+// refusal that says when to retry (503 with Retry-After, close 1013) is retried after that long
+// plus up to a second at random, so that a refused burst does not come back at once.
 class Observer : public std::enable_shared_from_this<Observer> {
 public:
     Observer(asio::io_context& io, const Options& o, const std::atomic<bool>& counting,
-             ClientStats& stats)
-        : ws_(asio::make_strand(io)), options_(o), counting_(counting), stats_(stats) {}
+             ClientStats& stats, unsigned seed)
+        : strand_(asio::make_strand(io)),
+          retry_timer_(strand_),
+          options_(o),
+          counting_(counting),
+          stats_(stats),
+          jitter_(seed) {}
 
     void start(const tcp::endpoint& endpoint) {
-        beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(20));
-        beast::get_lowest_layer(ws_).async_connect(
-            endpoint, [self = shared_from_this()](beast::error_code ec) { self->on_connect(ec); });
+        endpoint_ = endpoint;
+        asio::dispatch(strand_, [self = shared_from_this()] { self->connect(); });
     }
 
     void stop() {
-        asio::post(ws_.get_executor(), [self = shared_from_this()] {
+        asio::post(strand_, [self = shared_from_this()] {
             self->stopping_ = true;
+            self->retry_timer_.cancel();
             beast::error_code ignored;
-            beast::get_lowest_layer(self->ws_).socket().close(ignored);
+            beast::get_lowest_layer(*self->ws_).socket().close(ignored);
         });
     }
 
     bool joined() const { return joined_.load(); }
 
 private:
+    using Stream = websocket::stream<beast::tcp_stream>;
+
+    void connect() {
+        ws_ = std::make_unique<Stream>(strand_);
+        beast::get_lowest_layer(*ws_).expires_after(std::chrono::seconds(20));
+        beast::get_lowest_layer(*ws_).async_connect(
+            endpoint_, [self = shared_from_this()](beast::error_code ec) { self->on_connect(ec); });
+    }
+
     void fail(const char* what, beast::error_code ec) {
         if (!stopping_) {
             stats_.failed = true;
@@ -81,30 +109,50 @@ private:
         }
     }
 
+    void retry_after(double seconds) {
+        if (stopping_)
+            return;
+        ++stats_.retries;
+        joined_ = false;
+        const double wait = seconds + std::uniform_real_distribution<double>(0, 1)(jitter_);
+        retry_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(wait)));
+        retry_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+            if (!ec && !self->stopping_)
+                self->connect();
+        });
+    }
+
     void on_connect(beast::error_code ec) {
         if (ec)
             return fail("connect", ec);
-        beast::get_lowest_layer(ws_).expires_never();
-        ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-        ws_.async_handshake(
-            options_.host + ":" + std::to_string(options_.port), "/ws",
+        beast::get_lowest_layer(*ws_).expires_never();
+        ws_->set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
+        upgrade_reply_ = {};
+        ws_->async_handshake(
+            upgrade_reply_, options_.host + ":" + std::to_string(options_.port), "/ws",
             [self = shared_from_this()](beast::error_code ec) { self->on_handshake(ec); });
     }
 
     void on_handshake(beast::error_code ec) {
+        if (ec == websocket::error::upgrade_declined &&
+            upgrade_reply_.result() == http::status::service_unavailable) {
+            const auto told = upgrade_reply_[http::field::retry_after];
+            return retry_after(told.empty() ? 1.0 : std::atof(std::string(told).c_str()));
+        }
         if (ec)
             return fail("handshake", ec);
         json hello = {{"type", "hello"}, {"role", "observer"}, {"name", "load"}};
         if (options_.mission > 0)
             hello["mission"] = options_.mission;
         hello_ = hello.dump();
-        ws_.text(true);
-        ws_.async_write(asio::buffer(hello_),
-                        [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                            if (ec)
-                                return self->fail("hello", ec);
-                            self->send_view();
-                        });
+        ws_->text(true);
+        ws_->async_write(asio::buffer(hello_),
+                         [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                             if (ec)
+                                 return self->fail("hello", ec);
+                             self->send_view();
+                         });
     }
 
     // The view message (PROTOCOL.md "Views") on a 1440 x 900 drawing, when one was asked for.
@@ -112,28 +160,31 @@ private:
         if (options_.view.empty())
             return read();
         view_ = json{{"type", "view"}, {"rect", options_.view}, {"pixels", {1440, 900}}}.dump();
-        ws_.async_write(asio::buffer(view_),
-                        [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                            if (ec)
-                                return self->fail("view", ec);
-                            self->read();
-                        });
+        ws_->async_write(asio::buffer(view_),
+                         [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                             if (ec)
+                                 return self->fail("view", ec);
+                             self->read();
+                         });
     }
 
     void read() {
-        ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        ws_->async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
             self->on_read(ec);
         });
     }
 
     void on_read(beast::error_code ec) {
+        if (ec == websocket::error::closed &&
+            ws_->reason().code == websocket::close_code::try_again_later)
+            return retry_after(retry_after_close(ws_->reason().reason.c_str()));
         if (ec)
             return fail("read", ec);
-        if (ws_.got_binary() && buffer_.size() >= 88) {
+        if (ws_->got_binary() && buffer_.size() >= 88) {
             joined_ = true;
             if (counting_.load(std::memory_order_relaxed))
                 count_frame();
-        } else if (!ws_.got_binary()) {
+        } else if (!ws_->got_binary()) {
             const auto text = beast::buffers_to_string(buffer_.data());
             if (text.find("\"welcome\"") != std::string::npos)
                 joined_ = true;
@@ -156,11 +207,16 @@ private:
         stats_.latency_ms.push_back(static_cast<float>((unix_now() - sent_at) * 1000));
     }
 
-    websocket::stream<beast::tcp_stream> ws_;
+    asio::strand<asio::io_context::executor_type> strand_;
+    asio::steady_timer retry_timer_;
+    std::unique_ptr<Stream> ws_;
+    tcp::endpoint endpoint_;
+    websocket::response_type upgrade_reply_;
     beast::flat_buffer buffer_;
     const Options& options_;
     const std::atomic<bool>& counting_;
     ClientStats& stats_;
+    std::minstd_rand jitter_;
     std::string hello_, view_;
     std::atomic<bool> joined_{false};
     bool stopping_ = false;
@@ -235,7 +291,8 @@ int run(const Options& o) {
     std::vector<std::shared_ptr<Observer>> observers;
     const tcp::endpoint endpoint(asio::ip::make_address(o.host), o.port);
     for (auto& s : stats) {
-        observers.push_back(std::make_shared<Observer>(io, o, counting, s));
+        observers.push_back(std::make_shared<Observer>(
+            io, o, counting, s, static_cast<unsigned>(observers.size() + 1)));
         observers.back()->start(endpoint);
     }
     auto work = asio::make_work_guard(io);
@@ -267,7 +324,7 @@ int run(const Options& o) {
 
     std::vector<float> latencies, fps, share;
     std::uint64_t missed = 0;
-    int failed = 0, healthy = 0;
+    int failed = 0, healthy = 0, retries = 0, without_frames = 0;
     std::uint64_t frames = 0, bytes = 0;
     std::string first_error;
     for (auto& s : stats) {
@@ -276,6 +333,8 @@ int run(const Options& o) {
             if (first_error.empty())
                 first_error = s.error;
         }
+        retries += s.retries;
+        without_frames += s.frames == 0 ? 1 : 0;
         const double span = s.frames ? static_cast<double>(s.last_tick - s.first_tick + 1) : 0;
         const double got = span > 0 ? static_cast<double>(s.frames) / span : 0;
         share.push_back(static_cast<float>(got));
@@ -298,6 +357,8 @@ int run(const Options& o) {
         {"seconds", elapsed},
         {"clients_failed", failed},
         {"first_error", first_error},
+        {"clients_without_frames", without_frames},
+        {"retries_as_told", retries},
         {"clients_with_99pct_of_frames", healthy},
         {"frames_per_second", minmax(fps)},
         {"share_of_ticks_received", minmax(share)},
@@ -308,9 +369,7 @@ int run(const Options& o) {
          {{"p50", 1000 * histogram_quantile(before, after, 0.5)},
           {"p99", 1000 * histogram_quantile(before, after, 0.99)}}}};
     std::cout << report.dump(2) << "\n";
-    const bool every_client_got_frames =
-        std::all_of(stats.begin(), stats.end(), [](const ClientStats& s) { return s.frames > 0; });
-    return failed == 0 && every_client_got_frames ? 0 : 1;
+    return failed == 0 && without_frames == 0 ? 0 : 1;
 }
 
 }  // namespace

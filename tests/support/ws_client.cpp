@@ -137,6 +137,10 @@ std::optional<int> WsClient::close_code() const {
     return static_cast<int>(impl_->ws.reason().code);
 }
 
+std::string WsClient::close_reason() const {
+    return impl_->open ? std::string() : std::string(impl_->ws.reason().reason.c_str());
+}
+
 bool WsClient::is_open() const {
     return impl_->open;
 }

@@ -48,6 +48,7 @@ public:
 
     // Once the server closed the connection: its close code (1000, 1009, ...); nullopt before.
     std::optional<int> close_code() const;
+    std::string close_reason() const;  // the close frame's reason text ("" before or without one)
     bool is_open() const;
     // The subprotocol the server chose ("" when none).
     const std::string& subprotocol() const;

@@ -73,7 +73,7 @@ export class LiveView extends MissionView {
 
   welcomed(m) {
     this.tickHz = m.mission.tick_hz;
-    this.presence = { clients: this.presence.clients, pilot: m.pilot };
+    this.presence = { ...this.presence, pilot: m.pilot };
     setText('crumbs', `mission ${m.mission.id} · ${m.mission.name} · ${m.mission.scenario}`);
     this.showRole();
   }

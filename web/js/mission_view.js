@@ -267,9 +267,16 @@ export class MissionView {
       if (c.id === pilot) li.classList.add('pilot-mark');
       return li;
     }));
+    // A crowd is named in part (PROTOCOL.md `presence`): the rest as a number.
+    const count = this.presence.count ?? clients.length;
+    if (count > clients.length) {
+      const more = document.createElement('li');
+      more.textContent = `… and ${count - clients.length} more observers`;
+      list.append(more);
+    }
     const pilotClient = clients.find((c) => c.id === pilot);
     setText('hud-pilot', pilotClient ? pilotClient.name : 'nobody');
-    setText('hud-watchers', String(clients.length));
+    setText('hud-watchers', String(count));
   }
 
   // --- the selected robot ------------------------------------------------------------------

@@ -1,7 +1,9 @@
 // The console's WebSocket to /ws: sends `hello` on every (re)connect, reconnects after a server
-// restart or a lost link with a growing delay (0.5 s doubling to 5 s), on an edge of a cluster
-// through the next edge of its ring, measures the round trip with a `ping` every 2 s, and hands
-// JSON messages and binary state frames to its owner.
+// restart or a lost link with a growing delay (0.5 s doubling to 5 s), after the time a full
+// server names in its close 1013 ("retry after 5 s"), each with up to a second at random so that
+// a crowd refused at once does not come back at once; on an edge of a cluster through the next
+// edge of its ring; measures the round trip with a `ping` every 2 s, and hands JSON messages and
+// binary state frames to its owner.
 
 import { buildPing, PROTOCOL_VERSION } from './proto.js';
 import { EdgeRing } from './cluster.js';
@@ -9,6 +11,13 @@ import { EdgeRing } from './cluster.js';
 const PING_EVERY_MS = 2000;
 const FIRST_RETRY_MS = 500;
 const LAST_RETRY_MS = 5000;
+const RETRY_JITTER_MS = 1000;
+
+// The wait a close asks for: a full server's reason says it ("... retry after 5 s").
+function toldRetryMs(event) {
+  const told = event.code === 1013 && /retry after (\d+(?:\.\d+)?) s/.exec(event.reason);
+  return told ? Number(told[1]) * 1000 : null;
+}
 
 export class SwarmSocket {
   // hello(): the hello text to send; onMessage(json); onFrame(ArrayBuffer); onState(state, detail)
@@ -82,8 +91,9 @@ export class SwarmSocket {
       if (this.ws !== ws || this.stopped) return;
       const why = event.code === 1013 ? 'the server is full' : event.code === 1001 ? 'the server shut down' : `closed (${event.code})`;
       const via = this.edges.advance() ? ` via ${this.edges.name() || 'this page\'s edge'}` : '';
-      this.onState('reconnecting', `${why}; retrying${via} in ${(this.retryMs / 1000).toFixed(1)} s`);
-      this.retryTimer = setTimeout(() => this.connect(), this.retryMs);
+      const waitMs = (toldRetryMs(event) ?? this.retryMs) + Math.random() * RETRY_JITTER_MS;
+      this.onState('reconnecting', `${why}; retrying${via} in ${(waitMs / 1000).toFixed(1)} s`);
+      this.retryTimer = setTimeout(() => this.connect(), waitMs);
       this.retryMs = Math.min(LAST_RETRY_MS, this.retryMs * 2);
     };
   }

@@ -129,6 +129,11 @@ struct ClientInfo {
 std::string make_welcome(std::int64_t client_id, Role role, const MissionInfo& mission,
                          std::optional<std::int64_t> pilot);
 std::string make_ack(std::int64_t seq, std::uint64_t tick);
+// Presence goes to every member whenever the set changes, so a list of every member would cost
+// members² bytes in a crowd (40 MB a tick for 1,000 observers joining at once). It names every
+// operator and the first kPresenceObserversNamed observers (in the order given); `count` is the
+// number of clients in all.
+constexpr std::size_t kPresenceObserversNamed = 64;
 std::string make_presence(const std::vector<ClientInfo>& clients,
                           std::optional<std::int64_t> pilot);
 // `fields`: a JSON object whose members go into the event beside type, kind and tick.

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <optional>
 
+#include "live/server_options.hpp"
 #include "live/server_role.hpp"
 #include "live/transport/http_responses.hpp"
 #include "live/transport/request_target.hpp"
@@ -224,18 +225,15 @@ private:
 
 // A connection over the limits: what it sent is read (so that closing does not reset the
 // connection under the reply), it gets a 503, and it is closed, within a second in all. At most
-// kMaxRefusing are in hand at once; beyond that a connection is closed without a word, so that
-// refusing never takes many descriptors itself.
+// kMaxRefusingAtOnce are in hand at once (server_options.hpp).
 class RefusedConnection : public std::enable_shared_from_this<RefusedConnection> {
 public:
-    static constexpr int kMaxRefusing = 32;
-
     RefusedConnection(tcp::socket&& socket, std::string reply)
         : stream_(std::move(socket)), reply_(std::move(reply)) {}
     ~RefusedConnection() { in_hand_.fetch_sub(1); }
 
     static bool take_one() {
-        if (in_hand_.fetch_add(1) < kMaxRefusing)
+        if (in_hand_.fetch_add(1) < kMaxRefusingAtOnce)
             return true;
         in_hand_.fetch_sub(1);
         return false;
@@ -256,7 +254,7 @@ public:
     }
 
 private:
-    static inline std::atomic<int> in_hand_{0};
+    static inline std::atomic<std::size_t> in_hand_{0};
     beast::tcp_stream stream_;
     std::string reply_;
     std::array<char, 4096> sink_{};

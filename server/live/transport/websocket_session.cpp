@@ -17,6 +17,17 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr double kRefusalBurst = 250;  // rate-limited messages tolerated at once
+// How long a client refused for a full server (--max-clients) is told to wait: long enough that a
+// burst of them does not come back at once, short enough that a freed place is soon taken.
+constexpr int kFullRetryAfterSeconds = 5;
+
+// The close frame's reason, for the client to read: a full server says when to try again.
+websocket::close_reason reason_for(websocket::close_code code) {
+    if (code != websocket::close_code::try_again_later)
+        return code;
+    return {code, "the server is full (--max-clients); retry after " +
+                      std::to_string(kFullRetryAfterSeconds) + " s"};
+}
 
 using PlainWs = websocket::stream<PlainStream>;
 using TlsWs = websocket::stream<TlsStream>;
@@ -150,7 +161,7 @@ void WebSocketSession::close_with(websocket::close_code code) {
 
 void WebSocketSession::start_close(websocket::close_code code) {
     on_ws([&](auto& ws) {
-        ws.async_close(code, [self = shared_from_this()](beast::error_code) {
+        ws.async_close(reason_for(code), [self = shared_from_this()](beast::error_code) {
             // The read loop sees the close and finishes the connection.
         });
     });

@@ -210,10 +210,25 @@ TEST(Messages, ServerMessagesHaveTheirFields) {
     EXPECT_EQ(p["pilot"], 1);
     EXPECT_EQ(p["clients"][0]["role"], "operator");
     EXPECT_EQ(p["clients"][1]["role"], "observer");
+    EXPECT_EQ(p["count"], 2);
     EXPECT_EQ(w["role"], "observer");
     EXPECT_EQ(proto::role_name(proto::Role::replay), "replay");
     const auto e = json::parse(proto::make_event("links", 50, {{"robots", {1}}, {"up", false}}));
     EXPECT_EQ(e["kind"], "links");
     EXPECT_EQ(e["robots"][0], 1);
     EXPECT_EQ(json::parse(proto::make_pong(5.5, 1.7e9))["t"], 5.5);
+}
+
+TEST(Messages, PresenceOfACrowdNamesEveryOperatorAndTheFirstObserversAndCountsAll) {
+    std::vector<proto::ClientInfo> crowd;
+    for (std::int64_t id = 1; id <= 1000; ++id)
+        crowd.push_back({id, "watcher", proto::Role::observer});
+    crowd.push_back({1001, "Ana", proto::Role::operator_});
+    const auto p = nlohmann::json::parse(proto::make_presence(crowd, 1001));
+    EXPECT_EQ(p["count"], 1001);
+    ASSERT_EQ(p["clients"].size(), proto::kPresenceObserversNamed + 1);
+    EXPECT_EQ(p["clients"][0]["id"], 1);
+    EXPECT_EQ(p["clients"][proto::kPresenceObserversNamed - 1]["id"], 64);
+    EXPECT_EQ(p["clients"].back()["name"], "Ana");
+    EXPECT_EQ(p["pilot"], 1001);
 }
