@@ -33,7 +33,7 @@ target_include_directories(test_support PUBLIC support)
 
 # A WebSocket client for the server tests and the load tool; Beast comes compiled with swarm_live.
 add_library(ws_test_support STATIC support/ws_client.cpp support/live_server.cpp
-                            support/frame_tally.cpp)
+                            support/frame_tally.cpp support/cluster_harness.cpp)
 target_include_directories(ws_test_support PUBLIC support)
 target_link_libraries(ws_test_support PUBLIC swarm_live test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(ws_test_support PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

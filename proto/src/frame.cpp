@@ -310,4 +310,10 @@ std::variant<StateFrame, FrameError> decode_frame(std::string_view in) noexcept 
     }
 }
 
+std::optional<double> frame_sent_at(std::string_view bytes) noexcept {
+    if (bytes.size() < kFrameHeaderBytes)
+        return std::nullopt;
+    return get<double>(bytes, 80);
+}
+
 }  // namespace proto

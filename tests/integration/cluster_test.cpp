@@ -7,62 +7,15 @@
 #include <functional>
 #include <thread>
 
+#include "cluster_harness.hpp"
 #include "frame_tally.hpp"
 #include "live_server.hpp"
-#include "nats_server.hpp"
-#include "server_process.hpp"
 
 using namespace std::chrono_literals;
 using namespace testing_support;
 using nlohmann::json;
 
 namespace {
-
-// True once `ready` holds, polled every 50 ms; false after `timeout`.
-bool within(std::chrono::milliseconds timeout, const std::function<bool()>& ready) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (!ready()) {
-        if (std::chrono::steady_clock::now() > deadline)
-            return false;
-        std::this_thread::sleep_for(50ms);
-    }
-    return true;
-}
-
-json missions_of(std::uint16_t port) {
-    const auto reply = http_get(port, "/api/missions");
-    return reply.status == 200 ? json::parse(reply.body) : json::array();
-}
-
-std::vector<std::string> node_args(const NatsServer& nats, const std::string& db,
-                                   std::vector<std::string> extra = {},
-                                   const std::string& name = "node-a") {
-    std::vector<std::string> args = {"--db",   db,         "--operator-token", kTestToken,
-                                     "--nats", nats.url(), "--node-name",      name};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return args;
-}
-
-std::unique_ptr<ServerProcess> start_edge(const NatsServer& nats, const std::string& name,
-                                          std::size_t missions = 1,
-                                          std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"--nats", nats.url(), "--edge-name", name};
-    args.insert(args.end(), extra.begin(), extra.end());
-    auto edge = std::make_unique<ServerProcess>("edge", args, 20s);
-    // Discovery: the node announces every second.
-    EXPECT_TRUE(within(5s, [&] { return missions_of(edge->port()).size() == missions; }))
-        << edge->output();
-    return edge;
-}
-
-json edges_of(std::uint16_t port) {
-    const auto reply = http_get(port, "/api/edges");
-    return reply.status == 200 ? json::parse(reply.body) : json::array();
-}
-
-std::uint64_t tick_of(const std::string& frame) {
-    return decode(frame).tick;
-}
 
 // A frame with its sent_at (header offset 80, the sender's clock) zeroed: two replays made at
 // different moments differ there and nowhere else.
@@ -75,14 +28,6 @@ std::string without_sent_at(std::string frame) {
 std::string error_message(WsClient& client) {
     return client.read_type("error")["message"].get<std::string>();
 }
-
-struct Cluster {
-    NatsServer nats;
-    std::string db = fresh_temp_dir("cluster") + "/node.db";
-    std::unique_ptr<ServerProcess> node = std::make_unique<ServerProcess>(node_args(nats, db));
-    std::unique_ptr<ServerProcess> edge1 = start_edge(nats, "edge-one");
-    std::unique_ptr<ServerProcess> edge2 = start_edge(nats, "edge-two");
-};
 
 }  // namespace
 

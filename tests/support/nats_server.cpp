@@ -59,6 +59,7 @@ void NatsServer::start(const std::string& port_argument) {
 void NatsServer::stop() {
     if (pid_ <= 0)
         return;
+    kill(pid_, SIGCONT);  // a stopped server would not see the SIGTERM
     kill(pid_, SIGTERM);
     int status = 0;
     waitpid(pid_, &status, 0);

@@ -19,8 +19,9 @@ public:
 
     std::uint16_t port() const { return port_; }
     std::string url() const { return "nats://127.0.0.1:" + std::to_string(port_); }
-    void stop();         // SIGTERM, and waits
-    void start_again();  // on the same port, after stop()
+    pid_t pid() const { return pid_; }  // for a test that stops it with SIGSTOP
+    void stop();                        // SIGCONT and SIGTERM, and waits
+    void start_again();                 // on the same port, after stop()
     // The server's log so far.
     std::string log() const;
 

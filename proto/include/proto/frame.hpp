@@ -103,5 +103,8 @@ struct FrameError {
 // Never throws; a FrameError says what is wrong (magic, version, kind, length, a view section
 // that does not add up).
 std::variant<StateFrame, FrameError> decode_frame(std::string_view bytes) noexcept;
+// A frame's sent_at (s since the Unix epoch, the sender's clock) read from its header alone, for
+// a relay that must not decode every frame; nullopt when `bytes` is shorter than a header.
+std::optional<double> frame_sent_at(std::string_view bytes) noexcept;
 
 }  // namespace proto

@@ -73,10 +73,12 @@ json ClusterEdge::Impl::missions_json() const {
 
 std::string ClusterEdge::Impl::metrics_text() const {
     std::size_t node_count = 0, client_count = 0;
+    std::uint64_t late = 0;
     {
         std::lock_guard lock(mutex);
         node_count = nodes.size();
         client_count = clients.size();
+        late = frames_late;
     }
     std::ostringstream text;
     text << nats_metrics_text(link, "edge");
@@ -84,6 +86,10 @@ std::string ClusterEdge::Impl::metrics_text() const {
                        "Nodes whose announcements this edge hears", node_count);
     prometheus::single(text, "swarmpilot_edge_routed_clients", "gauge", "Clients routed to a node",
                        client_count);
+    prometheus::single(text, "swarmpilot_edge_frames_late_total", "counter",
+                       "Frames dropped for arriving over a second later than the quickest "
+                       "(a stall's backlog)",
+                       late);
     return text.str();
 }
 

@@ -17,12 +17,14 @@
 
 #include "live/api/prometheus_text.hpp"
 #include "live/cluster/cluster_subjects.hpp"
+#include "live/cluster/late_frames.hpp"
 #include "live/cluster/liveness.hpp"
 #include "live/cluster/nats_link.hpp"
 #include "live/cluster/relayed_api.hpp"
 #include "live/cluster/relayed_foxglove.hpp"
 #include "live/transport/origin_policy.hpp"
 #include "live/transport/request_target.hpp"
+#include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
 
 namespace server {
@@ -93,8 +95,14 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     // swarmpilot.edge.EDGE.alive: {"url": URL} from an edge that advertises one, else empty.
     void on_edge_alive(std::string_view subject, std::string_view data) {
         const auto from = subjects::alive_edge(subject);
-        if (!from || *from == id)
+        if (!from)
             return;
+        if (*from == id) {  // our own, back over the link: it carries messages
+            std::lock_guard lock(mutex);
+            nodes_heard.echoed(Clock::now());
+            peers_heard.echoed(Clock::now());
+            return;
+        }
         const std::string edge(*from);
         const json alive = json::parse(data, nullptr, false);
         const json url = alive.is_object() ? alive.value("url", json()) : json();
@@ -159,6 +167,7 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             nodes_heard.forget(name);
             std::erase_if(last_frames, [&](const auto& f) { return f.first.first == name; });
             std::erase_if(last_extras, [&](const auto& f) { return f.first.first == name; });
+            std::erase_if(lateness, [&](const auto& f) { return f.first.first == name; });
             notices = drop_clients_of(name, "node " + name + " " + how);
         }
         for (auto& notice : notices)
@@ -227,11 +236,25 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
             for (const auto& member : members_of(key, Audience::foxglove, &extras))
                 member.to->send_frame(extras);
         } else if (what == "frame") {
+            if (arrived_late(key, data))
+                return;
             LiveFrame frame{nullptr, make_shared_bytes(std::string(data)), nullptr};
             const auto members = members_of(key, Audience::native, &frame);
             for (const auto& member : members)
                 send_frame(member.to, member.view, frame);
         }
+    }
+
+    // A frame that a stall held back (late_frames.hpp): dropped, and counted.
+    bool arrived_late(const MissionKey& key, std::string_view frame) {
+        const auto sent_at = proto::frame_sent_at(frame);
+        if (!sent_at)
+            return false;
+        std::lock_guard lock(mutex);
+        if (!lateness[key].late(*sent_at, unix_now()))
+            return false;
+        ++frames_late;
+        return true;
     }
 
     enum class Audience { everyone, native, foxglove };
@@ -449,6 +472,8 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
     // Each mission's newest frame, for a view that changes between frames.
     std::map<MissionKey, LiveFrame> last_frames;
     std::map<MissionKey, LiveFrame> last_extras;  // Foxglove's
+    std::map<MissionKey, LateFrames> lateness;
+    std::uint64_t frames_late = 0;  // dropped by `lateness`
     // The clients that watch each mission live (joined, not a replay): the fan-out's index.
     std::map<MissionKey, std::set<std::int64_t>> live_members;
     NatsLink link;  // last: destroyed first, so that no handler outlives the members it uses

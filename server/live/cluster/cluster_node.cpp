@@ -98,11 +98,11 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         // on an edge).
         void relay_frame(const LiveFrame& frame) override {
             auto node = node_.lock();
-            if (!node || !node->link.connected())
+            if (!node)
                 return;
-            node->link.publish(frame_, *frame.bytes);
+            node->link.publish_latest(frame_, *frame.bytes);
             if (frame.foxglove)
-                node->link.publish(fox_, encode_foxglove_tick(*frame.foxglove));
+                node->link.publish_latest(fox_, encode_foxglove_tick(*frame.foxglove));
         }
         void relay_broadcast(const SharedBytes& message) override {
             if (auto node = node_.lock())
@@ -140,6 +140,11 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
                            if (auto self = weak.lock(); self && !reply.empty())
                                self->answer_foxglove(data, std::string(reply));
                        });
+        link.subscribe(subjects::announce(name),
+                       [weak](std::string_view, std::string_view, std::string_view) {
+                           if (auto self = weak.lock())
+                               self->echoed();
+                       });
         link.subscribe(std::string(subjects::kEveryAlive),
                        [weak](std::string_view subject, std::string_view, std::string_view) {
                            const auto edge = subjects::alive_edge(subject);
@@ -155,6 +160,12 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
         // Whatever the edges said while this node was cut off is lost: the silence starts now.
         std::lock_guard lock(mutex);
         edges_heard.reconnected(Clock::now());
+    }
+
+    // Our own announcement, back over the link: it carries messages (liveness.hpp).
+    void echoed() {
+        std::lock_guard lock(mutex);
+        edges_heard.echoed(Clock::now());
     }
 
     void seen(std::string_view edge) {
@@ -250,7 +261,7 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             reply.body = json{{"error", "no such API route on a node"}}.dump() + "\n";
         }
         send_relayed_reply(std::move(reply),
-                           [&](std::string_view part) { return link.publish(reply_to, part); });
+                           [&](std::string_view part) { return link.publish_now(reply_to, part); });
     }
 
     // An edge asks whether a Foxglove client may join, before it upgrades the client's socket:

@@ -11,8 +11,10 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "live/api/prometheus_text.hpp"
+#include "live/cluster/outbox.hpp"
 
 namespace server {
 namespace {
@@ -77,9 +79,11 @@ struct NatsLink::Impl {
         natsConnection_GetConnectedUrl(nc, url, sizeof url);
         auto* impl = static_cast<Impl*>(closure);
         std::cerr << "swarmpilot: NATS connected to " << url << " as " << impl->name << "\n";
+        impl->up = true;
         impl->on_connected();
     }
     static void disconnected_cb(natsConnection*, void* closure) {
+        static_cast<Impl*>(closure)->up = false;
         if (!static_cast<Impl*>(closure)->closing)
             std::cerr << "swarmpilot: NATS connection lost; reconnecting every 250 ms\n";
     }
@@ -112,8 +116,26 @@ struct NatsLink::Impl {
 
     // A handler may still be running when Unsubscribe returns: the completion callbacks say when
     // the last one has.
+    // The outbox's thread: everything queued, in order, through the client (which blocks while
+    // a stalled server takes nothing, and fails at once while disconnected).
+    void send_queued() {
+        for (auto batch = outbox.take(); !batch.empty(); batch = outbox.take()) {
+            for (const auto& m : batch) {
+                const auto size = static_cast<int>(m.data.size());
+                if (m.reply.empty())
+                    natsConnection_Publish(connection, m.subject.c_str(), m.data.data(), size);
+                else
+                    natsConnection_PublishRequest(connection, m.subject.c_str(), m.reply.c_str(),
+                                                  m.data.data(), size);
+            }
+        }
+    }
+
     ~Impl() {
         closing = true;
+        outbox.close();
+        if (sender.joinable())
+            sender.join();
         if (connection) {
             for (auto& s : subscriptions)
                 natsSubscription_Unsubscribe(s.sub);
@@ -135,11 +157,16 @@ struct NatsLink::Impl {
     std::string name;
     std::function<void()> on_connected;
     std::atomic<bool> closing{false};
+    // Kept from the callbacks: asking the client takes the lock that its writer holds while a
+    // stalled server takes nothing.
+    std::atomic<bool> up{false};
     std::chrono::steady_clock::time_point last_error_report;
     std::mutex mutex;  // subscriptions, open_subscriptions
     std::condition_variable completed;
     std::list<Subscription> subscriptions;
     int open_subscriptions = 0;
+    Outbox outbox{8 << 20};
+    std::thread sender;  // send_queued, from start()
 };
 
 NatsLink::NatsLink(const std::string& url, const std::string& name,
@@ -177,13 +204,12 @@ void NatsLink::start() {
               "connect retry");
         status = natsConnection_Connect(&impl_->connection, impl_->options);
     }
+    if (status != NATS_OK && status != NATS_NOT_YET_CONNECTED)
+        check(status, "connect");
+    impl_->sender = std::thread([impl = impl_.get()] { impl->send_queued(); });
     if (status == NATS_OK)
         return Impl::connected_cb(impl_->connection, impl_.get());
-    if (status == NATS_NOT_YET_CONNECTED) {
-        std::cerr << "swarmpilot: NATS does not answer yet; connecting in the background\n";
-        return;
-    }
-    check(status, "connect");
+    std::cerr << "swarmpilot: NATS does not answer yet; connecting in the background\n";
 }
 
 void NatsLink::subscribe(const std::string& subject, Handler handler) {
@@ -200,6 +226,15 @@ void NatsLink::subscribe(const std::string& subject, Handler handler) {
 
 bool NatsLink::publish(const std::string& subject, std::string_view data,
                        const std::string& reply) {
+    return impl_->outbox.put({subject, std::string(data), reply, false});
+}
+
+bool NatsLink::publish_latest(const std::string& subject, std::string_view data) {
+    return connected() && impl_->outbox.put({subject, std::string(data), "", true});
+}
+
+bool NatsLink::publish_now(const std::string& subject, std::string_view data,
+                           const std::string& reply) {
     const auto size = static_cast<int>(data.size());
     if (reply.empty())
         return natsConnection_Publish(impl_->connection, subject.c_str(), data.data(), size) ==
@@ -236,8 +271,7 @@ bool NatsLink::request_parts(const std::string& subject, std::string_view data, 
 }
 
 bool NatsLink::connected() const {
-    return impl_->connection &&
-           natsConnection_Status(impl_->connection) == NATS_CONN_STATUS_CONNECTED;
+    return impl_->up;
 }
 
 NatsCounts NatsLink::counts() const {

@@ -41,10 +41,18 @@ public:
     // After start(). Handlers of one subscription run one at a time, in the order the messages
     // came, on a thread of the subscription's own. Subscriptions last as long as the link.
     void subscribe(const std::string& subject, Handler handler);
-    // False when the message could not be queued (not connected, buffer full): a frame is then
-    // simply lost, which latest-frame-wins allows.
+    // Queues a message for the link's sending thread (outbox.hpp) and returns at once, even when
+    // the NATS server takes nothing: false when it was dropped (the 8 MiB queue is full).
     bool publish(const std::string& subject, std::string_view data,
                  const std::string& reply = std::string());
+    // As publish, for a frame: it replaces a frame of its subject not sent yet (latest frame
+    // wins); false, and dropped, while the link is down.
+    bool publish_latest(const std::string& subject, std::string_view data);
+    // Sends now on the calling thread, in order with nothing else, and may block while the
+    // server does not read: for a background job's answers (an export's parts), which must not
+    // be dropped. False when the client refused the message (not connected, buffer full).
+    bool publish_now(const std::string& subject, std::string_view data,
+                     const std::string& reply = std::string());
     // Sends a request whose answer comes in one or more messages and hands each to `part`, in
     // order, until it returns false; false when a message did not come within `timeout_ms` of
     // the request or of the one before. Blocks: call it from a background job, never from a

@@ -1,0 +1,92 @@
+// The cluster under the faults a field deployment meets, each with real processes (Debian's
+// nats-server, a node, two edges): a stalled NATS server, a node killed and restarted on its
+// store, a relayed export cut by a NATS restart. What the users see is checked from their side.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <array>
+#include <cstdio>
+#include <thread>
+
+#include "cluster_harness.hpp"
+#include "live_server.hpp"
+
+using namespace std::chrono_literals;
+using namespace testing_support;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// The resident memory of the node and both edges, in KiB.
+std::array<std::uint64_t, 3> memory_of(const Cluster& c) {
+    return {resident_kib(c.node->pid()), resident_kib(c.edge1->pid()),
+            resident_kib(c.edge2->pid())};
+}
+
+}  // namespace
+
+TEST(ClusterFaults, AStalledNatsServerLeavesEveryoneUpWithBoundedMemoryAndTheLatestFrameFirst) {
+    Cluster c;
+    WsClient watcher(c.edge1->port());
+    hello_observer(watcher, "watcher");
+    watcher.read_frame();
+    std::this_thread::sleep_for(2s);
+    const auto before = memory_of(c);
+
+    ASSERT_EQ(kill(c.nats.pid(), SIGSTOP), 0);
+    const auto stalled = Clock::now();
+    std::uint64_t last = 0;  // the last tick seen before or during the stall
+    auto during = before;
+    while (seconds_since(stalled) < 10) {
+        if (const auto m = watcher.read(200ms); m && m->binary)
+            last = tick_of(m->data);
+        const auto now = memory_of(c);
+        for (std::size_t k = 0; k < now.size(); ++k)
+            during[k] = std::max(during[k], now[k]);
+    }
+    const auto node_tick = missions_of(c.node->port())[0].value("tick", 0);
+    ASSERT_EQ(kill(c.nats.pid(), SIGCONT), 0);
+    const auto resumed = Clock::now();
+    std::printf("the node's mission was at tick %d when the stall ended\n", node_tick);
+
+    // Frames come again within 5 s on the same connection, the newest first: not the stall's
+    // 300 ticks replayed as a burst.
+    const auto first = watcher.read_until(
+        [&](const WsMessage& m) { return m.binary && tick_of(m.data) > last; }, 5s);
+    ASSERT_TRUE(first) << "no frame within 5 s of nats-server's return";
+    const double after_s = seconds_since(resumed);
+    const auto first_tick = tick_of(first->data);
+    int next_second = 0;
+    const auto counting = Clock::now();
+    while (seconds_since(counting) < 1) {
+        if (const auto m = watcher.read(100ms); m && m->binary)
+            ++next_second;
+    }
+    std::this_thread::sleep_for(2s);
+    const auto after = memory_of(c);
+    std::printf(
+        "frames resumed %.2f s after the stall ended, at tick %llu (last before: %llu); "
+        "%d frames in the next second\n",
+        after_s, static_cast<unsigned long long>(first_tick), static_cast<unsigned long long>(last),
+        next_second);
+    const char* names[] = {"node", "edge-one", "edge-two"};
+    for (std::size_t k = 0; k < before.size(); ++k) {
+        std::printf("%s resident memory: %llu KiB before, at most %llu during, %llu after\n",
+                    names[k], static_cast<unsigned long long>(before[k]),
+                    static_cast<unsigned long long>(during[k]),
+                    static_cast<unsigned long long>(after[k]));
+        EXPECT_LT(during[k], before[k] + 64 * 1024) << names[k];
+        EXPECT_LT(after[k], before[k] + 64 * 1024) << names[k];
+    }
+    EXPECT_GT(first_tick, last + 200) << "a stale frame came first";
+    EXPECT_LE(next_second, 60) << "what queued during the stall was replayed";
+    EXPECT_TRUE(watcher.is_open());
+    for (const auto* server : {c.node.get(), c.edge1.get(), c.edge2.get()})
+        EXPECT_EQ(http_get(server->port(), "/healthz").status, 200);
+    EXPECT_EQ(missions_of(c.edge2->port()).size(), 1u);
+}
