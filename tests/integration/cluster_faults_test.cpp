@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "cluster_harness.hpp"
@@ -89,4 +91,66 @@ TEST(ClusterFaults, AStalledNatsServerLeavesEveryoneUpWithBoundedMemoryAndTheLat
     for (const auto* server : {c.node.get(), c.edge1.get(), c.edge2.get()})
         EXPECT_EQ(http_get(server->port(), "/healthz").status, 200);
     EXPECT_EQ(missions_of(c.edge2->port()).size(), 1u);
+}
+
+// An export relayed in parts, cut by a NATS restart: the edge answers 502 naming the part it
+// stopped at and keeps no file of it; once NATS is back the same export crosses whole. The node is
+// held (SIGSTOP) once the first part reaches the edge and NATS stops then, so that the cut lands
+// in the middle however fast this machine moves the parts.
+TEST(ClusterFaults, ARelayedExportCutByANatsRestartIs502NamingThePartAndLeavesNoFile) {
+    NatsServer nats;
+    const std::string dir = fresh_temp_dir("cluster-cut");
+    ServerProcess node(
+        node_args(nats, dir + "/node.db", {"--scenario", temp_scenario("export_field", 1000)}));
+    const std::string spool = dir + "/edge-tmp";
+    std::filesystem::create_directories(spool);
+    setenv("TMPDIR", spool.c_str(), 1);  // the edge spools long answers here
+    auto edge = start_edge(nats, "edge-one");
+    unsetenv("TMPDIR");
+    {
+        WsClient pilot(node.port());
+        become_pilot(pilot, "pilot");
+        std::this_thread::sleep_for(3s);
+        pilot.send_text(R"({"type":"mission","action":"reset"})");  // session 1 ends
+        pilot.read_type("event");
+    }
+    const std::string target = "/api/sessions/1/export.csv?every=1";
+    const auto spooled = [&] {
+        return std::distance(std::filesystem::directory_iterator(spool),
+                             std::filesystem::directory_iterator{});
+    };
+    std::thread cut([&] {
+        const auto deadline = Clock::now() + 20s;
+        while (spooled() == 0 && Clock::now() < deadline)
+            std::this_thread::sleep_for(1ms);  // the parts cross in tens of milliseconds
+        kill(node.pid(), SIGSTOP);
+        nats.stop();
+    });
+    const auto relayed = http_get(edge->port(), target);
+    cut.join();
+    nats.start_again();  // from this thread: the server dies with the thread that started it
+    kill(node.pid(), SIGCONT);
+    EXPECT_EQ(relayed.status, 502) << relayed.body.substr(0, 300);
+    const auto said = relayed.body.find("stopped after ");
+    ASSERT_NE(said, std::string::npos) << relayed.body.substr(0, 300);
+    int got = 0, of = 0;
+    ASSERT_EQ(std::sscanf(relayed.body.c_str() + said, "stopped after %d of %d parts", &got, &of),
+              2)
+        << relayed.body.substr(said, 100);
+    std::printf("the relayed export stopped after %d of %d parts\n", got, of);
+    EXPECT_GE(got, 1);
+    EXPECT_LT(got, of);
+    EXPECT_EQ(spooled(), 0) << "the edge kept the cut answer's file";
+
+    const auto direct = http_get(node.port(), target);
+    ASSERT_EQ(direct.status, 200);
+    HttpReply again;
+    EXPECT_TRUE(within(15s,
+                       [&] {
+                           again = http_get(edge->port(), target);
+                           return again.status == 200;
+                       }))
+        << again.status << ": " << again.body.substr(0, 200);
+    EXPECT_TRUE(again.body == direct.body) << again.body.size() << " of " << direct.body.size();
+    EXPECT_EQ(spooled(), 0);
 }

@@ -14,7 +14,8 @@ std::string swarmpilot_binary();
 
 // Starts `args` (args[0] a path) as a child that the kernel kills when this process dies, however
 // it dies (an ASan abort included), so that no server outlives its test. Its stdout and stderr
-// go to `out_fd` (-1: this process's). Returns its pid, -1 when it cannot start.
+// go to `out_fd` (-1: this process's). Returns its pid, -1 when it cannot start. The kernel ties
+// it to the calling thread, not the process: start it from a thread that outlives it (the test's).
 pid_t spawn_tied_child(std::vector<std::string> args, int out_fd = -1);
 
 class ServerProcess {

@@ -260,8 +260,11 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
             reply.status = 404;
             reply.body = json{{"error", "no such API route on a node"}}.dump() + "\n";
         }
-        send_relayed_reply(std::move(reply),
-                           [&](std::string_view part) { return link.publish_now(reply_to, part); });
+        // After a drop of the link the edge may have missed a part: the rest is not sent.
+        const auto link_since = link.disconnections();
+        send_relayed_reply(std::move(reply), [&](std::string_view part) {
+            return link.disconnections() == link_since && link.publish_now(reply_to, part);
+        });
     }
 
     // An edge asks whether a Foxglove client may join, before it upgrades the client's socket:

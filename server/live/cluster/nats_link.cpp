@@ -84,6 +84,7 @@ struct NatsLink::Impl {
     }
     static void disconnected_cb(natsConnection*, void* closure) {
         static_cast<Impl*>(closure)->up = false;
+        static_cast<Impl*>(closure)->disconnections.fetch_add(1);
         if (!static_cast<Impl*>(closure)->closing)
             std::cerr << "swarmpilot: NATS connection lost; reconnecting every 250 ms\n";
     }
@@ -160,6 +161,7 @@ struct NatsLink::Impl {
     // Kept from the callbacks: asking the client takes the lock that its writer holds while a
     // stalled server takes nothing.
     std::atomic<bool> up{false};
+    std::atomic<std::uint64_t> disconnections{0};
     std::chrono::steady_clock::time_point last_error_report;
     std::mutex mutex;  // subscriptions, open_subscriptions
     std::condition_variable completed;
@@ -245,6 +247,7 @@ bool NatsLink::publish_now(const std::string& subject, std::string_view data,
 
 bool NatsLink::request_parts(const std::string& subject, std::string_view data, int timeout_ms,
                              const std::function<bool(std::string_view)>& part) {
+    const auto link_since = disconnections();
     natsInbox* inbox = nullptr;
     natsSubscription* inbox_sub = nullptr;
     bool answered = natsInbox_Create(&inbox) == NATS_OK &&
@@ -261,6 +264,11 @@ bool NatsLink::request_parts(const std::string& subject, std::string_view data, 
             answered = false;
             break;
         }
+        if (disconnections() != link_since) {  // a part may be missing in between
+            natsMsg_Destroy(message);
+            answered = false;
+            break;
+        }
         more = part(std::string_view(natsMsg_GetData(message),
                                      static_cast<std::size_t>(natsMsg_GetDataLength(message))));
         natsMsg_Destroy(message);
@@ -272,6 +280,10 @@ bool NatsLink::request_parts(const std::string& subject, std::string_view data, 
 
 bool NatsLink::connected() const {
     return impl_->up;
+}
+
+std::uint64_t NatsLink::disconnections() const {
+    return impl_->disconnections;
 }
 
 NatsCounts NatsLink::counts() const {

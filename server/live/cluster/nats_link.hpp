@@ -55,11 +55,14 @@ public:
                      const std::string& reply = std::string());
     // Sends a request whose answer comes in one or more messages and hands each to `part`, in
     // order, until it returns false; false when a message did not come within `timeout_ms` of
-    // the request or of the one before. Blocks: call it from a background job, never from a
-    // socket thread or a handler.
+    // the request or of the one before, or when the link dropped meanwhile (NATS delivers at most
+    // once: a part may be missing, so none after the drop is handed on). Blocks: call it from a
+    // background job, never from a socket thread or a handler.
     bool request_parts(const std::string& subject, std::string_view data, int timeout_ms,
                        const std::function<bool(std::string_view)>& part);
     bool connected() const;
+    // How many times the connection was lost so far: a change says messages may be missing.
+    std::uint64_t disconnections() const;
     NatsCounts counts() const;
 
 private:
