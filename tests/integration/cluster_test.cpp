@@ -191,6 +191,14 @@ TEST(Cluster, ANodeThatDiesLeavesDiscoveryWithin5sAndItsClientsAreTold) {
         return sessions["total"] == 2;
     })) << sessions.dump();
     EXPECT_EQ(sessions["sessions"][1]["end_reason"], "crashed") << sessions.dump();
+    // The crashed session verifies, every stored tick of it.
+    const auto verified = run_swarmpilot("sessions --db " + c.db + " verify 1");
+    std::cout << verified.output;
+    EXPECT_EQ(verified.exit_code, 0) << verified.output;
+    const auto last = sessions["sessions"][1]["last_tick"].get<std::int64_t>();
+    EXPECT_NE(verified.output.find("ok"), std::string::npos) << verified.output;
+    EXPECT_NE(verified.output.find("to " + std::to_string(last)), std::string::npos)
+        << "not verified to its last stored tick " << last << ": " << verified.output;
 }
 
 TEST(Cluster, AReplayThroughAnEdgeEqualsTheReplayOnTheNodeByteForByte) {

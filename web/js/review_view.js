@@ -48,6 +48,16 @@ export class ReviewView extends MissionView {
     return 'replay';
   }
 
+  // A new connection (the server restarted, or this page's edge died and the next one took over)
+  // opens a cursor of its own at tick 0: move it to where this one was, as it was going.
+  welcomed() {
+    if (this.shownTick === undefined) return;
+    const was = this.status;
+    this.replay('seek', { tick: this.shownTick });
+    if (was?.speed && was.speed !== 1) this.replay('speed', { speed: was.speed });
+    if (was?.playing) this.replay('play');
+  }
+
   errorElementId() {
     return 'review-error';
   }
@@ -106,6 +116,7 @@ export class ReviewView extends MissionView {
   sampleSwarm() {} // the recorded series is plotted whole
 
   frameShown(frame) {
+    this.shownTick = frame.tick;
     this.timeline?.setCursor(frame.tick);
     this.swarmPlot.setMarker(frame.time);
     this.map.setGoTarget(this.lastEventAt('go_to', frame.tick)?.payload.target ?? null);

@@ -115,8 +115,6 @@ struct NatsLink::Impl {
         impl->completed.notify_all();
     }
 
-    // A handler may still be running when Unsubscribe returns: the completion callbacks say when
-    // the last one has.
     // The outbox's thread: everything queued, in order, through the client (which blocks while
     // a stalled server takes nothing, and fails at once while disconnected).
     void send_queued() {
@@ -132,6 +130,16 @@ struct NatsLink::Impl {
         }
     }
 
+    static void closed_cb(natsConnection*, void* closure) {
+        auto* impl = static_cast<Impl*>(closure);
+        std::lock_guard lock(impl->mutex);
+        impl->closed = true;
+        impl->completed.notify_all();
+    }
+
+    // A handler may still be running when Unsubscribe returns: the completion callbacks say when
+    // the last one has. The connection's callbacks come from a thread of the client's, after
+    // Close has returned: the closed callback, its last, says when none can reach this object.
     ~Impl() {
         closing = true;
         outbox.close();
@@ -145,6 +153,9 @@ struct NatsLink::Impl {
                                [this] { return open_subscriptions == 0; });
             lock.unlock();
             natsConnection_Close(connection);
+            lock.lock();
+            completed.wait_for(lock, std::chrono::seconds(5), [this] { return closed; });
+            lock.unlock();
             for (auto& s : subscriptions)
                 natsSubscription_Destroy(s.sub);
             natsConnection_Destroy(connection);
@@ -163,10 +174,11 @@ struct NatsLink::Impl {
     std::atomic<bool> up{false};
     std::atomic<std::uint64_t> disconnections{0};
     std::chrono::steady_clock::time_point last_error_report;
-    std::mutex mutex;  // subscriptions, open_subscriptions
+    std::mutex mutex;  // subscriptions, open_subscriptions, closed
     std::condition_variable completed;
     std::list<Subscription> subscriptions;
     int open_subscriptions = 0;
+    bool closed = false;  // the closed callback ran
     Outbox outbox{8 << 20};
     std::thread sender;  // send_queued, from start()
 };
@@ -192,6 +204,7 @@ NatsLink::NatsLink(const std::string& url, const std::string& name,
     check(natsOptions_SetReconnectedCB(o, &Impl::connected_cb, impl_.get()), "reconnected");
     check(natsOptions_SetDisconnectedCB(o, &Impl::disconnected_cb, impl_.get()), "disconnected");
     check(natsOptions_SetErrorHandler(o, &Impl::error_cb, impl_.get()), "errors");
+    check(natsOptions_SetClosedCB(o, &Impl::closed_cb, impl_.get()), "closed");
 }
 
 NatsLink::~NatsLink() = default;
