@@ -44,9 +44,16 @@ TEST(ClusterFaults, AStalledNatsServerLeavesEveryoneUpWithBoundedMemoryAndTheLat
     const auto stalled = Clock::now();
     std::uint64_t last = 0;  // the last tick seen before or during the stall
     auto during = before;
+    bool looked = false;
     while (seconds_since(stalled) < 10) {
         if (const auto m = watcher.read(200ms); m && m->binary)
             last = tick_of(m->data);
+        if (!looked && seconds_since(stalled) > 6) {  // the pings have timed out by now
+            looked = true;
+            EXPECT_EQ(metric(c.node->port(), R"(swarmpilot_nats_connected{role="node"})"), 0);
+            EXPECT_EQ(metric(c.edge1->port(), R"(swarmpilot_nats_connected{role="edge"})"), 0);
+            EXPECT_EQ(missions_of(c.node->port()).size(), 1u) << "the node's own API answers";
+        }
         const auto now = memory_of(c);
         for (std::size_t k = 0; k < now.size(); ++k)
             during[k] = std::max(during[k], now[k]);

@@ -72,6 +72,22 @@ struct NatsLink::Impl {
     struct Subscription {
         Handler handler;
         natsSubscription* sub = nullptr;
+        Impl* impl = nullptr;
+    };
+
+    // What crossed the link, counted here: the client's own statistics take the lock that its
+    // writer holds while a stalled server takes nothing, and /metrics must answer then too.
+    struct Traffic {
+        std::atomic<std::uint64_t> messages_in{0}, bytes_in{0}, messages_out{0}, bytes_out{0};
+        std::atomic<std::uint64_t> connections{0};
+        void in(std::size_t bytes) {
+            messages_in.fetch_add(1, std::memory_order_relaxed);
+            bytes_in.fetch_add(bytes, std::memory_order_relaxed);
+        }
+        void out(std::size_t bytes) {
+            messages_out.fetch_add(1, std::memory_order_relaxed);
+            bytes_out.fetch_add(bytes, std::memory_order_relaxed);
+        }
     };
 
     static void connected_cb(natsConnection* nc, void* closure) {
@@ -80,6 +96,7 @@ struct NatsLink::Impl {
         auto* impl = static_cast<Impl*>(closure);
         std::cerr << "swarmpilot: NATS connected to " << url << " as " << impl->name << "\n";
         impl->up = true;
+        impl->traffic.connections.fetch_add(1);
         impl->on_connected();
     }
     static void disconnected_cb(natsConnection*, void* closure) {
@@ -100,6 +117,7 @@ struct NatsLink::Impl {
     }
     static void message_cb(natsConnection*, natsSubscription*, natsMsg* msg, void* closure) {
         const auto* s = static_cast<Subscription*>(closure);
+        s->impl->traffic.in(static_cast<std::size_t>(natsMsg_GetDataLength(msg)));
         const char* reply = natsMsg_GetReply(msg);
         s->handler(natsMsg_GetSubject(msg),
                    std::string_view(natsMsg_GetData(msg),
@@ -119,15 +137,22 @@ struct NatsLink::Impl {
     // a stalled server takes nothing, and fails at once while disconnected).
     void send_queued() {
         for (auto batch = outbox.take(); !batch.empty(); batch = outbox.take()) {
-            for (const auto& m : batch) {
-                const auto size = static_cast<int>(m.data.size());
-                if (m.reply.empty())
-                    natsConnection_Publish(connection, m.subject.c_str(), m.data.data(), size);
-                else
-                    natsConnection_PublishRequest(connection, m.subject.c_str(), m.reply.c_str(),
-                                                  m.data.data(), size);
-            }
+            for (const auto& m : batch)
+                send(m.subject, m.data, m.reply);
         }
+    }
+
+    // One message through the client, counted when it took it.
+    bool send(const std::string& subject, std::string_view data, const std::string& reply) {
+        const auto size = static_cast<int>(data.size());
+        const natsStatus status =
+            reply.empty() ? natsConnection_Publish(connection, subject.c_str(), data.data(), size)
+                          : natsConnection_PublishRequest(connection, subject.c_str(),
+                                                          reply.c_str(), data.data(), size);
+        if (status != NATS_OK)
+            return false;
+        traffic.out(data.size());
+        return true;
     }
 
     static void closed_cb(natsConnection*, void* closure) {
@@ -179,6 +204,7 @@ struct NatsLink::Impl {
     std::list<Subscription> subscriptions;
     int open_subscriptions = 0;
     bool closed = false;  // the closed callback ran
+    Traffic traffic;
     Outbox outbox{8 << 20};
     std::thread sender;  // send_queued, from start()
 };
@@ -231,6 +257,7 @@ void NatsLink::subscribe(const std::string& subject, Handler handler) {
     std::lock_guard lock(impl_->mutex);
     auto& s = impl_->subscriptions.emplace_back();
     s.handler = std::move(handler);
+    s.impl = impl_.get();
     check(
         natsConnection_Subscribe(&s.sub, impl_->connection, subject.c_str(), &Impl::message_cb, &s),
         subject.c_str());
@@ -250,12 +277,7 @@ bool NatsLink::publish_latest(const std::string& subject, std::string_view data)
 
 bool NatsLink::publish_now(const std::string& subject, std::string_view data,
                            const std::string& reply) {
-    const auto size = static_cast<int>(data.size());
-    if (reply.empty())
-        return natsConnection_Publish(impl_->connection, subject.c_str(), data.data(), size) ==
-               NATS_OK;
-    return natsConnection_PublishRequest(impl_->connection, subject.c_str(), reply.c_str(),
-                                         data.data(), size) == NATS_OK;
+    return impl_->send(subject, data, reply);
 }
 
 bool NatsLink::request_parts(const std::string& subject, std::string_view data, int timeout_ms,
@@ -268,9 +290,7 @@ bool NatsLink::request_parts(const std::string& subject, std::string_view data, 
     // A long answer arrives faster than it is stored: let the parts wait here, not be dropped.
     answered =
         answered && natsSubscription_SetPendingLimits(inbox_sub, 1 << 16, 1 << 30) == NATS_OK;
-    answered = answered &&
-               natsConnection_PublishRequest(impl_->connection, subject.c_str(), inbox, data.data(),
-                                             static_cast<int>(data.size())) == NATS_OK;
+    answered = answered && impl_->send(subject, data, inbox);
     for (bool more = answered; more;) {
         natsMsg* message = nullptr;
         if (natsSubscription_NextMsg(&message, inbox_sub, timeout_ms) != NATS_OK) {
@@ -282,8 +302,9 @@ bool NatsLink::request_parts(const std::string& subject, std::string_view data, 
             answered = false;
             break;
         }
-        more = part(std::string_view(natsMsg_GetData(message),
-                                     static_cast<std::size_t>(natsMsg_GetDataLength(message))));
+        const auto size = static_cast<std::size_t>(natsMsg_GetDataLength(message));
+        impl_->traffic.in(size);
+        more = part(std::string_view(natsMsg_GetData(message), size));
         natsMsg_Destroy(message);
     }
     natsSubscription_Destroy(inbox_sub);
@@ -300,16 +321,10 @@ std::uint64_t NatsLink::disconnections() const {
 }
 
 NatsCounts NatsLink::counts() const {
-    NatsCounts c;
-    natsStatistics* stats = nullptr;
-    if (!impl_->connection || natsStatistics_Create(&stats) != NATS_OK)
-        return c;
-    if (natsConnection_GetStats(impl_->connection, stats) == NATS_OK) {
-        natsStatistics_GetCounts(stats, &c.messages_in, &c.bytes_in, &c.messages_out, &c.bytes_out,
-                                 &c.reconnects);
-    }
-    natsStatistics_Destroy(stats);
-    return c;
+    const auto& t = impl_->traffic;
+    const auto connections = t.connections.load();
+    return {t.messages_in, t.bytes_in, t.messages_out, t.bytes_out,
+            connections > 0 ? connections - 1 : 0};
 }
 
 std::string nats_metrics_text(const NatsLink& link, std::string_view role) {
