@@ -1,0 +1,5 @@
+# swarm_study: operator studies (the protocol of an experiment with participants, the order of
+# their trials, their groups). No Boost, no socket: the live server and the command line use it.
+file(GLOB STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(swarm_study STATIC ${STUDY_SOURCES})
+target_include_directories(swarm_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
