@@ -12,6 +12,7 @@
 #include "cli/run_command.hpp"
 #include "cli/serve_command.hpp"
 #include "cli/sessions_command.hpp"
+#include "cli/study_command.hpp"
 #include "live/build_id.hpp"
 
 namespace server {
@@ -54,6 +55,7 @@ int run_cli(int argc, char** argv) {
     add_fuzzy_command(app, run);
     add_lab_command(app, run);
     add_sessions_command(app, run);
+    add_study_command(app, run);
     const auto commands = app.get_subcommands({});
     const bool is_known = argc > 1 && std::any_of(commands.begin(), commands.end(), [&](auto* c) {
                               return c->get_name() == argv[1];

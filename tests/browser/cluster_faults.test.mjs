@@ -51,7 +51,7 @@ test('a console on an edge is live again, without a reload, once its crashed nod
     const restartedAt = Date.now();
     await page.locator('#connection[data-state="live"]').waitFor({ timeout: 20000 });
     const liveAfterMs = Date.now() - restartedAt;
-    await until(() => frames.some((f) => f.at > restartedAt + 1000), 'frames from the restarted node');
+    await until(() => frames.filter((f) => f.at > restartedAt).length > 30, 'a second of frames from the restarted node');
     const fresh = frames.filter((f) => f.at > restartedAt);
     console.log(`node killed: down ${restartedAt - killedAt} ms; the console was live ${liveAfterMs} ms after the restart`);
     assert.ok(fresh.length > 10, `${fresh.length} frames after the restart`);

@@ -1,8 +1,9 @@
 // The console's WebSocket to /ws: sends `hello` on every (re)connect, reconnects after a server
 // restart or a lost link with a growing delay (0.5 s doubling to 5 s), after the time a full
 // server names in its close 1013 ("retry after 5 s"), each with up to a second at random so that
-// a crowd refused at once does not come back at once; on an edge of a cluster through the next
-// edge of its ring; measures the round trip with a `ping` every 2 s, and hands JSON messages and
+// a crowd refused at once does not come back at once, and after a hello refused for what may come
+// (`not_found`: the mission, or on an edge every node, is not there yet); on an edge of a cluster
+// through the next edge of its ring; measures the round trip with a `ping` every 2 s, and hands JSON messages and
 // binary state frames to its owner.
 
 import { buildPing, PROTOCOL_VERSION } from './proto.js';
@@ -60,6 +61,8 @@ export class SwarmSocket {
     const ws = new WebSocket(this.edges.socketUrl());
     ws.binaryType = 'arraybuffer';
     this.ws = ws;
+    let joined = false;
+    let refused = null; // why the hello was refused, when it was
     ws.onopen = () => {
       ws.send(this.hello());
       this.pingTimer = setInterval(() => this.send(buildPing(performance.now())), PING_EVERY_MS);
@@ -75,7 +78,12 @@ export class SwarmSocket {
       } catch {
         return; // the server sends only JSON; ignore anything else
       }
+      if (message.type === 'error' && !joined && message.code === 'not_found') {
+        refused = message.message; // a node down, a mission not started: ask again later
+        ws.close(1000);
+      }
       if (message.type === 'welcome') {
+        joined = true;
         this.retryMs = FIRST_RETRY_MS;
         const notes = [
           message.protocol > PROTOCOL_VERSION ? 'the server speaks a newer protocol' : '',
@@ -89,7 +97,7 @@ export class SwarmSocket {
     ws.onclose = (event) => {
       clearInterval(this.pingTimer);
       if (this.ws !== ws || this.stopped) return;
-      const why = event.code === 1013 ? 'the server is full' : event.code === 1001 ? 'the server shut down' : `closed (${event.code})`;
+      const why = refused ?? (event.code === 1013 ? 'the server is full' : event.code === 1001 ? 'the server shut down' : `closed (${event.code})`);
       const via = this.edges.advance() ? ` via ${this.edges.name() || 'this page\'s edge'}` : '';
       const waitMs = (toldRetryMs(event) ?? this.retryMs) + Math.random() * RETRY_JITTER_MS;
       this.onState('reconnecting', `${why}; retrying${via} in ${(waitMs / 1000).toFixed(1)} s`);

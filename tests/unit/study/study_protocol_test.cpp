@@ -1,0 +1,137 @@
+// Study protocols read strictly: the shipped examples, and each kind of mistake named by its path.
+#include "study/study_protocol.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+using namespace server;
+using nlohmann::json;
+
+namespace {
+
+const std::string kStudies = std::string(SWARM_SOURCE_DIR) + "/studies/";
+
+json minimal() {
+    return json::parse(R"({
+      "study": "s", "title": "t", "consent": "c", "instructions": "i", "seed": 1,
+      "conditions": {"a": {"scenario": "two_obstacles", "seed": 5},
+                     "b": {"scenario": "two_obstacles", "seed": 5, "fail_links": 5}},
+      "blocks": [{"name": "main", "conditions": ["a", "b"]}]
+    })");
+}
+
+std::string problem_with(const json& doc) {
+    try {
+        parse_study(doc.dump(), "p.json");
+    } catch (const StudyError& e) {
+        return e.what();
+    }
+    return "no problem";
+}
+
+}  // namespace
+
+TEST(StudyProtocol, TheShippedExamplesReadWithTheirConditionsBlocksAndDesign) {
+    const auto fig6 = load_study(kStudies + "fig6_links_down.json");
+    ASSERT_EQ(fig6.conditions.size(), 5u);
+    EXPECT_EQ(fig6.training.size(), 1u);
+    ASSERT_EQ(fig6.blocks.size(), 1u);
+    EXPECT_EQ(fig6.blocks[0].conditions.size(), 4u);
+    EXPECT_EQ(fig6.blocks[0].order, StudyBlock::Order::williams);
+    for (const auto& c : fig6.conditions) {
+        EXPECT_EQ(c.resolved.seed, c.seed) << c.name << ": the protocol's seed is the scenario's";
+    }
+    EXPECT_EQ(fig6.questionnaires.after_trial, std::vector<std::string>{"nasa_tlx"});
+    EXPECT_FALSE(fig6.between);
+    EXPECT_EQ(fig6.hash.size(), 16u);
+
+    const auto radio = load_study(kStudies + "radio_latency.json");
+    ASSERT_TRUE(radio.between);
+    EXPECT_EQ(radio.between->groups.size(), 2u);
+    EXPECT_EQ(radio.between->groups[0].name, "ghost_off") << "groups in the order of their names";
+    EXPECT_FALSE(radio.between->groups[0].console.ghost);
+    EXPECT_TRUE(radio.between->groups[1].console.ghost);
+    ASSERT_EQ(radio.forms.size(), 1u);
+    EXPECT_EQ(radio.forms[0].items[1].kind, FormItem::Kind::choice);
+    const auto slow = std::find_if(radio.conditions.begin(), radio.conditions.end(),
+                                   [](const auto& c) { return c.name == "latency_1000"; });
+    ASSERT_NE(slow, radio.conditions.end());
+    ASSERT_TRUE(slow->resolved.control.link);
+    EXPECT_NE(fig6.hash, radio.hash);
+}
+
+TEST(StudyProtocol, EveryMistakeIsNamedByItsPath) {
+    EXPECT_EQ(problem_with(minimal()), "no problem");
+    struct Case {
+        std::function<void(json&)> spoil;
+        std::string named;
+    };
+    const std::vector<Case> cases = {
+        {[](json& d) { d["colour"] = "red"; }, "colour"},
+        {[](json& d) { d.erase("consent"); }, "consent"},
+        {[](json& d) { d["study"] = "Has Spaces"; }, "study: must be 1-64"},
+        {[](json& d) { d["seed"] = -1; }, "seed"},
+        {[](json& d) { d["conditions"]["a"]["speed"] = 2; }, "conditions.a.speed"},
+        {[](json& d) { d["conditions"]["a"]["scenario"] = "nowhere"; }, "conditions.a.scenario"},
+        {[](json& d) { d["conditions"]["b"]["fail_links"] = 11; },
+         "conditions.b.fail_links: is more than the 10 robots"},
+        {[](json& d) {
+             d["conditions"]["a"]["link"] = {{"range_m", 5}};
+         },
+         "conditions.a.link"},
+        {[](json& d) {
+             d["conditions"]["a"]["end"] = {{"time_limit_s", 0}};
+         },
+         "conditions.a.end.time_limit_s"},
+        {[](json& d) {
+             d["conditions"]["a"]["console"] = {{"ghost", "yes"}};
+         },
+         "conditions.a.console.ghost: must be true or false"},
+        {[](json& d) { d["conditions"] = json::object(); }, "conditions: must hold"},
+        {[](json& d) {
+             d["blocks"][0]["conditions"] = {"a", "c"};
+         },
+         "blocks[0].conditions: names no condition: \"c\""},
+        {[](json& d) {
+             d["blocks"][0]["conditions"] = {"a", "a"};
+         },
+         "blocks[0].conditions: lists"},
+        {[](json& d) { d["blocks"][0]["order"] = "random"; }, "blocks[0].order"},
+        {[](json& d) { d["blocks"][0]["repetitions"] = 1.5; }, "blocks[0].repetitions"},
+        {[](json& d) { d["blocks"] = json::array(); }, "blocks: must hold 1 to 20"},
+        {[](json& d) { d["training"] = {"z"}; }, "training: names no condition"},
+        {[](json& d) {
+             d["questionnaires"] = {{"after_trial", {"tlx"}}};
+         },
+         "questionnaires.after_trial: names no questionnaire: \"tlx\""},
+        {[](json& d) {
+             d["forms"] = {{"f", {{{"id", "q"}, {"kind", "slider"}, {"text", "?"}}}}};
+         },
+         "forms.f[0].kind"},
+        {[](json& d) {
+             d["forms"] = {
+                 {"f", {{{"id", "q"}, {"kind", "number"}, {"text", "?"}, {"min", 5}, {"max", 1}}}}};
+         },
+         "forms.f[0].max: must be above min"},
+        {[](json& d) {
+             d["forms"] = {{"sus", {{{"id", "q"}, {"kind", "likert"}, {"text", "?"}}}}};
+         },
+         "forms.sus"},
+        {[](json& d) {
+             d["between"] = {{"name", "g"}, {"groups", {{"only", json::object()}}}};
+         },
+         "between.groups: must hold 2 to 8"},
+    };
+    for (const auto& c : cases) {
+        json doc = minimal();
+        c.spoil(doc);
+        const auto problem = problem_with(doc);
+        EXPECT_NE(problem.find("p.json: "), std::string::npos) << problem;
+        EXPECT_NE(problem.find(c.named), std::string::npos)
+            << "expected '" << c.named << "' in: " << problem;
+    }
+    EXPECT_NE(problem_with(json("not an object")).find("must be an object"), std::string::npos);
+    EXPECT_THROW(parse_study("{not json", "p.json"), StudyError);
+    EXPECT_THROW(load_study("/nonexistent/study.json"), StudyError);
+}
