@@ -22,7 +22,11 @@ void print_summary(const StudyProtocol& p) {
     std::cout << "study " << p.name << " (" << p.title << "), protocol hash " << p.hash << "\n";
     for (const auto& c : p.conditions) {
         std::cout << "  condition " << c.name << ": " << c.scenario << ", seed " << c.seed << ", "
-                  << c.resolved.swarm.count << " robots, " << c.fail_links << " links down, ends "
+                  << c.resolved.swarm.count << " robots, " << c.fail_links << " links down, ";
+        if (const auto& link = c.resolved.control.link)
+            std::cout << "radio uplink " << link->uplink.latency_ms << " ms, downlink "
+                      << link->downlink.latency_ms << " ms, ";
+        std::cout << (c.console.ghost ? "" : "no ghost display, ") << "ends "
                   << (c.end.goal && c.resolved.goal ? "at the goal or " : "") << "after "
                   << c.end.time_limit_s << " s\n";
     }

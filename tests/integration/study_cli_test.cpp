@@ -28,6 +28,10 @@ TEST(StudyCli, ValidateSummarisesEachShippedStudy) {
     EXPECT_EQ(radio.exit_code, 0) << radio.output;
     EXPECT_NE(radio.output.find("between ghost: ghost_off ghost_on"), std::string::npos)
         << radio.output;
+    EXPECT_NE(radio.output.find("condition latency_500: two_obstacles, seed 2001, 10 robots, 0 "
+                                "links down, radio uplink 500 ms, downlink 0 ms"),
+              std::string::npos)
+        << radio.output;
 }
 
 TEST(StudyCli, ValidateNamesTheFirstProblemAndExits1) {
