@@ -137,8 +137,12 @@ struct NatsLink::Impl {
     // a stalled server takes nothing, and fails at once while disconnected).
     void send_queued() {
         for (auto batch = outbox.take(); !batch.empty(); batch = outbox.take()) {
-            for (const auto& m : batch)
-                send(m.subject, m.data, m.reply);
+            for (const auto& m : batch) {
+                // A frame handed to a disconnected client would wait in its reconnect buffer and
+                // come out stale once it is back: it is dropped instead (latest frame wins).
+                if (!m.latest || up)
+                    send(m.subject, m.data, m.reply);
+            }
         }
     }
 
