@@ -70,8 +70,8 @@ void ensure_descriptors(const ServerOptions& options) {
     if (setrlimit(RLIMIT_NOFILE, &raised) == 0 && raised.rlim_cur >= wanted)
         return;
     std::cout << "note: the descriptor limit (" << std::min(raised.rlim_cur, limit.rlim_max)
-              << ") is below --max-clients + --max-http-connections + 1088 (" << wanted
-              << "); connections beyond it wait until others close\n";
+              << ") is below --max-clients + --max-http-connections + " << kMaxRefusingAtOnce + 64
+              << " (" << wanted << "); connections beyond it wait until others close\n";
 }
 
 // The host's name as one NATS subject token: characters other than [A-Za-z0-9_-] become '-'.

@@ -90,10 +90,16 @@ sim::Scenario resolve(JsonFields& c, const std::string& scenario, std::uint64_t 
         doc["swarm"]["count"] = c.integer("robots", 1);
     if (c.has("link"))
         doc["control"]["link"] = c.get("link");
+    static const std::string kSource = "scenario";
     try {
-        return sim::parse_scenario(doc.dump(), c.path_of("scenario") + " with its overrides");
+        return sim::parse_scenario(doc.dump(), kSource);
     } catch (const sim::ScenarioError& e) {
-        throw JsonFieldError{c.path_of("link"), e.what()};
+        // The scenario reader names the scenario's key: blame the override that set it.
+        const std::string problem = std::string(e.what()).substr(kSource.size() + 2);
+        const std::string key = problem.starts_with("control.link")  ? "link"
+                                : problem.starts_with("swarm.count") ? "robots"
+                                                                     : "scenario";
+        throw JsonFieldError{c.path_of(key), "makes the scenario invalid: " + problem};
     }
 }
 

@@ -3,8 +3,8 @@
 // server names in its close 1013 ("retry after 5 s"), each with up to a second at random so that
 // a crowd refused at once does not come back at once, and after a hello refused for what may come
 // (`not_found`: the mission, or on an edge every node, is not there yet); on an edge of a cluster
-// through the next edge of its ring; measures the round trip with a `ping` every 2 s, and hands JSON messages and
-// binary state frames to its owner.
+// through the next edge of its ring; measures the round trip with a `ping` every 2 s, and hands
+// JSON messages and binary state frames to its owner.
 
 import { buildPing, PROTOCOL_VERSION } from './proto.js';
 import { EdgeRing } from './cluster.js';
