@@ -88,6 +88,8 @@ struct ClusterEdge::Impl : std::enable_shared_from_this<Impl> {
         std::lock_guard lock(mutex);
         nodes_heard.reconnected(Clock::now());
         peers_heard.reconnected(Clock::now());
+        for (auto& [key, frames] : lateness)
+            frames.link_up(unix_now());
     }
 
     // --- other edges ----------------------------------------------------------------------------

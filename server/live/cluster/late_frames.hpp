@@ -6,7 +6,10 @@
 // as well as the transit; the smallest delay seen stands for "on time", and a frame later than
 // that by more than kLateBy is dropped. A run of late frames longer than kRecalibrateAfter means
 // the node's clock stepped back (or the link got slower for good): they are taken again, and the
-// smallest delay starts anew. Not thread-safe: the owner keeps it under its own lock.
+// smallest delay starts anew. A frame sent before the edge's link last came back (the node's
+// send time brought to this clock by the smallest delay) can only have waited in a buffer
+// through the outage, however short: it is dropped too. Not thread-safe: the owner keeps it under
+// its own lock.
 #include <algorithm>
 #include <limits>
 
@@ -21,7 +24,8 @@ public:
     // clock, s) is too late to show.
     bool late(double sent_at, double arrived) {
         const double delay = arrived - sent_at;
-        if (delay <= least_delay_ + kLateBy) {
+        const bool held = sent_at + least_delay_ < link_up_at_;
+        if (!held && delay <= least_delay_ + kLateBy) {
             least_delay_ = std::min(least_delay_, delay);
             late_since_ = kNever;
             return false;
@@ -35,8 +39,12 @@ public:
         return false;
     }
 
+    // The edge's link came back at `at` (this clock, s).
+    void link_up(double at) { link_up_at_ = at; }
+
 private:
     static constexpr double kNever = -1;
+    double link_up_at_ = -std::numeric_limits<double>::infinity();
     double least_delay_ = std::numeric_limits<double>::infinity();
     double late_since_ = kNever;
 };

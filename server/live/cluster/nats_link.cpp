@@ -139,8 +139,11 @@ struct NatsLink::Impl {
         for (auto batch = outbox.take(); !batch.empty(); batch = outbox.take()) {
             for (const auto& m : batch) {
                 // A frame handed to a disconnected client would wait in its reconnect buffer and
-                // come out stale once it is back: it is dropped instead (latest frame wins).
-                if (!m.latest || up)
+                // come out stale once it is back: it is dropped instead (latest frame wins). The
+                // client's own status, not `up`: the callback that clears `up` comes later, from
+                // another thread, and frames sent meanwhile were replayed after a restart. This
+                // thread may block on the client's lock; it is here for that.
+                if (!m.latest || natsConnection_Status(connection) == NATS_CONN_STATUS_CONNECTED)
                     send(m.subject, m.data, m.reply);
             }
         }

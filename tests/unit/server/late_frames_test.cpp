@@ -29,3 +29,28 @@ TEST(LateFrames, ANodeClockThatStepsBackIsFollowedAfterTenSecondsOfLateFrames) {
     EXPECT_FALSE(frames.late(arrived - 60, arrived)) << "ten seconds of late frames: recalibrated";
     EXPECT_FALSE(frames.late(arrived + 0.5 - 60, arrived + 0.5));
 }
+
+TEST(LateFrames, AFrameSentBeforeTheLinkCameBackWaitedInABufferAndIsDroppedHoweverFresh) {
+    LateFrames frames;
+    const double offset = -7.25;  // the edge's clock behind the node's
+    double t = 500;
+    for (int k = 0; k < 30; ++k, t += 1.0 / 30)
+        EXPECT_FALSE(frames.late(t, t + offset + 0.001));
+    // Half a second without a link; it comes back, and the node's reconnect buffer hands over
+    // the frame it sent as the link went down, well within kLateBy.
+    const double died = t;
+    const double up = died + 0.5 + offset;
+    frames.link_up(up);
+    EXPECT_TRUE(frames.late(died, up + 0.1)) << "sent before the link came back";
+    EXPECT_FALSE(frames.late(died + 0.6, died + 0.6 + offset + 0.002)) << "sent after it";
+}
+
+TEST(LateFrames, ANodeClockThatStepsBackAfterAReconnectionIsStillFollowed) {
+    LateFrames frames;
+    EXPECT_FALSE(frames.late(100, 100.01));
+    frames.link_up(101);
+    double arrived = 102;
+    for (; arrived < 112; arrived += 0.5)
+        EXPECT_TRUE(frames.late(arrived - 30, arrived));
+    EXPECT_FALSE(frames.late(arrived - 30, arrived)) << "recalibrated";
+}
