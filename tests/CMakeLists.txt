@@ -43,8 +43,8 @@ target_compile_definitions(ws_test_support PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOU
 
 file(GLOB integration_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(integration_tests ${integration_sources})
-target_link_libraries(integration_tests PRIVATE test_support ws_test_support GTest::gtest_main
-                                                nlohmann_json::nlohmann_json)
+target_link_libraries(integration_tests PRIVATE test_support ws_test_support swarm_study
+                                                GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(integration_tests PRIVATE SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(integration_tests swarmpilot)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 60

@@ -1,13 +1,13 @@
 #include "db/recorder.hpp"
 
 #include <algorithm>
-#include <ctime>
 #include <functional>
 #include <map>
 #include <optional>
 
 #include "db/database.hpp"
 #include "db/statement.hpp"
+#include "db/utc_time.hpp"
 #include "sim/simulation.hpp"
 
 namespace db {
@@ -17,15 +17,6 @@ template <class... Handlers>
 struct Overloaded : Handlers... {
     using Handlers::operator()...;
 };
-
-std::string utc_now() {
-    const std::time_t now = std::time(nullptr);
-    std::tm parts{};
-    gmtime_r(&now, &parts);
-    char text[32];
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &parts);
-    return text;
-}
 
 // Runs `body` in one transaction; on an error rolls back and returns SQLite's message.
 std::optional<std::string> try_transaction(Database& database, const std::function<void()>& body) {

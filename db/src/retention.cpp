@@ -16,11 +16,14 @@ std::int64_t pragma_value(Database& database, const char* pragma) {
     return statement.step() ? statement.int64(0) : 0;
 }
 
-// The oldest finished session, skipping the newest `keep` sessions (0: none skipped).
+// The oldest finished session, skipping the newest `keep` sessions (0: none skipped) and every
+// session that a study's trial flew (a study's data is deleted with the study, never by age).
 std::optional<std::int64_t> oldest_deletable(Database& database, std::int64_t keep) {
     Statement oldest(database,
                      "SELECT id FROM sessions WHERE ended_at IS NOT NULL AND id NOT IN "
-                     "(SELECT id FROM sessions ORDER BY id DESC LIMIT ?) ORDER BY id LIMIT 1");
+                     "(SELECT id FROM sessions ORDER BY id DESC LIMIT ?) AND id NOT IN "
+                     "(SELECT session_id FROM study_trials WHERE session_id IS NOT NULL) "
+                     "ORDER BY id LIMIT 1");
     oldest.bind(1, keep);
     if (!oldest.step())
         return std::nullopt;

@@ -8,7 +8,7 @@ namespace {
 
 // Migration k takes a database from version k to k + 1. Never edit one that has shipped: add a
 // new one, and say in it why (a change that breaks replay of old recordings must say so here).
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 4> kMigrations = {
     // 0 -> 1: the first schema.
     R"sql(
     CREATE TABLE sessions (
@@ -72,6 +72,60 @@ constexpr std::array<const char*, 3> kMigrations = {
     // reporting a divergence at its first tick. Its commands, events and series stay readable.
     R"sql(
     ALTER TABLE sessions ADD COLUMN model INTEGER NOT NULL DEFAULT 1;
+    )sql",
+    // 3 -> 4: operator studies (studies/README.md): a study's protocol and invitation token, its
+    // participants (a pseudonymous id, the trials they fly in order, consent), each trial flown
+    // (its recorded session, why it ended, an abort's reason) and every questionnaire answer item
+    // by item. Sessions and their replay are unchanged; retention never deletes a session that a
+    // trial flew (study_trials.session_id).
+    R"sql(
+    CREATE TABLE studies (
+        id            INTEGER PRIMARY KEY,
+        name          TEXT NOT NULL,
+        protocol_json TEXT NOT NULL,
+        protocol_hash TEXT NOT NULL,
+        link_token    TEXT NOT NULL UNIQUE,
+        created_at    TEXT NOT NULL
+    );
+    CREATE TABLE study_participants (
+        id           INTEGER PRIMARY KEY,
+        study_id     INTEGER NOT NULL REFERENCES studies(id),
+        pid          TEXT    NOT NULL,
+        ordinal      INTEGER NOT NULL,
+        group_index  INTEGER NOT NULL,
+        plan_json    TEXT    NOT NULL,
+        consent_at   TEXT,
+        demographics TEXT,
+        created_at   TEXT    NOT NULL,
+        completed_at TEXT,
+        UNIQUE (study_id, pid),
+        UNIQUE (study_id, ordinal)
+    );
+    CREATE TABLE study_trials (
+        id             INTEGER PRIMARY KEY,
+        participant_id INTEGER NOT NULL REFERENCES study_participants(id),
+        position       INTEGER NOT NULL,
+        attempt        INTEGER NOT NULL,
+        protocol_hash  TEXT    NOT NULL,
+        session_id     INTEGER REFERENCES sessions(id),
+        state          TEXT    NOT NULL,
+        end_reason     TEXT,
+        abort_reason   TEXT,
+        started_at     TEXT    NOT NULL,
+        ended_at       TEXT,
+        UNIQUE (participant_id, position, attempt)
+    );
+    CREATE INDEX study_trials_by_session ON study_trials(session_id);
+    CREATE TABLE study_answers (
+        participant_id INTEGER NOT NULL REFERENCES study_participants(id),
+        scope          TEXT    NOT NULL,
+        trial_id       INTEGER REFERENCES study_trials(id),
+        questionnaire  TEXT    NOT NULL,
+        item           TEXT    NOT NULL,
+        value          REAL    NOT NULL,
+        answered_at    TEXT    NOT NULL,
+        PRIMARY KEY (participant_id, scope, questionnaire, item)
+    );
     )sql",
 };
 

@@ -6,11 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/number_option.hpp"
+#include "cli/open_store.hpp"
 #include "db/retention.hpp"
 #include "db/schema.hpp"
 #include "db/session_store.hpp"
 #include "live/build_id.hpp"
 #include "review/mcap_export.hpp"
+#include "review/session_measures.hpp"
 #include "review/session_review.hpp"
 
 namespace server {
@@ -26,50 +28,6 @@ struct SessionsArgs {
     std::optional<std::int64_t> keep;  // nullopt: all
     std::string backup_to;
 };
-
-// A store written by an older swarmpilot is migrated first, which needs write access once;
-// throws, naming the file, when that cannot be done.
-void migrate_if_older(const std::string& path) {
-    int found = 0;
-    {
-        db::Database peek(path, db::Database::Access::read_only);
-        found = peek.user_version();
-    }
-    if (found >= db::current_schema_version())
-        return;  // current, or newer: SessionStore's reads refuse what they cannot read
-    try {
-        db::Database writable(path);
-        db::migrate(writable);
-    } catch (const std::exception& e) {
-        throw db::DatabaseError(
-            "'" + path + "' was written by an older swarmpilot (schema " + std::to_string(found) +
-            ", this one reads " + std::to_string(db::current_schema_version()) +
-            ") and must be opened once with write access to migrate it: " + e.what());
-    }
-}
-
-// Opens an existing store, migrated; nullptr (with the reason on stderr) when it cannot be.
-// Commands that only read open it read-only, so that a store the user may not write serves them.
-std::unique_ptr<db::SessionStore> open_store(const std::string& path, db::Database::Access access) {
-    if (!std::filesystem::is_regular_file(path)) {
-        std::cerr << "swarmpilot sessions: no session store at " << path << " (see --db)\n";
-        return nullptr;
-    }
-    try {
-        if (access == db::Database::Access::read_only) {
-            migrate_if_older(path);
-            auto store = std::make_unique<db::SessionStore>(path, access);
-            db::check_readable(store->database());
-            return store;
-        }
-        auto store = std::make_unique<db::SessionStore>(path, access);
-        db::migrate(store->database());
-        return store;
-    } catch (const std::exception& e) {
-        std::cerr << "swarmpilot sessions: " << e.what() << "\n";
-        return nullptr;
-    }
-}
 
 int no_session(std::int64_t id) {
     std::cerr << "swarmpilot sessions: no recorded session " << id << "\n";
@@ -160,6 +118,21 @@ int verify(db::SessionStore& store, std::int64_t id) {
     return 0;
 }
 
+int measures(db::SessionStore& store, std::int64_t id) {
+    std::optional<SessionMeasures> m;
+    try {
+        m = measure_session(store, id, progress_on_stderr("measures"));
+    } catch (const std::exception& e) {
+        std::cerr << "swarmpilot sessions measures: " << e.what() << "\n";
+        return 1;
+    }
+    if (!m)
+        return no_session(id);
+    std::cerr << "\n";
+    std::cout << measures_json(*m).dump(2) << "\n";
+    return m->divergence ? 1 : 0;
+}
+
 int prune(db::SessionStore& store, std::optional<std::int64_t> keep) {
     if (!keep) {
         std::printf("nothing to delete: --keep all keeps the %lld session(s)\n",
@@ -201,7 +174,7 @@ int backup(const std::string& db_path, const std::string& to) {
 void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     auto a = std::make_shared<SessionsArgs>();
     auto* cmd = app.add_subcommand(
-        "sessions", "The recorded sessions: list, show, export, verify, prune, backup");
+        "sessions", "The recorded sessions: list, show, export, verify, measures, prune, backup");
     cmd->add_option("--db", a->db_path, "SQLite session store")->capture_default_str();
     cmd->require_subcommand(1);
     auto* list_cmd = cmd->add_subcommand("list", "Sessions, newest first");
@@ -226,6 +199,12 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     auto* verify_cmd = cmd->add_subcommand(
         "verify", "Re-simulate and check every stored hash (exit 1 on a mismatch)");
     verify_cmd->add_option("id", a->id, "Session id")->required();
+    auto* measures_cmd = cmd->add_subcommand(
+        "measures",
+        "Re-simulate and print the session's measures as JSON: metrics.json's (as `swarmpilot run` "
+        "of the same scenario, seed and commands reports them) and a trial's (group share, path, "
+        "commands by kind, time with links down or lossy); exit 1 on a hash mismatch");
+    measures_cmd->add_option("id", a->id, "Session id")->required();
 
     auto* prune_cmd = cmd->add_subcommand(
         "prune", "Delete the finished sessions older than the newest N (never a live one)");
@@ -245,7 +224,7 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     auto with_store = [a](auto body,
                           db::Database::Access access = db::Database::Access::read_only) {
         return [a, body, access] {
-            auto store = open_store(a->db_path, access);
+            auto store = open_store(a->db_path, access, "swarmpilot sessions");
             return store ? body(*store) : 2;
         };
     };
@@ -260,6 +239,9 @@ void add_sessions_command(CLI::App& app, std::function<int()>& run) {
     });
     verify_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return verify(s, a->id); });
+    });
+    measures_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return measures(s, a->id); });
     });
     prune_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return prune(s, a->keep); },

@@ -1,5 +1,6 @@
 #include "review/output_file.hpp"
 
+#include <fstream>
 #include <stdexcept>
 
 namespace server {
@@ -27,6 +28,21 @@ void OutputFile::close() {
     file_ = nullptr;
     if (failed || close_failed)
         throw std::runtime_error("could not write " + path_.string());
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+    std::filesystem::path partial = path;
+    partial += ".partial";
+    std::ofstream out(partial, std::ios::binary);
+    out << text;
+    out.close();
+    std::error_code ec;
+    if (out)
+        std::filesystem::rename(partial, path, ec);
+    if (!out || ec) {
+        std::filesystem::remove(partial, ec);
+        throw std::runtime_error("could not write " + path.string());
+    }
 }
 
 }  // namespace server

@@ -3,6 +3,7 @@
 // once, and closed with a check, so that a full disk is an error rather than a short file.
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace server {
@@ -23,5 +24,9 @@ private:
     std::FILE* file_ = nullptr;
     std::filesystem::path path_;
 };
+
+// Writes text to `path` through a temporary file beside it and a rename, so that a reader sees the
+// old file or the whole new one, never a part (throws naming the path on failure).
+void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace server

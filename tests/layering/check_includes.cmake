@@ -3,8 +3,8 @@
 #   proto:         Boost, SQLite, sockets, NATS, CLI11, db/server headers
 #   db:            Boost, sockets, NATS, CLI11, server headers
 #   server/review: Boost, sockets, NATS, CLI11, the live server's and the command line's headers
-#   server/study:  Boost, sockets, NATS, SQLite, CLI11, the live server's, the review's and the
-#                  command line's headers (trial orders and groups: pure functions)
+#   server/study:  Boost, sockets, NATS, SQLite, CLI11, the live server's and the command line's
+#                  headers (its records go through db/, its measures through review/)
 #   server/live:   CLI11, the command line's headers
 #   server/cli:    Beast, Asio, the NATS client and the live server's parts: it reaches the
 #                  server through the composition root (http_server, server_options,
@@ -25,7 +25,7 @@ set(rules
   "proto|boost/|sqlite3|sys/socket|nats/|db/|CLI/|live/|review/|cli/"
   "db|boost/|sys/socket|nats/|CLI/|live/|review/|cli/"
   "server/review|boost/|sys/socket|nats/|CLI/|live/|cli/"
-  "server/study|boost/|sys/socket|nats/|sqlite3|CLI/|live/|cli/|review/"
+  "server/study|boost/|sys/socket|nats/|sqlite3|CLI/|live/|cli/"
   "server/live|CLI/|cli/"
   "server/cli|boost/beast|boost/asio|nats/|live/transport/|live/missions/|live/native/|live/foxglove/|live/api/|live/cluster/|live/hub|live/operator_|live/node_role|live/edge_role|live/server_role"
   "server/live/transport|live/missions/|live/native/|live/foxglove/|live/api/|live/cluster/"

@@ -72,7 +72,7 @@ TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
     db::Database reopened(path.string());
     EXPECT_EQ(reopened.user_version(), 1);
     db::migrate(reopened);
-    EXPECT_EQ(reopened.user_version(), 3);
+    EXPECT_EQ(reopened.user_version(), 4);
     db::Statement row(reopened, "SELECT mission_name, seed, robots, model FROM sessions");
     ASSERT_TRUE(row.step());
     EXPECT_EQ(row.text(0), "old");
@@ -80,5 +80,7 @@ TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
     EXPECT_EQ(row.int64(2), 0);
     EXPECT_EQ(row.int64(3), 1);  // recorded before solid robots: simulation model 1
     EXPECT_NO_THROW(reopened.execute("SELECT session_id, every, json FROM series"));
+    EXPECT_NO_THROW(reopened.execute("SELECT id, link_token FROM studies"));
+    EXPECT_NO_THROW(reopened.execute("SELECT session_id, state FROM study_trials"));
     std::filesystem::remove(path);
 }
