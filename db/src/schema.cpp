@@ -74,7 +74,8 @@ constexpr std::array<const char*, 4> kMigrations = {
     ALTER TABLE sessions ADD COLUMN model INTEGER NOT NULL DEFAULT 1;
     )sql",
     // 3 -> 4: operator studies (studies/README.md): a study's protocol and invitation token, its
-    // participants (a pseudonymous id, the trials they fly in order, consent), each trial flown
+    // participants (a pseudonymous id, the key their pages hold, the trials they fly in order,
+    // consent), each trial flown
     // (its recorded session, why it ended, an abort's reason) and every questionnaire answer item
     // by item. Sessions and their replay are unchanged; retention never deletes a session that a
     // trial flew (study_trials.session_id).
@@ -91,6 +92,7 @@ constexpr std::array<const char*, 4> kMigrations = {
         id           INTEGER PRIMARY KEY,
         study_id     INTEGER NOT NULL REFERENCES studies(id),
         pid          TEXT    NOT NULL,
+        secret       TEXT    NOT NULL,
         ordinal      INTEGER NOT NULL,
         group_index  INTEGER NOT NULL,
         plan_json    TEXT    NOT NULL,

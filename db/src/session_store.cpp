@@ -33,16 +33,28 @@ SessionRecord read_session(const Statement& row) {
 SessionStore::SessionStore(const std::string& path, Database::Access access)
     : database_(path, access) {}
 
-std::int64_t SessionStore::count() {
-    Statement q(database_, "SELECT COUNT(*) FROM sessions");
+namespace {
+
+// The sessions that `which` takes in, as a WHERE clause.
+std::string where(SessionStore::Which which) {
+    return which == SessionStore::Which::all
+               ? ""
+               : " WHERE id NOT IN (SELECT session_id FROM study_trials WHERE session_id IS NOT "
+                 "NULL)";
+}
+
+}  // namespace
+
+std::int64_t SessionStore::count(Which which) {
+    Statement q(database_, "SELECT COUNT(*) FROM sessions" + where(which));
     q.step();
     return q.int64(0);
 }
 
-SessionStore::Page SessionStore::page(std::int64_t offset, std::int64_t limit) {
+SessionStore::Page SessionStore::page(std::int64_t offset, std::int64_t limit, Which which) {
     database_.execute("BEGIN");  // deferred: a read snapshot from the first query to COMMIT
     try {
-        Page page{count(), list(offset, limit)};
+        Page page{count(which), list(offset, limit, which)};
         database_.execute("COMMIT");
         return page;
     } catch (...) {
@@ -51,14 +63,21 @@ SessionStore::Page SessionStore::page(std::int64_t offset, std::int64_t limit) {
     }
 }
 
-std::vector<SessionRecord> SessionStore::list(std::int64_t offset, std::int64_t limit) {
-    Statement q(database_, std::string("SELECT ") + kSessionColumns +
-                               " FROM sessions ORDER BY id DESC LIMIT ? OFFSET ?");
+std::vector<SessionRecord> SessionStore::list(std::int64_t offset, std::int64_t limit,
+                                              Which which) {
+    Statement q(database_, std::string("SELECT ") + kSessionColumns + " FROM sessions" +
+                               where(which) + " ORDER BY id DESC LIMIT ? OFFSET ?");
     q.bind(1, limit).bind(2, offset);
     std::vector<SessionRecord> out;
     while (q.step())
         out.push_back(read_session(q));
     return out;
+}
+
+bool SessionStore::in_study(std::int64_t id) {
+    Statement q(database_, "SELECT 1 FROM study_trials WHERE session_id = ? LIMIT 1");
+    q.bind(1, id);
+    return q.step();
 }
 
 std::optional<SessionRecord> SessionStore::find(std::int64_t id) {

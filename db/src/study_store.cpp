@@ -26,7 +26,7 @@ StudyRecord study_row(const Statement& s) {
 
 constexpr const char* kParticipantColumns =
     "SELECT id, study_id, pid, ordinal, group_index, plan_json, consent_at, demographics, "
-    "created_at, completed_at FROM study_participants";
+    "created_at, completed_at, secret FROM study_participants";
 
 ParticipantRecord participant_row(const Statement& s) {
     ParticipantRecord p;
@@ -40,6 +40,7 @@ ParticipantRecord participant_row(const Statement& s) {
     p.demographics = optional_text(s, 7);
     p.created_at = s.text(8);
     p.completed_at = optional_text(s, 9);
+    p.secret = s.text(10);
     return p;
 }
 
@@ -115,8 +116,10 @@ std::optional<StudyRecord> StudyStore::study(std::int64_t id) {
 }
 
 ParticipantRecord StudyStore::join(std::int64_t study_id, const std::string& pid,
-                                   const Admit& admit) {
+                                   const Admit& admit, bool* is_new) {
     ParticipantRecord joined;
+    if (is_new)
+        *is_new = false;
     transaction([&] {
         auto before = participants(study_id);
         for (const auto& p : before) {
@@ -127,13 +130,16 @@ ParticipantRecord StudyStore::join(std::int64_t study_id, const std::string& pid
         }
         const auto ordinal = static_cast<std::int64_t>(before.size());
         const Admission admission = admit(ordinal, before);
-        Statement insert(database_,
-                         "INSERT INTO study_participants (study_id, pid, ordinal, group_index, "
-                         "plan_json, created_at) VALUES (?, ?, ?, ?, ?, ?) RETURNING id");
+        Statement insert(
+            database_,
+            "INSERT INTO study_participants (study_id, pid, ordinal, group_index, "
+            "plan_json, created_at, secret) VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id");
         insert.bind(1, study_id).bind(2, pid).bind(3, ordinal);
         insert.bind(4, static_cast<std::int64_t>(admission.group_index));
-        insert.bind(5, admission.plan_json).bind(6, utc_now());
+        insert.bind(5, admission.plan_json).bind(6, utc_now()).bind(7, admission.secret);
         insert.step();
+        if (is_new)
+            *is_new = true;
         joined = *participant(study_id, pid);
     });
     return joined;

@@ -19,7 +19,7 @@ find_package(OpenSSL REQUIRED)  # TLS (--tls-cert), Debian's libssl-dev
 # CMake package names a static library that Debian does not ship.
 find_path(NATS_INCLUDE_DIR nats/nats.h REQUIRED)
 find_library(NATS_LIBRARY nats REQUIRED)
-target_link_libraries(swarm_live PUBLIC swarm_review swarm_proto Boost::headers Threads::Threads
+target_link_libraries(swarm_live PUBLIC swarm_review swarm_study swarm_proto Boost::headers Threads::Threads
                                         OpenSSL::SSL OpenSSL::Crypto
                                  PRIVATE nlohmann_json::nlohmann_json ${NATS_LIBRARY})
 target_include_directories(swarm_live PRIVATE ${NATS_INCLUDE_DIR})

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "db/study_store.hpp"
 #include "live/server_role.hpp"
 #include "live/transport/tls_context.hpp"
 
@@ -25,6 +26,18 @@ db::RecorderOptions recorder_options(const ServerOptions& server) {
     return options;
 }
 
+// Trials that were in flight when the server last stopped are over: their participants fly them
+// again from the start (studies/README.md).
+void interrupt_study_trials(const std::string& db_path) {
+    db::Database database(db_path);
+    const int interrupted = db::StudyStore(database).interrupt_flying();
+    if (interrupted > 0) {
+        std::cerr << "swarmpilot: " << interrupted
+                  << " study trial(s) were in flight when the server stopped: marked "
+                     "interrupted, to be flown again from their start\n";
+    }
+}
+
 }  // namespace
 
 bool Hub::allows_origin(std::string_view origin) const {
@@ -43,7 +56,10 @@ Hub::Hub(boost::asio::io_context& io, ServerOptions options, std::uint16_t bound
       missions_(io, metrics_, recorder_.get(), options_),
       connections_(options_.max_clients),
       limits_(options_.max_http_connections, options_.max_per_ip, metrics_.http_connections),
-      jobs_(options_.work_threads) {}
+      jobs_(options_.work_threads) {
+    if (recorder_)
+        interrupt_study_trials(options_.db_path);
+}
 
 void Hub::begin_shutdown() {
     missions_.stop_all();

@@ -14,6 +14,7 @@
 #include "live/api/metrics.hpp"
 #include "live/background_jobs.hpp"
 #include "live/missions/mission_registry.hpp"
+#include "live/missions/trial_flights.hpp"
 #include "live/server_options.hpp"
 #include "live/token_throttle.hpp"
 #include "live/transport/connection_limits.hpp"
@@ -47,6 +48,7 @@ public:
     }
     void remove_websocket(std::int64_t client) { connections_.remove(client); }
     MissionRegistry& missions() { return missions_; }
+    TrialFlights& trial_flights() { return trial_flights_; }
     BackgroundJobs& jobs() { return jobs_; }
     // Who has been guessing the operator token (operator_access.hpp asks it).
     TokenThrottle& token_throttle() { return token_throttle_; }
@@ -81,6 +83,7 @@ private:
     OriginPolicy origins_;
     std::unique_ptr<db::Recorder> recorder_;  // null on an edge, which has no store
     MissionRegistry missions_;
+    TrialFlights trial_flights_;
     std::shared_ptr<ServerRole> role_;
     std::function<std::string()> cluster_metrics_;
     ConnectionSet connections_;

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "live/api/api_routes.hpp"
+#include "live/api/study_routes.hpp"
 #include "live/foxglove/foxglove_connection.hpp"
 #include "live/native/node_socket.hpp"
 #include "live/transport/request_target.hpp"
@@ -27,6 +28,8 @@ public:
     }
 
     std::optional<ApiJob> answer_later(const ApiRequest& request, Hub& hub) override {
+        if (auto job = study_api_job(request, hub))
+            return job;
         return session_api_job(request, hub);
     }
 

@@ -213,21 +213,25 @@ std::string answers_table(const std::vector<db::ParticipantRecord>& participants
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> study_export_files(
+    db::StudyStore& studies, const db::StudyRecord& study, const StudyProtocol& protocol,
+    const std::vector<TrialData>& data) {
+    const auto participants = studies.participants(study.id);
+    return {{"trials_long.csv", long_table(protocol, data)},
+            {"trials_wide.csv", wide_table(protocol, data)},
+            {"participants.csv", participants_table(protocol, participants)},
+            {"answers.csv", answers_table(participants, studies.answers(study.id))},
+            {"codebook.csv", study_codebook()},
+            {"protocol.json", study.protocol_json}};
+}
+
 std::vector<std::string> write_study_export(const std::filesystem::path& dir,
                                             db::StudyStore& studies, const db::StudyRecord& study,
                                             const StudyProtocol& protocol,
                                             const std::vector<TrialData>& data) {
     std::filesystem::create_directories(dir);
-    const auto participants = studies.participants(study.id);
-    const std::vector<std::pair<std::string, std::string>> files = {
-        {"trials_long.csv", long_table(protocol, data)},
-        {"trials_wide.csv", wide_table(protocol, data)},
-        {"participants.csv", participants_table(protocol, participants)},
-        {"answers.csv", answers_table(participants, studies.answers(study.id))},
-        {"codebook.csv", study_codebook()},
-        {"protocol.json", study.protocol_json}};
     std::vector<std::string> names;
-    for (const auto& [name, text] : files) {
+    for (const auto& [name, text] : study_export_files(studies, study, protocol, data)) {
         write_text_file(dir / name, text);
         names.push_back(name);
     }

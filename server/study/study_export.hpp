@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "db/session_store.hpp"
@@ -40,6 +41,11 @@ std::vector<TrialData> study_data(
 
 // The measures' names, in the order of the wide table's columns.
 const std::vector<std::string>& measure_names();
+
+// The export's files as (name, text): those write_study_export() writes.
+std::vector<std::pair<std::string, std::string>> study_export_files(
+    db::StudyStore& studies, const db::StudyRecord& study, const StudyProtocol& protocol,
+    const std::vector<TrialData>& data);
 
 // Writes trials_long.csv, trials_wide.csv, participants.csv, answers.csv, codebook.csv and
 // protocol.json into `dir` (created when missing); returns the files' names. Each file goes

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "study/trial_order.hpp"
@@ -42,19 +44,24 @@ StudyProtocol protocol_of(const db::StudyRecord& study) {
 }
 
 db::ParticipantRecord admit_participant(db::StudyStore& store, const db::StudyRecord& study,
-                                        const StudyProtocol& protocol, std::string pid) {
+                                        const StudyProtocol& protocol, std::string pid,
+                                        bool* joined) {
     if (pid.empty())
         pid = "p" + random_hex(12);
     if (!valid_pid(pid))
         throw StudyError("pid: must be 1-64 of A-Z, a-z, 0-9, '_' and '-'");
     const int groups = protocol.between ? static_cast<int>(protocol.between->groups.size()) : 1;
-    return store.join(study.id, pid, [&](std::int64_t ordinal, const auto& before) {
-        std::vector<ParticipantGroup> counted;
-        for (const auto& p : before)
-            counted.push_back({p.group_index, p.completed_at.has_value()});
-        return db::StudyStore::Admission{least_filled_group(groups, counted),
-                                         plan_json(protocol, trial_plan(protocol, ordinal))};
-    });
+    return store.join(
+        study.id, pid,
+        [&](std::int64_t ordinal, const auto& before) {
+            std::vector<ParticipantGroup> counted;
+            for (const auto& p : before)
+                counted.push_back({p.group_index, p.completed_at.has_value()});
+            return db::StudyStore::Admission{least_filled_group(groups, counted),
+                                             plan_json(protocol, trial_plan(protocol, ordinal)),
+                                             random_hex(32)};
+        },
+        joined);
 }
 
 ParticipantProgress progress_of(db::StudyStore& store, const StudyProtocol& protocol,
@@ -71,6 +78,77 @@ ParticipantProgress progress_of(db::StudyStore& store, const StudyProtocol& prot
     progress.done = static_cast<int>(std::count(done.begin(), done.end(), true));
     progress.next = static_cast<int>(std::find(done.begin(), done.end(), false) - done.begin());
     return progress;
+}
+
+namespace {
+
+using Answered = std::set<std::pair<std::string, std::string>>;  // (scope, questionnaire)
+
+// The questionnaires of `names` not answered in `scope`; a questionnaire step when there are.
+std::optional<NextStep> ask(const std::vector<std::string>& names, const std::string& scope,
+                            const Answered& answered, std::optional<std::int64_t> trial = {}) {
+    NextStep step{NextStep::Kind::questionnaire, 0, scope, trial, {}};
+    for (const auto& name : names) {
+        if (!answered.contains({scope, name}))
+            step.questionnaires.push_back(name);
+    }
+    if (step.questionnaires.empty())
+        return std::nullopt;
+    return step;
+}
+
+}  // namespace
+
+NextStep next_step(db::StudyStore& store, const StudyProtocol& protocol,
+                   const db::ParticipantRecord& participant) {
+    if (!participant.consent_at)
+        return {NextStep::Kind::consent, 0, "", std::nullopt, {}};
+    Answered answered;
+    for (const auto& a : store.answers(participant.study_id)) {
+        if (a.participant_id == participant.id)
+            answered.emplace(a.scope, a.questionnaire);
+    }
+    const auto plan = parse_plan(protocol, participant.plan_json);
+    std::map<int, std::int64_t> done;  // position -> the trial that did it
+    for (const auto& t : store.trials(participant.id)) {
+        if (t.state == "done")
+            done[t.position] = t.id;
+    }
+    const auto& q = protocol.questionnaires;
+    auto block_end = [&](std::size_t k) {  // after plan[k], a block of the analysis ended
+        return !plan[k].training && (k + 1 == plan.size() || plan[k + 1].block != plan[k].block);
+    };
+    for (std::size_t k = 0; k < plan.size(); ++k) {
+        const auto it = done.find(static_cast<int>(k));
+        if (it == done.end())
+            return {NextStep::Kind::trial, static_cast<int>(k), "", std::nullopt, {}};
+        if (plan[k].training)
+            continue;
+        if (auto step =
+                ask(q.after_trial, "trial:" + std::to_string(it->second), answered, it->second))
+            return *step;
+        if (block_end(k)) {
+            if (auto step = ask(q.after_block, "block:" + plan[k].block, answered))
+                return *step;
+        }
+    }
+    if (auto step = ask(q.after_study, "study", answered))
+        return *step;
+    return {};
+}
+
+const char* step_name(NextStep::Kind kind) {
+    switch (kind) {
+        case NextStep::Kind::consent:
+            return "consent";
+        case NextStep::Kind::questionnaire:
+            return "questionnaire";
+        case NextStep::Kind::trial:
+            return "trial";
+        case NextStep::Kind::done:
+            break;
+    }
+    return "done";
 }
 
 }  // namespace server

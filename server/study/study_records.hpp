@@ -28,9 +28,11 @@ db::StudyRecord create_study(db::StudyStore& store, const std::string& path);
 StudyProtocol protocol_of(const db::StudyRecord& study);
 
 // The participant `pid` (generated when empty), admitted when new: the between-subject group
-// with the fewest completed participants, the plan of their join order.
+// with the fewest completed participants, the plan of their join order, a fresh key.
+// `joined`, when given, says whether they are new (and so may be handed their key).
 db::ParticipantRecord admit_participant(db::StudyStore& store, const db::StudyRecord& study,
-                                        const StudyProtocol& protocol, std::string pid);
+                                        const StudyProtocol& protocol, std::string pid,
+                                        bool* joined = nullptr);
 
 // Where a participant stands: the first position of their plan without a done trial (the one
 // to fly next, or to fly again after an abort or an interruption), the plan's size when all are
@@ -43,5 +45,22 @@ struct ParticipantProgress {
 };
 ParticipantProgress progress_of(db::StudyStore& store, const StudyProtocol& protocol,
                                 const db::ParticipantRecord& participant);
+
+// What a participant does next: consent; the questionnaires not yet answered after a trial (not
+// after training), after a block or after the study; the next trial; or nothing (done). After a
+// reload or a restart this is where they resume: a trial is always flown from its start.
+struct NextStep {
+    enum class Kind { consent, questionnaire, trial, done };
+    Kind kind = Kind::done;
+    int position = 0;  // trial: the position in the plan to fly
+    // questionnaire: its scope ("trial:ID", "block:NAME", "study"), the trial it follows, and
+    // the questionnaires of that scope still to answer, in the protocol's order.
+    std::string scope;
+    std::optional<std::int64_t> trial_id;
+    std::vector<std::string> questionnaires;
+};
+NextStep next_step(db::StudyStore& store, const StudyProtocol& protocol,
+                   const db::ParticipantRecord& participant);
+const char* step_name(NextStep::Kind kind);
 
 }  // namespace server

@@ -58,16 +58,23 @@ public:
     explicit SessionStore(const std::string& path,
                           Database::Access access = Database::Access::read_write);
 
-    std::int64_t count();
+    // Which sessions a list takes in: all, or those outside the operator studies (a trial's
+    // session is its participant's data, for the experimenter alone).
+    enum class Which { all, outside_studies };
+
+    std::int64_t count(Which which = Which::all);
     // Newest first.
-    std::vector<SessionRecord> list(std::int64_t offset, std::int64_t limit);
+    std::vector<SessionRecord> list(std::int64_t offset, std::int64_t limit,
+                                    Which which = Which::all);
     // A page of list() and count() read from one snapshot, so that a session the recorder commits
     // in between is not counted without being listed.
     struct Page {
         std::int64_t total = 0;
         std::vector<SessionRecord> sessions;
     };
-    Page page(std::int64_t offset, std::int64_t limit);
+    Page page(std::int64_t offset, std::int64_t limit, Which which = Which::all);
+    // Whether a study's trial flew the session.
+    bool in_study(std::int64_t id);
     std::optional<SessionRecord> find(std::int64_t id);
     // nullopt when there is no such session. Throws RecordingError naming the row when a
     // state-changing event (recorded_inputs.hpp) does not read back.

@@ -28,6 +28,7 @@ struct ParticipantRecord {
     std::int64_t id = 0;
     std::int64_t study_id = 0;
     std::string pid;           // pseudonymous: 1-64 of [A-Za-z0-9_-]
+    std::string secret;        // the participant's key: their pages present it with every step
     std::int64_t ordinal = 0;  // 0-based, in the order they joined: their Williams row
     int group_index = 0;       // the between-subject group, 0 without one
     std::string plan_json;     // the trials they fly, in order (JSON array)
@@ -84,12 +85,14 @@ public:
     struct Admission {
         int group_index = 0;
         std::string plan_json;
+        std::string secret;
     };
     using Admit = std::function<Admission(std::int64_t ordinal,
                                           const std::vector<ParticipantRecord>& before)>;
     // The participant with `pid`, added through `admit` when new (in one transaction, so that
-    // two joining at once get different ordinals).
-    ParticipantRecord join(std::int64_t study_id, const std::string& pid, const Admit& admit);
+    // two joining at once get different ordinals); `joined` says whether they are new.
+    ParticipantRecord join(std::int64_t study_id, const std::string& pid, const Admit& admit,
+                           bool* joined = nullptr);
     std::vector<ParticipantRecord> participants(std::int64_t study_id);
     std::optional<ParticipantRecord> participant(std::int64_t study_id, const std::string& pid);
     void consent(std::int64_t participant_id, const std::optional<std::string>& demographics);

@@ -136,19 +136,20 @@ ApiReply create_mission(const ApiRequest& request, Hub& hub) {
 ApiReply mission_detail(const std::string& id_text, Hub& hub) {
     const auto id = parse_id(id_text);
     const auto mission = id ? hub.missions().find(*id) : nullptr;
-    if (!mission)
+    if (!mission || mission->is_trial())
         return api_error(404, "no mission " + id_text);
     json reply = mission_status_json(mission->status());
     reply["scenario_json"] = json::parse(mission->scenario().source_json, nullptr, false);
     return api_json(200, reply);
 }
 
-ApiReply list_sessions(const std::string& target, db::SessionStore& store) {
+ApiReply list_sessions(const std::string& target, db::SessionStore& store,
+                       db::SessionStore::Which which) {
     const auto offset = query_integer(target, "offset", 0, 0, kMaxOffset);
     const auto limit = query_integer(target, "limit", 50, 1, 500);
     if (offset.problem || limit.problem)
         return api_error(400, offset.problem.value_or(limit.problem.value_or("")));
-    const auto page = store.page(offset.value, limit.value);
+    const auto page = store.page(offset.value, limit.value, which);
     json sessions = json::array();
     for (const auto& s : page.sessions)
         sessions.push_back(session_json(s));
@@ -211,14 +212,14 @@ ApiReply session_export(std::int64_t id, const std::string& target, db::SessionS
 }
 
 // /api/sessions/ID[/series|/export.csv|/export.mcap] against the store.
-ApiReply session_route(const std::string& path, const std::string& target,
-                       db::SessionStore& store) {
+ApiReply session_route(const std::string& path, const std::string& target, db::SessionStore& store,
+                       db::SessionStore::Which which) {
     static constexpr std::string_view kPrefix = "/api/sessions/";
     const std::string rest = path.substr(kPrefix.size());
     const auto slash = rest.find('/');
     const auto id = parse_id(rest.substr(0, slash));
     const std::string tail = slash == std::string::npos ? "" : rest.substr(slash);
-    if (!id)
+    if (!id || (which == db::SessionStore::Which::outside_studies && store.in_study(*id)))
         return api_error(404, "no recorded session " + rest.substr(0, slash));
     if (tail.empty())
         return session_detail(*id, store);
@@ -243,12 +244,17 @@ std::optional<ApiJob> session_api_job(const ApiRequest& request, Hub& hub) {
         return std::nullopt;
     if (!request.is_read())
         return [] { return api_method_not_allowed("GET, HEAD"); };
-    return [path, target = request.target, db_path = hub.options().db_path] {
+    // A study's trials are the experimenter's: shown with the operator token alone.
+    const auto which =
+        !request.authorization.empty() && operator_check(request, hub) == TokenCheck::accepted
+            ? db::SessionStore::Which::all
+            : db::SessionStore::Which::outside_studies;
+    return [path, target = request.target, db_path = hub.options().db_path, which] {
         try {
             db::SessionStore store(db_path);
             if (path == "/api/sessions")
-                return list_sessions(target, store);
-            return session_route(path, target, store);
+                return list_sessions(target, store, which);
+            return session_route(path, target, store, which);
         } catch (const std::exception& e) {
             return api_error(500, std::string("session store: ") + e.what());
         }
@@ -291,8 +297,10 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
         if (!get)
             return api_method_not_allowed("GET, HEAD, POST");
         json list = json::array();
-        for (const auto& m : hub.missions().all())
-            list.push_back(mission_status_json(m->status()));
+        for (const auto& m : hub.missions().all()) {
+            if (!m->is_trial())  // a study's trial is not the observers' business
+                list.push_back(mission_status_json(m->status()));
+        }
         return api_json(200, list);
     }
     static constexpr std::string_view kMissionPrefix = "/api/missions/";

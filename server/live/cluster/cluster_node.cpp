@@ -376,8 +376,10 @@ struct ClusterNode::Impl : std::enable_shared_from_this<Impl> {
 
     void announce() {
         json missions = json::array();
-        for (const auto& mission : hub->missions().all())
-            missions.push_back(mission_status_json(mission->status()));
+        for (const auto& mission : hub->missions().all()) {
+            if (!mission->is_trial())  // a study's trial is flown on the node itself
+                missions.push_back(mission_status_json(mission->status()));
+        }
         link.publish(subjects::announce(name),
                      json{{"node", name}, {"instance", instance}, {"missions", missions}}.dump());
     }

@@ -1,6 +1,7 @@
 #include "live/missions/mission.hpp"
 
 #include "live/missions/mission_impl.hpp"
+#include "live/operator_token.hpp"
 
 namespace server {
 
@@ -76,6 +77,18 @@ void Mission::receive_teleop(std::int64_t client_id, proto::Command command) {
 
 void Mission::set_relay(std::shared_ptr<MissionRelay> relay) {
     asio::post(impl_->strand, [impl = impl_, relay = std::move(relay)] { impl->relay = relay; });
+}
+
+bool Mission::is_trial() const {
+    return impl_->config.trial.has_value();
+}
+
+bool Mission::accepts_pilot_key(std::string_view key) const {
+    return impl_->config.trial && tokens_equal(key, impl_->config.trial->pilot_key);
+}
+
+void Mission::abort_trial(const std::string& reason) {
+    asio::post(impl_->strand, [impl = impl_, reason] { impl->end_trial(reason); });
 }
 
 // --- applying the rules' outcomes ----------------------------------------------------------

@@ -5,10 +5,12 @@
 // every member. It owns the pilot seat: who may steer, hand-over, and what the pilot's commands,
 // link changes and pause/resume/reset do. Asio stays in mission.cpp.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "live/api/metrics.hpp"
 #include "live/missions/live_frame.hpp"
@@ -66,6 +68,18 @@ struct MissionMember {
     bool relayed = false;
 };
 
+// A trial of an operator study (studies/README.md): its pilot is the participant who holds
+// `pilot_key` (an operator of this mission alone), it ends by itself at its end rule, and a
+// participant may not pause, reset or change its links.
+struct TrialConfig {
+    std::string pilot_key;        // 32 hex digits, fresh for each trial
+    bool end_at_goal = true;      // every robot in the scenario's goal (when it has one)
+    std::uint64_t last_tick = 0;  // the time limit, in ticks (> 0)
+    // Called once, on the mission's strand, when it ends ("goal", "time_limit" or "aborted"),
+    // after the recorded session's last rows are committed.
+    std::function<void(const std::string& reason, std::int64_t session)> on_end;
+};
+
 struct MissionConfig {
     std::int64_t id = 0;
     std::string name;
@@ -76,6 +90,7 @@ struct MissionConfig {
     // `keyframe_every_ticks` ticks.
     db::Recorder* recorder = nullptr;
     int keyframe_every_ticks = 150;
+    std::optional<TrialConfig> trial;
 };
 
 // A snapshot for the HTTP API.
@@ -89,6 +104,7 @@ struct MissionStatus {
     std::size_t robots = 0;
     std::size_t clients = 0;
     std::optional<std::int64_t> pilot;
+    std::optional<std::string> trial_end;  // a study trial that has ended: why
 };
 
 class Mission {
@@ -121,6 +137,13 @@ public:
     void receive_teleop(std::int64_t client_id, proto::Command command);
     // The relay for relayed members (nullptr: none). Thread-safe.
     void set_relay(std::shared_ptr<MissionRelay> relay);
+
+    // A study trial (MissionConfig::trial): whether `key` is its pilot key (constant time), and
+    // an end before its end rule (the experimenter's "aborted", a reload's "interrupted") unless
+    // it has ended already.
+    bool is_trial() const;
+    bool accepts_pilot_key(std::string_view key) const;
+    void abort_trial(const std::string& reason);
 
 private:
     struct Impl;

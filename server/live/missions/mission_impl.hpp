@@ -22,6 +22,7 @@
 #include "live/missions/mission_rules.hpp"
 #include "live/wall_clock.hpp"
 #include "proto/frame.hpp"
+#include "sim/headless_run.hpp"
 #include "sim/simulation.hpp"
 #include "sim/worker_pool.hpp"
 
@@ -140,7 +141,45 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
             broadcast_presence();
         update_status();
         tick_seconds.observe(std::chrono::duration<double>(Clock::now() - began).count());
+        if (const auto reason = trial_end_due())
+            return end_trial(*reason);
         schedule();
+    }
+
+    // --- a study's trial -----------------------------------------------------------------------
+
+    // "goal" once every robot is in the goal (when the trial ends there), "time_limit" at the
+    // last tick.
+    std::optional<std::string> trial_end_due() const {
+        if (!config.trial)
+            return std::nullopt;
+        const auto& scenario = config.scenario;
+        if (config.trial->end_at_goal && scenario.goal &&
+            sim::robots_in_box(*simulation, *scenario.goal) == scenario.swarm.count)
+            return "goal";
+        if (simulation->tick() >= config.trial->last_tick)
+            return "time_limit";
+        return std::nullopt;
+    }
+
+    // Stops for good, ends the session and says why, once.
+    void end_trial(const std::string& reason) {
+        if (!config.trial || trial_ended)
+            return;
+        trial_ended = true;
+        stopped = true;
+        timer.cancel();
+        record_event("trial_end", {{"reason", reason}});
+        end_session(reason);
+        if (config.recorder)
+            config.recorder->flush();
+        announce("trial_end", {{"reason", reason}, {"session", session}});
+        {
+            std::lock_guard lock(status_mutex);
+            status.trial_end = reason;
+        }
+        if (config.trial->on_end)
+            config.trial->on_end(reason, session);
     }
 
     // --- sending -----------------------------------------------------------------------------
@@ -355,7 +394,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         const sim::RadioLink* radio = simulation->radio();
         return {simulation->tick(), simulation->robots().size(),
                 radio ? std::optional(radio->conditions()) : std::nullopt,
-                config.scenario.world.bounds};
+                config.scenario.world.bounds, config.trial.has_value()};
     }
 
     // The outcome of a member's message, in the order mission_rules.hpp gives (mission.cpp).
@@ -395,6 +434,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     bool session_open = false;
     bool keyframe_due = false;
     bool stopped = false;
+    bool trial_ended = false;
     DriftFreeSchedule schedule_times;  // the tick timer's expiries
     std::uint64_t generation = 0;
 

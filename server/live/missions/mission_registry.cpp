@@ -9,7 +9,8 @@ MissionRegistry::MissionRegistry(boost::asio::io_context& io, ServerMetrics& met
     : io_(io), metrics_(metrics), recorder_(recorder), options_(options) {}
 
 std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::string name,
-                                                 bool enforce_robot_limit) {
+                                                 bool enforce_robot_limit,
+                                                 std::optional<TrialConfig> trial) {
     if (enforce_robot_limit && scenario.swarm.count > options_.max_robots) {
         throw MissionRefused(400, "scenario swarm.count: " + std::to_string(scenario.swarm.count) +
                                       " robots, over this server's limit of " +
@@ -27,6 +28,7 @@ std::shared_ptr<Mission> MissionRegistry::create(sim::Scenario scenario, std::st
     config.sim_threads = options_.sim_threads;
     config.recorder = recorder_;
     config.keyframe_every_ticks = options_.keyframe_every_ticks;
+    config.trial = std::move(trial);
     std::shared_ptr<Mission> mission;
     try {
         mission = std::make_shared<Mission>(io_, std::move(config), metrics_);
@@ -46,6 +48,11 @@ std::shared_ptr<Mission> MissionRegistry::find(std::int64_t id) const {
             return m;
     }
     return nullptr;
+}
+
+void MissionRegistry::remove(std::int64_t id) {
+    std::lock_guard lock(mutex_);
+    std::erase_if(missions_, [id](const auto& m) { return m->info().id == id; });
 }
 
 std::shared_ptr<Mission> MissionRegistry::default_mission() const {

@@ -29,7 +29,10 @@ public:
     // Creates and starts a mission. `enforce_robot_limit` is false for the server's own default
     // mission (its operator chose the file). Throws MissionRefused.
     std::shared_ptr<Mission> create(sim::Scenario scenario, std::string name,
-                                    bool enforce_robot_limit = true);
+                                    bool enforce_robot_limit = true,
+                                    std::optional<TrialConfig> trial = std::nullopt);
+    // Forgets a mission (a study's trial that has ended); its members keep it until they leave.
+    void remove(std::int64_t id);
     std::shared_ptr<Mission> find(std::int64_t id) const;
     std::shared_ptr<Mission> default_mission() const;
     std::vector<std::shared_ptr<Mission>> all() const;

@@ -69,6 +69,14 @@ public:
         out_.messages.push_back({Outgoing::To::presence, {}});
     }
 
+    // A study's trial runs to its end rule under the conditions its protocol set.
+    bool refused_in_trial(const char* what) {
+        if (facts_.study_trial)
+            refuse(proto::ErrorCode::forbidden,
+                   std::string(what) + ": not in a study's trial, which runs to its end rule");
+        return facts_.study_trial;
+    }
+
     void on(const proto::ReleaseControl&) {
         if (!require_pilot("release_control"))
             return;
@@ -79,6 +87,8 @@ public:
 
     void on(const proto::SetLinks& links) {
         if (!require_pilot("set_links"))
+            return;
+        if (refused_in_trial("set_links"))
             return;
         const auto count = static_cast<std::int64_t>(facts_.robots);
         for (std::size_t k = 0; k < links.robots.size(); ++k) {
@@ -103,6 +113,8 @@ public:
     // "link_conditions" (db/recorded_inputs.hpp) with the complete conditions, and announced.
     void on(const proto::SetLinkConditions& change) {
         if (!require_pilot("set_link_conditions"))
+            return;
+        if (refused_in_trial("set_link_conditions"))
             return;
         if (!facts_.link) {
             refuse(proto::ErrorCode::bad_value,
@@ -140,6 +152,8 @@ public:
 
     void on(const proto::MissionAction& a) {
         if (!require_pilot("mission"))
+            return;
+        if (refused_in_trial("mission"))
             return;
         switch (a.action) {
             case proto::MissionVerb::pause:

@@ -33,6 +33,8 @@ struct MissionFacts {
     std::size_t robots = 0;                   // robot indices are 0 .. robots - 1
     std::optional<sim::LinkConditions> link;  // none: the scenario has no link model
     sim::Box world;                           // m, the scenario's bounds
+    // A study's trial: it runs to its end rule, so no one pauses, resets or changes its links.
+    bool study_trial = false;
 };
 
 // Who sent the message.

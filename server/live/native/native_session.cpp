@@ -67,8 +67,13 @@ void NativeSession::on_hello(const proto::Hello& hello) {
                                   : "hello.node: this is node " + hub_.options().cluster_name);
     }
     if (hello.replay)
-        return open_replay(*hello.replay);
-    if (hello.role == proto::Role::operator_) {
+        return open_replay(*hello.replay, hello);
+    auto mission = mission_asked(hub_, hello.mission);
+    // A study's trial is its participant's (by the trial's pilot key) and the experimenter's
+    // (the operator token) alone: to anyone else it does not exist.
+    const bool participant = mission && hello.role == proto::Role::operator_ &&
+                             mission->accepts_pilot_key(hello.token.value_or(""));
+    if (hello.role == proto::Role::operator_ && !participant) {
         const auto check =
             check_operator_token(hub_, hello.token.value_or(""), TokenVia::native, address_);
         if (check != TokenCheck::accepted) {
@@ -77,8 +82,7 @@ void NativeSession::on_hello(const proto::Hello& hello) {
                           "hello.token: " + token_refusal(hub_, check, address_));
         }
     }
-    auto mission = mission_asked(hub_, hello.mission);
-    if (!mission) {
+    if (!mission || (mission->is_trial() && hello.role != proto::Role::operator_)) {
         return refuse(proto::ErrorCode::not_found,
                       "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
     }
@@ -92,10 +96,16 @@ void NativeSession::on_hello(const proto::Hello& hello) {
     mission_->join(std::move(member));
 }
 
-void NativeSession::open_replay(std::int64_t session) {
+void NativeSession::open_replay(std::int64_t session, const proto::Hello& hello) {
     bool exists = false;
     try {
-        exists = db::SessionStore(hub_.options().db_path).find(session).has_value();
+        db::SessionStore store(hub_.options().db_path);
+        // A study's trial is the experimenter's to watch again (the operator token) alone.
+        exists = store.find(session).has_value() &&
+                 (!store.in_study(session) ||
+                  (hello.role == proto::Role::operator_ &&
+                   check_operator_token(hub_, hello.token.value_or(""), TokenVia::native,
+                                        address_) == TokenCheck::accepted));
     } catch (const std::exception&) {
         exists = false;  // an unreadable store has no session to show
     }

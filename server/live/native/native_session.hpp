@@ -41,7 +41,7 @@ public:
 
 private:
     void on_hello(const proto::Hello& hello);
-    void open_replay(std::int64_t session);
+    void open_replay(std::int64_t session, const proto::Hello& hello);
 
     Hub& hub_;
     const std::int64_t id_;

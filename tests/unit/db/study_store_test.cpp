@@ -23,7 +23,7 @@ std::filesystem::path fresh_db(const std::string& name) {
 
 db::StudyStore::Admission admit_in_order(std::int64_t ordinal,
                                          const std::vector<db::ParticipantRecord>&) {
-    return {static_cast<int>(ordinal % 2), "[" + std::to_string(ordinal) + "]"};
+    return {static_cast<int>(ordinal % 2), "[" + std::to_string(ordinal) + "]", "key"};
 }
 
 std::int64_t add_session(db::Database& database, bool ended) {
