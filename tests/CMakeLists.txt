@@ -97,7 +97,7 @@ find_program(NODE_EXECUTABLE node REQUIRED)
 add_test(NAME browser.console
          COMMAND ${NODE_EXECUTABLE} --test --test-reporter=spec
                  ${CMAKE_CURRENT_SOURCE_DIR}/browser/)
-set_tests_properties(browser.console PROPERTIES LABELS browser TIMEOUT 420
+set_tests_properties(browser.console PROPERTIES LABELS browser TIMEOUT 600
   ENVIRONMENT "SWARMPILOT_BIN=$<TARGET_FILE:swarmpilot>;SWARM_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 
 # Interop with the peers' own libraries, from npm and pinned in browser/package-lock.json:

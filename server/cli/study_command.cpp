@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli/open_store.hpp"
+#include "cli/study_report.hpp"
 #include "db/schema.hpp"
 #include "db/study_store.hpp"
 #include "study/study_export.hpp"
@@ -99,7 +101,11 @@ int create(const StudyArgs& a) {
         const auto study = create_study(studies, a.file);
         std::cout << "created study " << study.id << " (" << study.name << "), protocol hash "
                   << study.protocol_hash << ", in " << a.db_path << "\n"
-                  << "invitation token: " << study.link_token << "\n";
+                  << "invitation token: " << study.link_token << "\n"
+                  << "participants open: /?study=" << study.id << "&k=" << study.link_token
+                  << " on the server (swarmpilot serve --db " << a.db_path << ")\n"
+                  << "the experimenter's page: /#/studies/" << study.id
+                  << " from the operator URL\n";
         return 0;
     } catch (const StudyError& e) {
         std::cerr << kWho << ": " << e.what() << "\n";
@@ -168,11 +174,16 @@ int status(db::SessionStore& store, std::int64_t id) {
     return 0;
 }
 
-int export_study(db::SessionStore& store, const StudyArgs& a) {
+// What `report` and `export` share: the study, every trial measured (with progress), and
+// `write` of it; 2 for no such study, 1 for a failure named after `what`.
+using WriteMeasured = std::function<void(db::StudyStore&, const db::StudyRecord&,
+                                         const StudyProtocol&, const std::vector<TrialData>&)>;
+int with_measured(db::SessionStore& store, std::int64_t id, const char* what,
+                  const WriteMeasured& write) {
     db::StudyStore studies(store.database());
-    const auto study = studies.study(a.id);
+    const auto study = studies.study(id);
     if (!study)
-        return no_study(a.id);
+        return no_study(id);
     try {
         const auto protocol = protocol_of(*study);
         const auto data = study_data(store, studies, *study, protocol, [](auto done, auto total) {
@@ -180,15 +191,33 @@ int export_study(db::SessionStore& store, const StudyArgs& a) {
         });
         if (!data.empty())
             std::cerr << "\n";
-        const std::string out = a.out.empty() ? "study-" + std::to_string(a.id) : a.out;
-        const auto files = write_study_export(out, studies, *study, protocol, data);
-        std::cout << "wrote " << files.size() << " files to " << out << " (" << data.size()
-                  << " trial(s))\n";
+        write(studies, *study, protocol, data);
         return 0;
     } catch (const std::exception& e) {
-        std::cerr << kWho << " export: " << e.what() << "\n";
+        std::cerr << kWho << " " << what << ": " << e.what() << "\n";
         return 1;
     }
+}
+
+int report(db::SessionStore& store, const StudyArgs& a) {
+    const std::string out = a.out.empty() ? "study-" + std::to_string(a.id) + "-report" : a.out;
+    return with_measured(store, a.id, "report",
+                         [&](auto&, const auto& study, const auto& protocol, const auto& data) {
+                             std::cout << "wrote "
+                                       << write_study_report(out, study, protocol, data).string()
+                                       << "\n";
+                         });
+}
+
+int export_study(db::SessionStore& store, const StudyArgs& a) {
+    const std::string out = a.out.empty() ? "study-" + std::to_string(a.id) : a.out;
+    return with_measured(
+        store, a.id, "export",
+        [&](auto& studies, const auto& study, const auto& protocol, const auto& data) {
+            const auto files = write_study_export(out, studies, study, protocol, data);
+            std::cout << "wrote " << files.size() << " files to " << out << " (" << data.size()
+                      << " trial(s))\n";
+        });
 }
 
 }  // namespace
@@ -218,6 +247,12 @@ void add_study_command(CLI::App& app, std::function<int()>& run) {
         "answers, a codebook and the protocol, in a folder");
     export_cmd->add_option("ID", a->id, "Study id")->required();
     export_cmd->add_option("--out", a->out, "The folder (default study-ID)");
+    auto* report_cmd = cmd->add_subcommand(
+        "report",
+        "An HTML page (readable offline): per condition, means with 95 % confidence "
+        "intervals of success, completion time, contacts and raw TLX, with plots");
+    report_cmd->add_option("ID", a->id, "Study id")->required();
+    report_cmd->add_option("--out", a->out, "The folder (default study-ID-report)");
     for (auto* sub : cmd->get_subcommands({}))
         sub->fallthrough();
 
@@ -239,6 +274,9 @@ void add_study_command(CLI::App& app, std::function<int()>& run) {
         [&run, with_store] { run = with_store([](db::SessionStore& s) { return list(s); }); });
     status_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return status(s, a->id); });
+    });
+    report_cmd->callback([&run, a, with_store] {
+        run = with_store([a](db::SessionStore& s) { return report(s, *a); });
     });
     export_cmd->callback([&run, a, with_store] {
         run = with_store([a](db::SessionStore& s) { return export_study(s, *a); });

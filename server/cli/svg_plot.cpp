@@ -115,17 +115,33 @@ void Svg::world(const PlotArea& f, const sim::WorldDef& world) {
 void Svg::axes(const PlotArea& f, const std::string& x_title, const std::string& y_title,
                int ticks) {
     line(f.left, f.top + f.height, f.left + f.width, f.top + f.height, "#222");
-    line(f.left, f.top, f.left, f.top + f.height, "#222");
-    const double xs = tick_step(f.x1 - f.x0, ticks), ys = tick_step(f.y1 - f.y0, ticks);
+    const double xs = tick_step(f.x1 - f.x0, ticks);
     for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) {
         line(f.px(x), f.top + f.height, f.px(x), f.top + f.height + 4, "#222");
         text(f.px(x), f.top + f.height + 16, tick_label(x), 10);
     }
+    text(f.left + f.width / 2, f.top + f.height + 32, x_title, 12);
+    left_axis(f, y_title, ticks);
+}
+
+void Svg::category_axes(const PlotArea& f, const std::vector<std::string>& categories,
+                        const std::string& y_title, int ticks) {
+    line(f.left, f.top + f.height, f.left + f.width, f.top + f.height, "#222");
+    for (std::size_t k = 0; k < categories.size(); ++k) {
+        const double x = f.px(static_cast<double>(k));
+        line(x, f.top + f.height, x, f.top + f.height + 4, "#222");
+        text(x, f.top + f.height + 16, categories[k], 11);
+    }
+    left_axis(f, y_title, ticks);
+}
+
+void Svg::left_axis(const PlotArea& f, const std::string& y_title, int ticks) {
+    line(f.left, f.top, f.left, f.top + f.height, "#222");
+    const double ys = tick_step(f.y1 - f.y0, ticks);
     for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) {
         line(f.left - 4, f.py(y), f.left, f.py(y), "#222");
         text(f.left - 6, f.py(y) + 3, tick_label(y), 10, "end");
     }
-    text(f.left + f.width / 2, f.top + f.height + 32, x_title, 12);
     const std::string rotate =
         "transform=\"rotate(-90 " + num(f.left - 34) + " " + num(f.top + f.height / 2) + ")\"";
     text(f.left - 34, f.top + f.height / 2, y_title, 12, "middle", rotate.c_str());

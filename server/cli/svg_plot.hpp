@@ -36,6 +36,10 @@ public:
     // Axes on the edges of `f` with about `ticks` labelled ticks and the axis titles.
     void axes(const PlotArea& f, const std::string& x_title, const std::string& y_title,
               int ticks = 5);
+    // Axes whose x is categorical: `categories` labelled at x = 0, 1, ... (f's x range should be
+    // -0.5 .. n - 0.5), y as axes() draws it.
+    void category_axes(const PlotArea& f, const std::vector<std::string>& categories,
+                       const std::string& y_title, int ticks = 5);
     // A second y axis on the right edge (for a second series in another unit).
     void right_axis(const PlotArea& f, const std::string& y_title, int ticks = 5);
     // Legend entries (colour, label) stacked from (x, y).
@@ -43,6 +47,9 @@ public:
     std::string str() const;
 
 private:
+    // The y axis on the left edge: ticks, labels and the title.
+    void left_axis(const PlotArea& f, const std::string& y_title, int ticks);
+
     double width_, height_;
     std::string body_;
 };

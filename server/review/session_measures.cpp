@@ -8,11 +8,18 @@
 namespace server {
 namespace {
 
-void count_commands(const std::vector<db::RecordedCommand>& commands, SessionMeasures& m) {
-    for (const auto& c : commands) {
+void count_commands(const db::SessionLog& log, SessionMeasures& m) {
+    for (const auto& c : log.commands) {
         m.heading_commands += c.command.d_angle_deg != 0;
         m.speed_commands += c.command.d_speed != 0;
         m.zone_commands += c.command.d_zones != 0;
+    }
+    for (const auto& e : log.events) {
+        if (e.kind != "go_to")
+            continue;
+        const auto payload = nlohmann::json::parse(e.payload, nullptr, false);
+        m.go_to_targets +=
+            payload.is_object() && payload.contains("target") && payload["target"].is_array();
     }
 }
 
@@ -44,7 +51,7 @@ std::optional<SessionMeasures> measure_session(db::SessionStore& store, std::int
     m.centroid_path_m = meter.centroid_path_m();
     m.links_down_s = meter.links_down_s();
     m.under_loss_s = meter.under_loss_s();
-    count_commands(cursor->log().commands, m);
+    count_commands(cursor->log(), m);
     m.hashes_checked = cursor->hashes_checked();
     m.divergence = cursor->divergence();
     return m;
@@ -60,6 +67,7 @@ nlohmann::json measures_json(const SessionMeasures& m) {
     j["heading_commands"] = m.heading_commands;
     j["speed_commands"] = m.speed_commands;
     j["zone_commands"] = m.zone_commands;
+    j["go_to_targets"] = m.go_to_targets;
     j["hashes_checked"] = m.hashes_checked;
     j["verified"] = !m.divergence.has_value();
     return j;

@@ -63,6 +63,8 @@ const std::vector<Column>& measure_columns() {
         {"path_length_m", "length of the centroid's path", "m", ">= 0", "replay", true},
         {"heading_commands", "commands that turned the swarm (keys, gamepad, click-to-go)",
          "commands", ">= 0", "recorded commands", true},
+        {"go_to_targets", "click-to-go targets the pilot set (it steers by turns, counted above)",
+         "targets", ">= 0", "recorded events", true},
         {"speed_commands", "commands that changed the speed", "commands", ">= 0",
          "recorded commands", true},
         {"zone_commands", "commands that scaled the zones", "commands", ">= 0", "recorded commands",

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/json_fields.hpp"
+#include "sim/simulation.hpp"
 
 namespace server {
 
@@ -103,6 +104,17 @@ sim::Scenario resolve(JsonFields& c, const std::string& scenario, std::uint64_t 
     }
 }
 
+// The scenario with `k` links down from the start, chosen from its seed as `swarmpilot run
+// --fail-links` chooses them, written into its JSON (control.failed_links) so that the trial's
+// recorded scenario says which.
+sim::Scenario with_failed_links(const sim::Scenario& scenario, int k) {
+    sim::Scenario chosen = scenario;
+    sim::fail_links_from_seed(chosen, k);
+    json doc = json::parse(scenario.source_json);
+    doc["control"]["failed_links"] = chosen.control.failed_links;
+    return sim::parse_scenario(doc.dump(), "scenario");
+}
+
 StudyCondition condition_of(JsonFields& all, const std::string& name, const TrialEnd& end) {
     auto c = all.object(name);
     StudyCondition out;
@@ -114,6 +126,8 @@ StudyCondition condition_of(JsonFields& all, const std::string& name, const Tria
     if (out.fail_links > out.resolved.swarm.count)
         c.fail("fail_links", "is more than the " + std::to_string(out.resolved.swarm.count) +
                                  " robots of the scenario");
+    if (out.fail_links > 0)
+        out.resolved = with_failed_links(out.resolved, out.fail_links);
     out.end = end_of(c, end);
     out.console = console_of(c, {});
     c.finish();

@@ -150,7 +150,7 @@ TEST(StudyData, AStudysExportHasEveryTrialMeasuredAndReadsBackInPandasAsTheCodeb
             const auto p =
                 server::admit_participant(studies, study, protocol, k == 0 ? "prolific-ana" : "");
             studies.consent(p.id, std::nullopt);
-            const auto trial = studies.begin_trial(p.id, 0, study.protocol_hash);
+            const auto trial = studies.begin_trial(p.id, 1, study.protocol_hash);
             studies.set_trial_session(trial.id, flown[k]);
             studies.end_trial(trial.id, "done", "time_limit");
             if (k == 0) {
@@ -186,6 +186,18 @@ TEST(StudyData, AStudysExportHasEveryTrialMeasuredAndReadsBackInPandasAsTheCodeb
               " --trials 2 --answers 6 --session " + std::to_string(flown[0]) + " --mean-mu " +
               first["mean_mu"].dump() + " --robot-contacts " + first["robot_contacts"].dump());
     EXPECT_EQ(checked.exit_code, 0) << checked.output;
+
+    // The report: per condition of the block, intervals as a table and four plots.
+    const auto reported = run_swarmpilot("study --db " + db + " report 1 --out " + out + "-report");
+    ASSERT_EQ(reported.exit_code, 0) << reported.output;
+    const std::string html = read_file(out + "-report/index.html");
+    std::size_t plots = 0;
+    for (auto at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+        ++plots;
+    EXPECT_EQ(plots, 4u);
+    EXPECT_NE(html.find("n = 1"), std::string::npos);
+    EXPECT_NE(html.find("2 trial(s) done"), std::string::npos) << html.substr(0, 2000);
+    EXPECT_EQ(html.find("<script"), std::string::npos) << "readable offline, no script";
 
     EXPECT_EQ(run_swarmpilot("study --db " + db + " status 7").exit_code, 2);
     const auto bad = run_swarmpilot("study --db " + db + " create " + kSource + "/README.md");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -162,7 +163,32 @@ TEST(StudyFlow, TwoParticipantsFlyTheirTrialsAnswerAndAnAbortedTrialIsFlownAgain
     const json ben_state = json::parse(joined.body);
     const Participant ben{server.port(), token, ben_state["pid"], ben_state["key"]};
     ben.post("consent");
+
+    // Before ben's first trial the experimenter reverses his block; once he has begun, no more.
+    auto plan_of = [&](const std::string& pid) {
+        const json detail =
+            json::parse(request(server.port(), "GET", "/api/studies/1", "", kTestToken).body);
+        for (const auto& p : detail["participant_list"])
+            if (p["pid"] == pid)
+                return p["plan"];
+        return json();
+    };
+    json plan = plan_of(ben.pid);
+    std::reverse(plan.begin() + 1, plan.end());
+    const auto override_plan = [&] {
+        return request(server.port(), "POST", "/api/studies/1/plan",
+                       json{{"pid", ben.pid}, {"plan", plan}}.dump(), kTestToken);
+    };
+    const auto replaced = override_plan();
+    EXPECT_EQ(replaced.status, 200) << replaced.body;
+    EXPECT_EQ(plan_of(ben.pid), plan);
+    json moved = plan;
+    std::swap(moved[0], moved[1]);
+    const auto refused = request(server.port(), "POST", "/api/studies/1/plan",
+                                 json{{"pid", ben.pid}, {"plan", moved}}.dump(), kTestToken);
+    EXPECT_EQ(refused.status, 400) << "training first: " << refused.body;
     EXPECT_EQ(ben.fly(0), "time_limit");
+    EXPECT_EQ(override_plan().status, 409) << "his order is fixed once he has begun";
 
     const auto detail = request(server.port(), "GET", "/api/studies/1", "", kTestToken);
     ASSERT_EQ(detail.status, 200) << detail.body;

@@ -1,12 +1,16 @@
 // The console's entry point. Routes: #/ (home), #/live/ID (a live mission), #/review/ID (a
-// recorded session); in a cluster either may name the node that owns it, #/live/ID@NODE. Each route change reloads the page, so that a view never inherits another's
-// state. The operator token comes from ?token= in the URL; it is kept in this tab's
+// recorded session); in a cluster either may name the node that owns it, #/live/ID@NODE;
+// #/studies/ID (a study, for the experimenter). A study's invitation link, /?study=ID&k=TOKEN,
+// opens the participant's pages instead. Each route change reloads the page, so that a view never
+// inherits another's state. The operator token comes from ?token= in the URL; it is kept in this tab's
 // sessionStorage and taken out of the address bar, so that it does not end up in bookmarks,
 // screenshots or the history.
 
 import { HomeView } from './home_view.js';
 import { LiveView } from './live_view.js';
 import { ReviewView } from './review_view.js';
+import { StudyAdminView } from './study_admin_view.js';
+import { StudyView, studyCredentials } from './study_view.js';
 import { $ } from './dom.js';
 import { nodeQuery } from './cluster.js';
 
@@ -29,10 +33,19 @@ function defaultName(token) {
 }
 
 async function main() {
+  const invited = studyCredentials(new URL(location.href));
+  if (invited) {
+    new StudyView(invited).start();
+    return;
+  }
   const token = takeToken();
   const name = defaultName(token);
-  const [, kind, id, node] = location.hash.match(/^#\/(live|review)\/(\d+)(?:@([A-Za-z0-9_-]{1,64}))?/) ?? [];
+  const [, kind, id, node] = location.hash.match(/^#\/(live|review|studies)\/(\d+)(?:@([A-Za-z0-9_-]{1,64}))?/) ?? [];
   window.addEventListener('hashchange', () => location.reload());
+  if (kind === 'studies') {
+    new StudyAdminView({ studyId: Number(id), token }).start();
+    return;
+  }
   if (!kind) {
     new HomeView({ token }).start();
     return;

@@ -69,14 +69,15 @@ struct MissionMember {
 };
 
 // A trial of an operator study (studies/README.md): its pilot is the participant who holds
-// `pilot_key` (an operator of this mission alone), it ends by itself at its end rule, and a
-// participant may not pause, reset or change its links.
+// `pilot_key` (an operator of this mission alone), it ends by itself at its end rule (or when its
+// pilot leaves), and a participant may not pause, reset or change its links.
 struct TrialConfig {
     std::string pilot_key;        // 32 hex digits, fresh for each trial
     bool end_at_goal = true;      // every robot in the scenario's goal (when it has one)
     std::uint64_t last_tick = 0;  // the time limit, in ticks (> 0)
-    // Called once, on the mission's strand, when it ends ("goal", "time_limit" or "aborted"),
-    // after the recorded session's last rows are committed.
+    // Called once, on the mission's strand, when it ends ("goal", "time_limit", "aborted", or
+    // "interrupted" when its pilot left), after the recorded session's last rows are committed
+    // and before the event `trial_end` goes out: it should store the end at once (a short write).
     std::function<void(const std::string& reason, std::int64_t session)> on_end;
 };
 

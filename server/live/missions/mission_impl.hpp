@@ -173,13 +173,13 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         end_session(reason);
         if (config.recorder)
             config.recorder->flush();
-        announce("trial_end", {{"reason", reason}, {"session", session}});
-        {
-            std::lock_guard lock(status_mutex);
-            status.trial_end = reason;
-        }
+        // The trial's row before the event: a participant's page that asks what comes next on
+        // the event finds this trial over.
         if (config.trial->on_end)
             config.trial->on_end(reason, session);
+        announce("trial_end", {{"reason", reason}, {"session", session}});
+        std::lock_guard lock(status_mutex);
+        status.trial_end = reason;
     }
 
     // --- sending -----------------------------------------------------------------------------
@@ -383,6 +383,10 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         record_event("leave", {{"client", id}});
         if (steering.seat.leave(id)) {
             event("release_control", {{"previous", id}, {"reason", "disconnected"}});
+            // A participant whose page went (a reload, a crash) flies the trial again from its
+            // start, never on from its middle.
+            if (config.trial)
+                end_trial("interrupted");
         }
         presence_changed();
         update_status();

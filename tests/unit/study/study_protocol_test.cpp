@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/simulation.hpp"
+
 using namespace server;
 using nlohmann::json;
 
@@ -134,4 +136,19 @@ TEST(StudyProtocol, EveryMistakeIsNamedByItsPath) {
     EXPECT_NE(problem_with(json("not an object")).find("must be an object"), std::string::npos);
     EXPECT_THROW(parse_study("{not json", "p.json"), StudyError);
     EXPECT_THROW(load_study("/nonexistent/study.json"), StudyError);
+}
+
+TEST(StudyProtocol, AConditionsFailedLinksAreThoseRunChoosesAndTheyAreInItsScenarioText) {
+    const auto fig6 = load_study(kStudies + "fig6_links_down.json");
+    for (const auto& c : fig6.conditions) {
+        sim::Scenario expected = sim::load_shipped_scenario(c.scenario);
+        expected.seed = c.seed;
+        sim::fail_links_from_seed(expected, c.fail_links);
+        EXPECT_EQ(c.resolved.control.failed_links, expected.control.failed_links) << c.name;
+        // What a trial records is the scenario's text: read again, it has the same links down.
+        EXPECT_EQ(sim::parse_scenario(c.resolved.source_json).control.failed_links,
+                  expected.control.failed_links)
+            << c.name;
+        EXPECT_EQ(static_cast<int>(c.resolved.control.failed_links.size()), c.fail_links);
+    }
 }

@@ -1,0 +1,107 @@
+// The experimenter's page of a study (#/studies/ID, with the operator token): every participant's
+// progress and trials, the trial in flight with an abort that asks for a reason, a new
+// participant with a personal invitation, and the export files (GET /api/studies/ID...,
+// PROTOCOL.md "Studies"). Refreshed every two seconds.
+
+import { $, el } from './dom.js';
+
+const REFRESH_MS = 2000;
+const EXPORTS = ['trials_wide.csv', 'trials_long.csv', 'participants.csv', 'answers.csv', 'codebook.csv', 'protocol.json'];
+
+export class StudyAdminView {
+  constructor({ studyId, token }) {
+    this.id = studyId;
+    this.token = token;
+    $('study-admin').hidden = false;
+    $('connection').textContent = 'study';
+    $('connection').dataset.state = 'live';
+    $('study-add').onclick = () => this.addParticipant();
+    const list = $('study-exports');
+    for (const name of EXPORTS) {
+      const button = el('button', { type: 'button', 'data-file': name, text: name });
+      button.onclick = () => this.download(name);
+      list.append(el('li', {}, button));
+    }
+  }
+
+  request(path, options = {}) {
+    return fetch(`/api/studies/${this.id}${path}`, {
+      ...options,
+      headers: { Authorization: `Bearer ${this.token}`, 'Content-Type': 'application/json' },
+    });
+  }
+
+  async start() {
+    if (!this.token) {
+      $('study-admin-error').textContent = 'The experimenter\'s page needs the operator token: open it from the operator URL that swarmpilot serve printed.';
+      return;
+    }
+    await this.refresh();
+    this.timer = setInterval(() => this.refresh(), REFRESH_MS);
+  }
+
+  async refresh() {
+    const response = await this.request('');
+    const study = await response.json();
+    if (!response.ok) {
+      $('study-admin-error').textContent = study.error;
+      clearInterval(this.timer);
+      return;
+    }
+    $('crumbs').textContent = `study ${study.id} · ${study.name}`;
+    $('study-admin-title').textContent = study.title;
+    $('study-invitation').textContent = `${location.origin}${study.invitation}`;
+    $('study-summary').textContent = `${study.participants} participant(s), ${study.completed} completed · protocol ${study.protocol_hash}`;
+    $('study-participants').replaceChildren(...study.participant_list.map((p) => this.row(p)));
+  }
+
+  row(p) {
+    const flying = p.trials.find((t) => t.state === 'flying');
+    const cells = [
+      el('td', { text: p.pid }),
+      el('td', { text: p.group ?? '–' }),
+      el('td', { text: `${p.done} of ${p.plan.length}` }),
+      el('td', { text: p.completed_at ? 'completed' : p.step }),
+      el('td', { text: p.trials.map((t) => `${t.position + 1}.${t.attempt} ${t.state}${t.abort_reason ? ` (${t.abort_reason})` : ''}`).join(', ') || '–' }),
+    ];
+    const action = el('td');
+    if (flying) {
+      const reason = el('input', { type: 'text', placeholder: 'why', 'aria-label': `reason to abort ${p.pid}'s trial`, maxlength: '500' });
+      const abort = el('button', { type: 'button', class: 'abort', text: `Abort trial ${flying.position + 1}` });
+      abort.onclick = () => this.abort(flying.trial, reason.value.trim());
+      action.append(reason, abort);
+    }
+    cells.push(action);
+    return el('tr', { 'data-pid': p.pid }, ...cells);
+  }
+
+  async abort(trial, reason) {
+    if (!reason) {
+      $('study-admin-error').textContent = 'Say why the trial is aborted: it is kept with the reason, and flown again.';
+      return;
+    }
+    const response = await this.request('/abort', { method: 'POST', body: JSON.stringify({ trial, reason }) });
+    $('study-admin-error').textContent = response.ok ? '' : (await response.json()).error;
+    await this.refresh();
+  }
+
+  async addParticipant() {
+    const response = await this.request('/participants', { method: 'POST', body: JSON.stringify({ pid: $('study-new-pid').value.trim() }) });
+    const reply = await response.json();
+    $('study-admin-error').textContent = response.ok ? '' : reply.error;
+    if (response.ok) $('study-new-invitation').textContent = `${location.origin}${reply.invitation}`;
+    await this.refresh();
+  }
+
+  // A download that carries the token in a header: fetched, then saved from a blob.
+  async download(name) {
+    const response = await this.request(`/export/${name}`);
+    if (!response.ok) {
+      $('study-admin-error').textContent = (await response.json()).error;
+      return;
+    }
+    const link = el('a', { href: URL.createObjectURL(await response.blob()), download: `study-${this.id}-${name}` });
+    link.click();
+    URL.revokeObjectURL(link.href);
+  }
+}
