@@ -89,6 +89,8 @@ Hello parse_hello(Fields& f) {
     if (f.has("replay")) {
         h.replay = f.integer("replay", 1);
         h.role = Role::replay;
+        if (f.has("token"))  // a study trial's session opens with the operator token alone
+            h.token = f.string("token", kMaxTokenBytes);
         f.finish();
         return h;
     }

@@ -162,6 +162,12 @@ test('two participants fly the Fig. 6 study at once; a reload and an abort each 
     assert.ok(anaRows.some((r) => r.includes(',interrupted,interrupted,')));
     assert.equal(rows.length - anaRows.length, 5);
     await shot(admin, 'experimenter-done');
+
+    // The aborted trial's session, reviewed from the experimenter's page (with the token: a
+    // trial's session is hidden from observers): every stored hash matched.
+    await admin.locator('tr[data-pid="prolific-ana"] a', { hasText: 'aborted' }).click();
+    await admin.locator('#verify-badge', { hasText: /verified|match/ }).waitFor({ timeout: 20000 });
+    await shot(admin, 'review-of-a-trial');
   } finally {
     await browser.close();
     await other.close();

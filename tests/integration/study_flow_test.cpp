@@ -260,6 +260,26 @@ TEST(StudyFlow, AReloadAndARestartResumeAtTheTrialsStartAndTheInvitationReachesN
                            {"mission", again["mission"]}}
                           .dump());
     EXPECT_EQ(first_error(guesser)["code"], "forbidden") << "an old trial's key opens no other";
+    // The experimenter watches it as an observer with the operator token, and cannot steer it.
+    WsClient experimenter(port());
+    experimenter.send_text(json{
+        {"type", "hello"},
+        {"role", "operator"},
+        {"token", kTestToken},
+        {"mission",
+         again["mission"]}}.dump());
+    EXPECT_EQ(first_error(experimenter)["code"], "forbidden") << "one pilot: the participant";
+    experimenter.send_text(json{
+        {"type", "hello"},
+        {"role", "observer"},
+        {"token", kTestToken},
+        {"mission",
+         again["mission"]}}.dump());
+    EXPECT_TRUE(experimenter.read_until([](const WsMessage& m) { return m.binary; }, 5s))
+        << "the experimenter sees the trial's frames";
+    EXPECT_EQ(
+        request(port(), "GET", "/api/missions/" + again["mission"].dump(), "", kTestToken).status,
+        200);
     const json missions = json::parse(http_get(port(), "/api/missions").body);
     EXPECT_EQ(missions.size(), 1u) << missions;
     EXPECT_EQ(http_get(port(), "/api/missions/" + again["mission"].dump()).status, 404);
@@ -267,6 +287,16 @@ TEST(StudyFlow, AReloadAndARestartResumeAtTheTrialsStartAndTheInvitationReachesN
     EXPECT_EQ(listed["total"], 1) << "the trials' sessions are not listed to observers";
     const auto trial_session = std::to_string(listed["total"].get<int>() + 1);
     EXPECT_EQ(http_get(port(), "/api/sessions/" + trial_session).status, 404);
+    WsClient replayer(port());
+    replayer.send_text(json{{"type", "hello"}, {"replay", std::stoi(trial_session)}}.dump());
+    EXPECT_EQ(first_error(replayer)["code"], "not_found") << "nor replayed to them";
+    replayer.send_text(
+        json{{"type", "hello"}, {"replay", std::stoi(trial_session)}, {"token", kTestToken}}
+            .dump());
+    const auto welcome = replayer.read_until(
+        [](const WsMessage& m) { return !m.binary && json::parse(m.data)["type"] == "welcome"; },
+        5s);
+    EXPECT_TRUE(welcome) << "the experimenter replays it with the operator token";
     const auto operator_total = [&] {
         return json::parse(request(port(), "GET", "/api/sessions", "", kTestToken).body)["total"];
     };

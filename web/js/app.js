@@ -1,6 +1,7 @@
 // The console's entry point. Routes: #/ (home), #/live/ID (a live mission), #/review/ID (a
 // recorded session); in a cluster either may name the node that owns it, #/live/ID@NODE;
-// #/studies/ID (a study, for the experimenter). A study's invitation link, /?study=ID&k=TOKEN,
+// #/studies/ID (a study, for the experimenter), whose trial in flight it watches, read-only, at
+// #/live/ID/watch. A study's invitation link, /?study=ID&k=TOKEN,
 // opens the participant's pages instead. Each route change reloads the page, so that a view never
 // inherits another's state. The operator token comes from ?token= in the URL; it is kept in this tab's
 // sessionStorage and taken out of the address bar, so that it does not end up in bookmarks,
@@ -40,7 +41,7 @@ async function main() {
   }
   const token = takeToken();
   const name = defaultName(token);
-  const [, kind, id, node] = location.hash.match(/^#\/(live|review|studies)\/(\d+)(?:@([A-Za-z0-9_-]{1,64}))?/) ?? [];
+  const [, kind, id, node, watch] = location.hash.match(/^#\/(live|review|studies)\/(\d+)(?:@([A-Za-z0-9_-]{1,64}))?(\/watch)?/) ?? [];
   window.addEventListener('hashchange', () => location.reload());
   if (kind === 'studies') {
     new StudyAdminView({ studyId: Number(id), token }).start();
@@ -52,13 +53,14 @@ async function main() {
   }
   $('mission-view').hidden = false;
   if (kind === 'live') {
-    const view = new LiveView({ missionId: Number(id), node, token, name });
+    const view = new LiveView({ missionId: Number(id), node, token, name, watch: Boolean(watch) });
     view.start();
-    const response = await fetch(`/api/missions/${id}${nodeQuery(node)}`);
+    const auth = token ? { headers: { Authorization: `Bearer ${token}` } } : {};
+    const response = await fetch(`/api/missions/${id}${nodeQuery(node)}`, auth);
     if (response.ok) view.setWorld((await response.json()).scenario_json);
     else view.showError(`mission ${id}: ${(await response.json()).error}`);
   } else {
-    const view = new ReviewView({ sessionId: Number(id), node, name });
+    const view = new ReviewView({ sessionId: Number(id), node, name, token });
     try {
       await view.load();
       view.start();

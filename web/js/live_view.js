@@ -16,11 +16,12 @@ const BURST_LEAVE = 0.1; // bursts of the link panel last 10 commands on average
 const MAIN_GROUP_MAX_ROBOTS = 20000; // mainGroupOf(): about 15 ms a frame there
 
 export class LiveView extends MissionView {
-  constructor({ missionId, node, token, name }) {
+  constructor({ missionId, node, token, name, watch = false }) {
     super({ name });
     this.missionId = missionId;
     this.node = node;
     this.token = token;
+    this.watch = watch; // an observer that shows the token: the experimenter watching a trial
     this.seq = 0;
     this.paused = false;
     $('review-panel').hidden = true;
@@ -63,8 +64,8 @@ export class LiveView extends MissionView {
   hello() {
     const name = this.name || undefined;
     const where = { name, mission: this.missionId, node: this.node };
-    if (this.token) return buildHello({ role: 'operator', token: this.token, ...where });
-    return buildHello({ role: 'observer', ...where });
+    if (this.token && !this.watch) return buildHello({ role: 'operator', token: this.token, ...where });
+    return buildHello({ role: 'observer', token: this.watch ? this.token : undefined, ...where });
   }
 
   isPilot() {

@@ -177,7 +177,7 @@ function canonical(fields) {
 }
 
 export function buildHello({ role = 'observer', token, name, mission, replay, node } = {}) {
-  if (replay !== undefined) return canonical({ type: 'hello', name, node, replay });
+  if (replay !== undefined) return canonical({ type: 'hello', name, node, replay, token });
   return canonical({ type: 'hello', role, token, name, node, mission });
 }
 

@@ -10,10 +10,13 @@ import { nodeQuery } from './cluster.js';
 
 
 export class ReviewView extends MissionView {
-  constructor({ sessionId, node, name }) {
+  constructor({ sessionId, node, name, token }) {
     super({ name });
     this.sessionId = sessionId;
     this.node = node;
+    // The operator token opens a study trial's session too (PROTOCOL.md "Studies").
+    this.token = token;
+    this.auth = token ? { headers: { Authorization: `Bearer ${token}` } } : {};
     this.status = null;
     this.timeline = null;
     this.divergence = null;
@@ -24,6 +27,7 @@ export class ReviewView extends MissionView {
     for (const el of document.querySelectorAll('.pilot-only')) el.hidden = true;
     $('export-csv').href = `/api/sessions/${sessionId}/export.csv?every=30${node ? `&node=${node}` : ''}`;
     $('export-csv').download = `session-${sessionId}.csv`;
+    if (token) $('export-csv').onclick = (e) => { e.preventDefault(); this.downloadCsv(); };
     $('replay-play').onclick = () => this.replay(this.status?.playing ? 'pause' : 'play');
     $('replay-back').onclick = () => this.replay('step', { ticks: -1 });
     $('replay-forward').onclick = () => this.replay('step', { ticks: 1 });
@@ -36,12 +40,25 @@ export class ReviewView extends MissionView {
     });
   }
 
+  // The export as a download that carries the token in a header.
+  async downloadCsv() {
+    const link = $('export-csv');
+    const response = await fetch(link.getAttribute('href'), this.auth);
+    if (!response.ok) return this.showError(`export: ${(await response.json()).error}`);
+    const saved = document.createElement('a');
+    saved.href = URL.createObjectURL(await response.blob());
+    saved.download = link.download;
+    saved.click();
+    URL.revokeObjectURL(saved.href);
+    return undefined;
+  }
+
   replay(action, options) {
     this.socket.send(buildReplay(action, options));
   }
 
   hello() {
-    return buildHello({ replay: this.sessionId, name: this.name || undefined, node: this.node });
+    return buildHello({ replay: this.sessionId, name: this.name || undefined, node: this.node, token: this.token || undefined });
   }
 
   joinedLabel() {
@@ -65,7 +82,7 @@ export class ReviewView extends MissionView {
   // The session's record and its series (the series re-simulates the session on the server the
   // first time, which can take a while for a long one).
   async load() {
-    const response = await fetch(`/api/sessions/${this.sessionId}${nodeQuery(this.node)}`);
+    const response = await fetch(`/api/sessions/${this.sessionId}${nodeQuery(this.node)}`, this.auth);
     if (!response.ok) throw new Error(`session ${this.sessionId}: ${(await response.json()).error ?? response.status}`);
     const session = await response.json();
     this.session = session;
@@ -84,7 +101,7 @@ export class ReviewView extends MissionView {
   }
 
   async loadSeries() {
-    const response = await fetch(`/api/sessions/${this.sessionId}/series${nodeQuery(this.node)}`);
+    const response = await fetch(`/api/sessions/${this.sessionId}/series${nodeQuery(this.node)}`, this.auth);
     if (!response.ok) {
       this.showVerification(null, 'series unavailable');
       return;

@@ -62,17 +62,28 @@ export class StudyAdminView {
       el('td', { text: p.group ?? '–' }),
       el('td', { text: `${p.done} of ${p.plan.length}` }),
       el('td', { text: p.completed_at ? 'completed' : p.step }),
-      el('td', { text: p.trials.map((t) => `${t.position + 1}.${t.attempt} ${t.state}${t.abort_reason ? ` (${t.abort_reason})` : ''}`).join(', ') || '–' }),
+      el('td', {}, ...this.trialLinks(p.trials)),
     ];
     const action = el('td');
     if (flying) {
       const reason = el('input', { type: 'text', placeholder: 'why', 'aria-label': `reason to abort ${p.pid}'s trial`, maxlength: '500' });
       const abort = el('button', { type: 'button', class: 'abort', text: `Abort trial ${flying.position + 1}` });
       abort.onclick = () => this.abort(flying.trial, reason.value.trim());
-      action.append(reason, abort);
+      const watch = el('a', { href: `#/live/${flying.mission}/watch`, class: 'watch', text: 'watch' });
+      action.append(watch, ' ', reason, abort);
     }
     cells.push(action);
     return el('tr', { 'data-pid': p.pid }, ...cells);
+  }
+
+  // Each attempt as "position.attempt state", a link to its recorded session's review.
+  trialLinks(trials) {
+    if (trials.length === 0) return ['–'];
+    return trials.flatMap((t, i) => {
+      const label = `${t.position + 1}.${t.attempt} ${t.state}${t.abort_reason ? ` (${t.abort_reason})` : ''}`;
+      const item = t.session ? el('a', { href: `#/review/${t.session}`, 'data-session': String(t.session), text: label }) : label;
+      return i === 0 ? [item] : [', ', item];
+    });
   }
 
   async abort(trial, reason) {

@@ -133,10 +133,12 @@ ApiReply create_mission(const ApiRequest& request, Hub& hub) {
     }
 }
 
-ApiReply mission_detail(const std::string& id_text, Hub& hub) {
+// A study's trial is shown to the experimenter (the operator token) alone.
+ApiReply mission_detail(const std::string& id_text, const ApiRequest& request, Hub& hub) {
     const auto id = parse_id(id_text);
     const auto mission = id ? hub.missions().find(*id) : nullptr;
-    if (!mission || mission->is_trial())
+    if (!mission || (mission->is_trial() && (request.authorization.empty() ||
+                                             operator_check(request, hub) != TokenCheck::accepted)))
         return api_error(404, "no mission " + id_text);
     json reply = mission_status_json(mission->status());
     reply["scenario_json"] = json::parse(mission->scenario().source_json, nullptr, false);
@@ -307,7 +309,7 @@ std::optional<ApiReply> handle_api(const ApiRequest& request, Hub& hub) {
     if (path.starts_with(kMissionPrefix)) {
         if (!get)
             return api_method_not_allowed("GET, HEAD");
-        return mission_detail(path.substr(kMissionPrefix.size()), hub);
+        return mission_detail(path.substr(kMissionPrefix.size()), request, hub);
     }
     if (path == "/api" || path.starts_with("/api/"))
         return api_error(404, "no API route " + path);

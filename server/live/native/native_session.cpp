@@ -70,9 +70,13 @@ void NativeSession::on_hello(const proto::Hello& hello) {
         return open_replay(*hello.replay, hello);
     auto mission = mission_asked(hub_, hello.mission);
     // A study's trial is its participant's (by the trial's pilot key) and the experimenter's
-    // (the operator token) alone: to anyone else it does not exist.
+    // (the operator token: as an observer, to watch it) alone: to anyone else it does not exist.
     const bool participant = mission && hello.role == proto::Role::operator_ &&
                              mission->accepts_pilot_key(hello.token.value_or(""));
+    const bool experimenter_watching =
+        mission && mission->is_trial() && hello.role == proto::Role::observer && hello.token &&
+        check_operator_token(hub_, *hello.token, TokenVia::native, address_) ==
+            TokenCheck::accepted;
     if (hello.role == proto::Role::operator_ && !participant) {
         const auto check =
             check_operator_token(hub_, hello.token.value_or(""), TokenVia::native, address_);
@@ -82,7 +86,13 @@ void NativeSession::on_hello(const proto::Hello& hello) {
                           "hello.token: " + token_refusal(hub_, check, address_));
         }
     }
-    if (!mission || (mission->is_trial() && hello.role != proto::Role::operator_)) {
+    if (mission && mission->is_trial() && hello.role == proto::Role::operator_ && !participant) {
+        return refuse(proto::ErrorCode::forbidden,
+                      "hello.role: a study's trial has one pilot, its participant; watch it as an "
+                      "observer with the operator token");
+    }
+    if (!mission ||
+        (mission->is_trial() && hello.role != proto::Role::operator_ && !experimenter_watching)) {
         return refuse(proto::ErrorCode::not_found,
                       "hello.mission: no mission " + std::to_string(hello.mission.value_or(0)));
     }
@@ -103,9 +113,8 @@ void NativeSession::open_replay(std::int64_t session, const proto::Hello& hello)
         // A study's trial is the experimenter's to watch again (the operator token) alone.
         exists = store.find(session).has_value() &&
                  (!store.in_study(session) ||
-                  (hello.role == proto::Role::operator_ &&
-                   check_operator_token(hub_, hello.token.value_or(""), TokenVia::native,
-                                        address_) == TokenCheck::accepted));
+                  (hello.token && check_operator_token(hub_, *hello.token, TokenVia::native,
+                                                       address_) == TokenCheck::accepted));
     } catch (const std::exception&) {
         exists = false;  // an unreadable store has no session to show
     }
