@@ -240,6 +240,18 @@ void StudyStore::end_trial(std::int64_t trial_id, const std::string& state,
     });
 }
 
+void StudyStore::redo_trial(std::int64_t trial_id, const std::string& reason) {
+    transaction([&] {
+        const auto t = trial(trial_id);
+        if (!t || t->state != "done")
+            throw StudyConflict("trial " + std::to_string(trial_id) +
+                                " has not ended by its rule: only a done trial is redone");
+        Statement s(database_,
+                    "UPDATE study_trials SET state = 'redone', abort_reason = ? WHERE id = ?");
+        s.bind(1, reason).bind(2, trial_id).run();
+    });
+}
+
 int StudyStore::interrupt_flying() {
     int changed = 0;
     transaction([&] {

@@ -33,9 +33,10 @@ const std::vector<Column>& trial_key_columns() {
         {"condition", "the condition flown", "", "the protocol's conditions", "plan", true},
         {"training", "1 for a training trial (outside the analysis)", "", "0 or 1", "plan", true},
         {"state",
-         "done (ended by its end rule), aborted (by the experimenter, kept), "
-         "interrupted (the server stopped), flying",
-         "", "done, aborted, interrupted, flying", "store", true},
+         "done (ended by its end rule), aborted (by the experimenter, kept), interrupted (the "
+         "server stopped or the participant left), redone (done, then flown again at the "
+         "experimenter's word), flying",
+         "", "done, aborted, interrupted, redone, flying", "store", true},
     };
     return columns;
 }
@@ -101,7 +102,8 @@ std::string study_codebook() {
     const std::vector<Column> wide = {
         {"end_reason", "why it ended: goal, time_limit, aborted, interrupted (empty: flying)", "",
          "goal, time_limit, aborted, interrupted", "store", false},
-        {"abort_reason", "the experimenter's reason for an abort", "", "text", "store", false},
+        {"abort_reason", "the experimenter's reason for an abort or a redo", "", "text", "store",
+         false},
         {"started_at", "when the trial began", "UTC", "ISO 8601", "store", true},
         {"ended_at", "when it ended (empty: flying)", "UTC", "ISO 8601", "store", false},
         {"protocol_hash", "the protocol's hash when it was flown", "", "16 hex digits", "store",

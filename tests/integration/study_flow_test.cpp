@@ -190,6 +190,28 @@ TEST(StudyFlow, TwoParticipantsFlyTheirTrialsAnswerAndAnAbortedTrialIsFlownAgain
     EXPECT_EQ(ben.fly(0), "time_limit");
     EXPECT_EQ(override_plan().status, 409) << "his order is fixed once he has begun";
 
+    // The experimenter has ben's done training redone, with a reason: he flies it again next.
+    const auto ben_trials = [&] {
+        const json detail =
+            json::parse(request(server.port(), "GET", "/api/studies/1", "", kTestToken).body);
+        return detail["participant_list"][1]["trials"];
+    };
+    const json first_flight = ben_trials()[0];
+    const auto redo = [&](const json& trial) {
+        return request(server.port(), "POST", "/api/studies/1/redo",
+                       json{{"trial", trial}, {"reason", "he looked away"}}.dump(), kTestToken);
+    };
+    const auto redone = redo(first_flight["trial"]);
+    ASSERT_EQ(redone.status, 200) << redone.body;
+    EXPECT_EQ(json::parse(redone.body)["state"], "redone");
+    EXPECT_EQ(redo(first_flight["trial"]).status, 409) << "only a done trial is redone";
+    EXPECT_EQ(redo(9999).status, 404);
+    EXPECT_EQ(ben.post("state")["position"], 0);
+    json again;
+    EXPECT_EQ(ben.fly(0, &again), "time_limit");
+    EXPECT_EQ(again["attempt"], 2);
+    EXPECT_EQ(ben_trials()[0]["abort_reason"], "he looked away");
+
     const auto detail = request(server.port(), "GET", "/api/studies/1", "", kTestToken);
     ASSERT_EQ(detail.status, 200) << detail.body;
     const json study = json::parse(detail.body);

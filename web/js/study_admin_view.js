@@ -1,7 +1,7 @@
 // The experimenter's page of a study (#/studies/ID, with the operator token): every participant's
-// progress and trials, the trial in flight with an abort that asks for a reason, a new
-// participant with a personal invitation, and the export files (GET /api/studies/ID...,
-// PROTOCOL.md "Studies"). Refreshed every two seconds.
+// progress and trials, the trial in flight with an abort (the last done one with a redo) that asks
+// for a reason, a new participant with a personal invitation, and the export files
+// (GET /api/studies/ID..., PROTOCOL.md "Studies"). Refreshed every two seconds.
 
 import { $, el } from './dom.js';
 
@@ -65,12 +65,17 @@ export class StudyAdminView {
       el('td', {}, ...this.trialLinks(p.trials)),
     ];
     const action = el('td');
+    const reason = el('input', { type: 'text', placeholder: 'why', 'aria-label': `reason for ${p.pid}'s trial`, maxlength: '500' });
+    const lastDone = [...p.trials].reverse().find((t) => t.state === 'done');
     if (flying) {
-      const reason = el('input', { type: 'text', placeholder: 'why', 'aria-label': `reason to abort ${p.pid}'s trial`, maxlength: '500' });
       const abort = el('button', { type: 'button', class: 'abort', text: `Abort trial ${flying.position + 1}` });
-      abort.onclick = () => this.abort(flying.trial, reason.value.trim());
+      abort.onclick = () => this.act('abort', flying.trial, reason.value.trim());
       const watch = el('a', { href: `#/live/${flying.mission}/watch`, class: 'watch', text: 'watch' });
       action.append(watch, ' ', reason, abort);
+    } else if (lastDone) {
+      const redo = el('button', { type: 'button', class: 'redo', text: `Redo trial ${lastDone.position + 1}` });
+      redo.onclick = () => this.act('redo', lastDone.trial, reason.value.trim());
+      action.append(reason, redo);
     }
     cells.push(action);
     return el('tr', { 'data-pid': p.pid }, ...cells);
@@ -86,12 +91,14 @@ export class StudyAdminView {
     });
   }
 
-  async abort(trial, reason) {
+  // Abort the trial in flight, or redo the last one done: either is kept with the reason, and
+  // the trial is flown again.
+  async act(what, trial, reason) {
     if (!reason) {
-      $('study-admin-error').textContent = 'Say why the trial is aborted: it is kept with the reason, and flown again.';
+      $('study-admin-error').textContent = `Say why (${what}): the trial is kept with the reason, and flown again.`;
       return;
     }
-    const response = await this.request('/abort', { method: 'POST', body: JSON.stringify({ trial, reason }) });
+    const response = await this.request(`/${what}`, { method: 'POST', body: JSON.stringify({ trial, reason }) });
     $('study-admin-error').textContent = response.ok ? '' : (await response.json()).error;
     await this.refresh();
   }

@@ -40,8 +40,9 @@ struct ParticipantRecord {
 
 // One attempt at one trial of a participant's plan. "flying" until it ends; "done" once it ended
 // by its end rule; "aborted" by the experimenter (kept, with the reason); "interrupted" when the
-// server stopped during it. A position is flown again (attempt + 1) after an abort or interruption,
-// never after "done".
+// server stopped or the participant left during it; "redone" when the experimenter had a done one
+// flown again (with the reason). A position is flown again (attempt + 1) after any of the last
+// three, never while it is "done".
 struct TrialRecord {
     std::int64_t id = 0;
     std::int64_t participant_id = 0;
@@ -109,6 +110,9 @@ public:
     // StudyConflict when it is not flying.
     void end_trial(std::int64_t trial_id, const std::string& state, const std::string& end_reason,
                    const std::optional<std::string>& abort_reason = std::nullopt);
+    // The experimenter's redo of a trial that ended by its rule: state "redone" with the reason
+    // (kept, as an abort is), and its position is flown again. StudyConflict when it is not done.
+    void redo_trial(std::int64_t trial_id, const std::string& reason);
     // Marks every flying trial interrupted (a server starting again after a stop or a crash).
     int interrupt_flying();
     std::vector<TrialRecord> trials(std::int64_t participant_id);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <variant>
 
 #include "db/study_store.hpp"
 #include "live/api/api_routes.hpp"
@@ -107,10 +108,12 @@ json study_detail(StudyContext& c, const db::StudyRecord& s) {
     return detail;
 }
 
-ApiReply abort_trial(StudyContext& c, const db::StudyRecord& s, const json& body) {
+// The trial that `body` names, of study `s`: the record, or the error reply.
+std::variant<ApiReply, db::TrialRecord> trial_of(StudyContext& c, const db::StudyRecord& s,
+                                                 const json& body) {
     const json trial = body.value("trial", json()), reason = body.value("reason", json());
     if (!trial.is_number_integer())
-        return api_error(400, "trial: must be the id of a trial in flight");
+        return api_error(400, "trial: must be a trial's id");
     if (!reason.is_string() || reason.get<std::string>().empty() ||
         reason.get<std::string>().size() > 500)
         return api_error(400, "reason: must say why, in 1-500 bytes");
@@ -122,15 +125,37 @@ ApiReply abort_trial(StudyContext& c, const db::StudyRecord& s, const json& body
     }
     if (!ours)
         return api_error(404, "trial: no trial " + trial.dump() + " in this study");
+    return *record;
+}
+
+// A done trial flown again, with the reason (studies/README.md).
+ApiReply redo_trial(StudyContext& c, const db::StudyRecord& s, const json& body) {
+    auto found = trial_of(c, s, body);
+    if (auto* refused = std::get_if<ApiReply>(&found))
+        return *refused;
+    const auto& record = std::get<db::TrialRecord>(found);
     try {
-        c.store.end_trial(record->id, "aborted", "aborted", reason.get<std::string>());
+        c.store.redo_trial(record.id, body["reason"].get<std::string>());
     } catch (const db::StudyConflict& e) {
         return api_error(409, std::string("trial: ") + e.what());
     }
-    if (const auto mission = c.hub.trial_flights().mission_of(record->id))
+    return api_json(200, trial_json(*c.store.trial(record.id)));
+}
+
+ApiReply abort_trial(StudyContext& c, const db::StudyRecord& s, const json& body) {
+    auto found = trial_of(c, s, body);
+    if (auto* refused = std::get_if<ApiReply>(&found))
+        return *refused;
+    const auto& record = std::get<db::TrialRecord>(found);
+    try {
+        c.store.end_trial(record.id, "aborted", "aborted", body["reason"].get<std::string>());
+    } catch (const db::StudyConflict& e) {
+        return api_error(409, std::string("trial: ") + e.what());
+    }
+    if (const auto mission = c.hub.trial_flights().mission_of(record.id))
         if (const auto m = c.hub.missions().find(*mission))
             m->abort_trial("aborted");
-    return api_json(200, trial_json(*c.store.trial(record->id)));
+    return api_json(200, trial_json(*c.store.trial(record.id)));
 }
 
 // Another order of the same trials for a participant who has not begun (studies/README.md).
@@ -209,6 +234,8 @@ ApiReply experimenter_route(StudyContext& c, const StudyPath& path, const ApiReq
         return api_method_not_allowed("POST");
     if (path.action == "abort")
         return abort_trial(c, *study, body);
+    if (path.action == "redo")
+        return redo_trial(c, *study, body);
     if (path.action == "plan")
         return override_plan(c, *study, body);
     const json pid = body.value("pid", json(""));
@@ -237,7 +264,7 @@ std::optional<ApiJob> study_api_job(const ApiRequest& request, Hub& hub) {
             return api_error(404, "no API route " + path_of(request.target));
         const bool experimenter = !path.id || path.action.empty() || path.action == "export" ||
                                   path.action == "abort" || path.action == "participants" ||
-                                  path.action == "plan";
+                                  path.action == "plan" || path.action == "redo";
         if ((!experimenter && !is_participant_action(path.action)) ||
             (!path.name.empty() && path.action != "export"))
             return api_error(404, "no API route " + path_of(request.target));

@@ -106,11 +106,19 @@ TEST(StudyStore, AFinishedTrialIsNotFlownAgainAndAnAbortedOneIsKeptBesideItsRedo
     EXPECT_EQ(store.trial(second.id)->state, "interrupted");
     EXPECT_EQ(store.begin_trial(p.id, 1, "h").attempt, 2);
 
+    // A done trial redone at the experimenter's word: kept with the reason, flown again.
+    EXPECT_THROW(store.redo_trial(second.id, "not done"), db::StudyConflict);
+    store.redo_trial(redo.id, "the participant misunderstood the goal");
+    EXPECT_EQ(store.trial(redo.id)->state, "redone");
+    EXPECT_EQ(store.trial(redo.id)->abort_reason.value_or(""),
+              "the participant misunderstood the goal");
+    EXPECT_THROW(store.begin_trial(p.id, 0, "h"), db::StudyConflict) << "position 1 in flight";
+
     const auto trials = store.study_trials(study);
     ASSERT_EQ(trials.size(), 4u);
     EXPECT_EQ(trials[0].state, "aborted");
     EXPECT_EQ(trials[0].abort_reason.value_or(""), "robot froze, a redo");
-    EXPECT_EQ(trials[1].state, "done");
+    EXPECT_EQ(trials[1].state, "redone");
     EXPECT_EQ(trials[1].end_reason.value_or(""), "goal");
     EXPECT_TRUE(trials[1].session_id.has_value());
 }
