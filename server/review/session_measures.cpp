@@ -52,6 +52,7 @@ std::optional<SessionMeasures> measure_session(db::SessionStore& store, std::int
     m.links_down_s = meter.links_down_s();
     m.under_loss_s = meter.under_loss_s();
     count_commands(cursor->log(), m);
+    m.dt = simulation.scenario().dt;
     m.hashes_checked = cursor->hashes_checked();
     m.divergence = cursor->divergence();
     return m;

@@ -25,6 +25,7 @@ struct SessionMeasures {
     std::uint64_t speed_commands = 0;    // ... that change the speed
     std::uint64_t zone_commands = 0;     // ... that scale the zones
     std::uint64_t go_to_targets = 0;     // click-to-go targets set (it steers by turns)
+    double dt = 0;                       // s a tick, the recorded scenario's
     std::uint64_t hashes_checked = 0;
     std::optional<db::Divergence> divergence;  // the replay left the recording here
 };

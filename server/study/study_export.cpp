@@ -20,7 +20,7 @@ std::string number(double v) {
     return text;
 }
 
-std::map<std::string, double> measures_of(const SessionMeasures& m, double dt) {
+std::map<std::string, double> measures_of(const SessionMeasures& m) {
     const auto& r = m.run;
     std::map<std::string, double> out = {
         {"success", r.goal_reached ? 1.0 : 0.0},
@@ -43,7 +43,7 @@ std::map<std::string, double> measures_of(const SessionMeasures& m, double dt) {
         {"mean_mu", r.mean_mu},
         {"verified", m.divergence ? 0.0 : 1.0}};
     if (r.goal_tick)
-        out["completion_time_s"] = static_cast<double>(*r.goal_tick) * dt;
+        out["completion_time_s"] = static_cast<double>(*r.goal_tick) * m.dt;
     return out;
 }
 
@@ -108,10 +108,8 @@ std::vector<TrialData> study_data(db::SessionStore& sessions, db::StudyStore& st
             d.training = planned.training;
         }
         if (t.session_id) {
-            if (const auto m = measure_session(sessions, *t.session_id)) {
-                const auto record = sessions.find(*t.session_id);
-                d.measures = measures_of(*m, record ? 1.0 / record->tick_hz : 0.0);
-            }
+            if (const auto m = measure_session(sessions, *t.session_id))
+                d.measures = measures_of(*m);
         }
         data.push_back(std::move(d));
         if (progress)

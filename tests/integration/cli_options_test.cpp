@@ -98,7 +98,8 @@ TEST(CliOptions, AnUnknownCommandIsNamedWithTheKnownOnes) {
                    "unknown command 'frobnicate'; the commands are serve, edge, run, fuzzy, lab, "
                    "sessions");
     const std::string subcommands =
-        "; the subcommands are list, show, export, verify, measures, prune, backup (swarmpilot sessions "
+        "; the subcommands are list, show, export, verify, measures, prune, backup (swarmpilot "
+        "sessions "
         "--help)";
     expect_refused("sessions frobnicate",
                    "swarmpilot sessions: unknown subcommand 'frobnicate'" + subcommands);
