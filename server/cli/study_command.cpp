@@ -37,7 +37,16 @@ void print_summary(const StudyProtocol& p) {
                       << link->downlink.latency_ms << " ms, ";
         std::cout << (c.console.ghost ? "" : "no ghost display, ") << "ends "
                   << (c.end.goal && c.resolved.goal ? "at the goal or " : "") << "after "
-                  << c.end.time_limit_s << " s\n";
+                  << c.end.time_limit_s << " s";
+        for (std::size_t k = 0; k < c.probes.size(); ++k)
+            std::cout << (k == 0 ? ", probes at " : ", ") << c.probes[k].at_s << " s";
+        std::cout << "\n";
+    }
+    if (!p.demographics.empty()) {
+        std::cout << "  demographics:";
+        for (const auto& item : p.demographics)
+            std::cout << " " << item.id << (item.required ? "" : " (optional)");
+        std::cout << "\n";
     }
     if (!p.training.empty())
         std::cout << "  training: " << names(p, p.training) << "\n";

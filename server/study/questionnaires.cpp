@@ -120,11 +120,14 @@ std::vector<FormItem> questionnaire_items(const std::string& name, const StudyPr
         return nasa_tlx();
     if (name == "sus")
         return sus();
+    if (name == "demographics")
+        return protocol.demographics;
     for (const auto& form : protocol.forms) {
         if (form.name == name)
             return form.items;
     }
-    throw StudyError("no questionnaire '" + name + "' (nasa_tlx, sus, or a form of the protocol)");
+    throw StudyError("no questionnaire '" + name +
+                     "' (nasa_tlx, sus, demographics, or a form of the protocol)");
 }
 
 ScoredAnswers score_answers(const std::string& name, const StudyProtocol& protocol,

@@ -13,7 +13,8 @@
 
 namespace server {
 
-// A questionnaire's items, by its name: "nasa_tlx", "sus", or a form of `protocol`. Throws
+// A questionnaire's items, by its name: "nasa_tlx", "sus", "demographics" (the protocol's
+// demographic items, asked with the consent), or a form of `protocol`. Throws
 // StudyError for a name that is neither.
 std::vector<FormItem> questionnaire_items(const std::string& name, const StudyProtocol& protocol);
 

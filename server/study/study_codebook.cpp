@@ -120,10 +120,24 @@ std::string study_codebook() {
         add(out, "trials_wide.csv", optional);
     }
     add(out, "trials_wide.csv", tlx);
+    const std::vector<Column> awareness = {
+        {"sa_probes", "situation-awareness probes answered during the trial (empty: none)",
+         "probes", "1-10", "answers", false},
+        {"sa_cut_off_error",
+         "mean |answered - true| count of robots cut off from the swarm (outside its largest "
+         "group), over the probes that asked it",
+         "robots", ">= 0", "answers", false},
+        {"sa_centre_error_m",
+         "mean distance from the clicked to the true centre of the swarm (its robots' mean "
+         "position), over the probes that asked it",
+         "m", ">= 0", "answers", false}};
+    for (const auto& c : awareness)
+        add(out, "trials_wide.csv", c);
     for (const auto& c : trial_key_columns())
         add(out, "trials_long.csv", c);
     add(out, "trials_long.csv",
-        {"measure", "a measure's name: a measure column of trials_wide.csv, or nasa_tlx", "",
+        {"measure",
+         "a measure's name: a measure column of trials_wide.csv, nasa_tlx, or an sa_ column", "",
          "see trials_wide.csv", "replay, answers", true});
     add(out, "trials_long.csv",
         {"value", "the measure's value, in the unit of its trials_wide.csv column", "", "", "",
@@ -143,8 +157,11 @@ std::string study_codebook() {
         {"participant", "pseudonymous participant id", "", "", "join", true},
         {"scope", "when it was asked: trial:ID (a trial_id), block:NAME, study or demographics", "",
          "", "questionnaire", true},
-        {"questionnaire", "nasa_tlx, sus, a form of the protocol, or demographics", "", "",
-         "protocol", true},
+        {"questionnaire",
+         "nasa_tlx, sus, a form of the protocol, demographics, or sa_probe_N (the trial's Nth "
+         "situation-awareness probe: its items are tick, cut_off, cut_off_truth, cut_off_error, "
+         "centre_x, centre_y, centre_truth_x, centre_truth_y, centre_error_m; m and robots)",
+         "", "", "protocol", true},
         {"item", "the item's id (studies/README.md)", "", "", "protocol", true},
         {"value",
          "the answer: TLX 0-100 in steps of 5, SUS and Likert 1..points, a number, or "

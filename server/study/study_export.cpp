@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "review/output_file.hpp"
@@ -61,7 +62,38 @@ std::optional<double> tlx_after(const std::vector<db::AnswerRecord>& answers, st
     return items == 6 ? std::optional<double>(sum / 6) : std::nullopt;
 }
 
+// The probes answered during `trial` (questionnaires sa_probe_N of its scope): their count, and
+// the mean of each error over the probes that asked for it.
+std::map<std::string, double> awareness_during(const std::vector<db::AnswerRecord>& answers,
+                                               std::int64_t trial) {
+    const std::string scope = "trial:" + std::to_string(trial);
+    std::set<std::string> probes;
+    std::map<std::string, std::pair<double, int>> errors;  // item -> (sum, count)
+    for (const auto& a : answers) {
+        if (a.scope != scope || !a.questionnaire.starts_with("sa_probe_"))
+            continue;
+        probes.insert(a.questionnaire);
+        if (a.item == "cut_off_error" || a.item == "centre_error_m") {
+            errors[a.item].first += a.value;
+            errors[a.item].second += 1;
+        }
+    }
+    std::map<std::string, double> out;
+    if (probes.empty())
+        return out;
+    out["sa_probes"] = static_cast<double>(probes.size());
+    for (const auto& [item, sum] : errors)
+        out["sa_" + item] = sum.first / sum.second;
+    return out;
+}
+
 }  // namespace
+
+const std::vector<std::string>& awareness_names() {
+    static const std::vector<std::string> names = {"sa_probes", "sa_cut_off_error",
+                                                   "sa_centre_error_m"};
+    return names;
+}
 
 const std::vector<std::string>& measure_names() {
     static const std::vector<std::string> names = {"success",
@@ -99,7 +131,15 @@ std::vector<TrialData> study_data(db::SessionStore& sessions, db::StudyStore& st
     std::vector<TrialData> data;
     for (const auto& t : trials) {
         const auto& [participant, plan] = by_id.at(t.participant_id);
-        TrialData d{participant, t, "", "", 1, false, {}, tlx_after(answers, t.id)};
+        TrialData d{participant,
+                    t,
+                    "",
+                    "",
+                    1,
+                    false,
+                    {},
+                    tlx_after(answers, t.id),
+                    awareness_during(answers, t.id)};
         if (t.position >= 0 && t.position < static_cast<int>(plan.size())) {
             const PlannedTrial& planned = plan[static_cast<std::size_t>(t.position)];
             d.condition = protocol.conditions[static_cast<std::size_t>(planned.condition)].name;
@@ -162,6 +202,8 @@ std::string long_table(const StudyProtocol& protocol, const std::vector<TrialDat
         }
         if (d.tlx)
             out += key + ",nasa_tlx," + number(*d.tlx) + "\n";
+        for (const auto& [name, value] : d.awareness)
+            out += key + "," + name + "," + number(value) + "\n";
     }
     return out;
 }
@@ -171,7 +213,10 @@ std::string wide_table(const StudyProtocol& protocol, const std::vector<TrialDat
                       ",end_reason,abort_reason,started_at,ended_at,protocol_hash,session_id";
     for (const auto& name : measure_names())
         out += "," + name;
-    out += ",nasa_tlx\n";
+    out += ",nasa_tlx";
+    for (const auto& name : awareness_names())
+        out += "," + name;
+    out += "\n";
     for (const auto& d : data) {
         const auto& t = d.trial;
         out += trial_key(protocol, d) + "," + t.end_reason.value_or("") + "," +
@@ -182,7 +227,12 @@ std::string wide_table(const StudyProtocol& protocol, const std::vector<TrialDat
             const auto found = d.measures.find(name);
             out += "," + (found != d.measures.end() ? number(found->second) : "");
         }
-        out += "," + (d.tlx ? number(*d.tlx) : "") + "\n";
+        out += "," + (d.tlx ? number(*d.tlx) : "");
+        for (const auto& name : awareness_names()) {
+            const auto found = d.awareness.find(name);
+            out += "," + (found != d.awareness.end() ? number(found->second) : "");
+        }
+        out += "\n";
     }
     return out;
 }

@@ -31,7 +31,13 @@ struct TrialData {
     bool training = false;
     std::map<std::string, double> measures;
     std::optional<double> tlx;  // the raw TLX answered after it, when the protocol asks for one
+    // Its situation-awareness probes, by awareness_names(): how many were answered and the mean
+    // errors of those that asked each item; empty without probes.
+    std::map<std::string, double> awareness;
 };
+
+// "sa_probes", "sa_cut_off_error", "sa_centre_error_m": the wide table's last columns.
+const std::vector<std::string>& awareness_names();
 
 // Every trial of `study`, measured. `progress(done, total)` after each trial.
 std::vector<TrialData> study_data(

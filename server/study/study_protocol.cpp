@@ -42,6 +42,12 @@ bool boolean_or(JsonFields& f, const std::string& key, bool fallback) {
     return v.get<bool>();
 }
 
+std::string sim_seconds(double s) {
+    char out[32];
+    std::snprintf(out, sizeof out, "%g", s);
+    return out;
+}
+
 std::string fnv1a_hex(const std::string& text) {
     std::uint64_t h = 0xcbf29ce484222325ULL;
     for (const unsigned char c : text)
@@ -74,6 +80,37 @@ TrialEnd end_of(JsonFields& parent, TrialEnd fallback) {
         v.goal = boolean_or(f, "goal", v.goal);
         v.time_limit_s = f.number_or("time_limit_s", v.time_limit_s, 1, 24 * 3600);
     });
+}
+
+constexpr std::size_t kMaxProbes = 10;
+
+std::vector<SituationProbe> probes_of(JsonFields& parent, std::vector<SituationProbe> fallback) {
+    if (!parent.has("probes"))
+        return fallback;
+    const auto& list = parent.array("probes");
+    if (list.size() > kMaxProbes)
+        parent.fail("probes", "must hold at most " + std::to_string(kMaxProbes) + " probes");
+    std::vector<SituationProbe> out;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        JsonFields f(list[k], parent.path_of("probes") + "[" + std::to_string(k) + "]");
+        SituationProbe probe;
+        probe.at_s = f.number("at_s", 0.1, 24 * 3600);
+        if (!out.empty() && probe.at_s <= out.back().at_s)
+            f.fail("at_s", "must be later than the probe before");
+        probe.cut_off = probe.centre = false;
+        for (const auto& asked : f.array("ask")) {
+            const std::string what = asked.is_string() ? asked.get<std::string>() : "";
+            bool& flag = what == "cut_off" ? probe.cut_off : probe.centre;
+            if ((what != "cut_off" && what != "centre") || flag)
+                f.fail("ask", "must list \"cut_off\" and/or \"centre\", each once");
+            flag = true;
+        }
+        if (!probe.cut_off && !probe.centre)
+            f.fail("ask", "must list \"cut_off\" and/or \"centre\"");
+        f.finish();
+        out.push_back(probe);
+    }
+    return out;
 }
 
 // The shipped scenario with the condition's seed, robot count and link model, read by the
@@ -115,7 +152,8 @@ sim::Scenario with_failed_links(const sim::Scenario& scenario, int k) {
     return sim::parse_scenario(doc.dump(), "scenario");
 }
 
-StudyCondition condition_of(JsonFields& all, const std::string& name, const TrialEnd& end) {
+StudyCondition condition_of(JsonFields& all, const std::string& name, const TrialEnd& end,
+                            const std::vector<SituationProbe>& probes) {
     auto c = all.object(name);
     StudyCondition out;
     out.name = name;
@@ -130,6 +168,11 @@ StudyCondition condition_of(JsonFields& all, const std::string& name, const Tria
         out.resolved = with_failed_links(out.resolved, out.fail_links);
     out.end = end_of(c, end);
     out.console = console_of(c, {});
+    out.probes = probes_of(c, probes);
+    if (!out.probes.empty() && out.probes.back().at_s >= out.end.time_limit_s)
+        c.fail("probes", "a probe at " + sim_seconds(out.probes.back().at_s) +
+                             " s is not before the trial's time limit of " +
+                             sim_seconds(out.end.time_limit_s) + " s");
     c.finish();
     return out;
 }
@@ -208,6 +251,23 @@ FormItem item_of(const json& value, const std::string& path) {
     return item;
 }
 
+// The array `key` of `root` as form items (none when absent): 1 to 100, their ids distinct.
+std::vector<FormItem> items_of(JsonFields& root, const std::string& key) {
+    std::vector<FormItem> out;
+    if (!root.has(key))
+        return out;
+    const auto& items = root.array(key);
+    if (items.empty() || items.size() > 100)
+        root.fail(key, "must hold 1 to 100 items");
+    for (std::size_t k = 0; k < items.size(); ++k) {
+        out.push_back(item_of(items[k], root.path_of(key) + "[" + std::to_string(k) + "]"));
+        for (std::size_t j = 0; j < k; ++j)
+            if (out[j].id == out[k].id)
+                root.fail(key, "has the item id \"" + out[k].id + "\" twice");
+    }
+    return out;
+}
+
 std::vector<Form> forms_of(JsonFields& root) {
     std::vector<Form> forms;
     if (!root.has("forms"))
@@ -215,16 +275,12 @@ std::vector<Form> forms_of(JsonFields& root) {
     auto all = root.object("forms");
     for (const auto& name : all.keys()) {
         if (!is_name(name) ||
-            std::count(kBuiltInQuestionnaires.begin(), kBuiltInQuestionnaires.end(), name) > 0)
-            all.fail(name, "a form's name must be 1-64 of a-z, 0-9, '_', '-' and not a built-in");
-        const auto& items = all.array(name);
-        if (items.empty() || items.size() > 100)
-            all.fail(name, "must hold 1 to 100 items");
-        Form form{name, {}};
-        for (std::size_t k = 0; k < items.size(); ++k)
-            form.items.push_back(
-                item_of(items[k], all.path_of(name) + "[" + std::to_string(k) + "]"));
-        forms.push_back(std::move(form));
+            std::count(kBuiltInQuestionnaires.begin(), kBuiltInQuestionnaires.end(), name) > 0 ||
+            name == "demographics" || name.starts_with("sa_probe"))
+            all.fail(name,
+                     "a form's name must be 1-64 of a-z, 0-9, '_', '-' and not nasa_tlx, sus, "
+                     "demographics or sa_probe...");
+        forms.push_back({name, items_of(all, name)});
     }
     return forms;
 }
@@ -275,11 +331,12 @@ StudyProtocol protocol_of(const json& doc) {
     p.instructions = root.string("instructions", kMaxText);
     p.seed = static_cast<std::uint64_t>(root.integer("seed", 0));
     const TrialEnd end = end_of(root, {});
+    const auto probes = probes_of(root, {});
     auto conditions = root.object("conditions");
     for (const auto& name : conditions.keys()) {
         if (!is_name(name))
             conditions.fail(name, "a condition's name must be 1-64 of a-z, 0-9, '_' and '-'");
-        p.conditions.push_back(condition_of(conditions, name, end));
+        p.conditions.push_back(condition_of(conditions, name, end, probes));
     }
     if (p.conditions.empty())
         root.fail("conditions", "must hold at least one condition");
@@ -290,6 +347,7 @@ StudyProtocol protocol_of(const json& doc) {
     for (std::size_t k = 0; k < blocks.size(); ++k)
         p.blocks.push_back(block_of(p, blocks[k], "blocks[" + std::to_string(k) + "]"));
     p.forms = forms_of(root);
+    p.demographics = items_of(root, "demographics");
     if (root.has("questionnaires")) {
         auto q = root.object("questionnaires");
         p.questionnaires.after_trial = questionnaire_list(q, "after_trial", p.forms);

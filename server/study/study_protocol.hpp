@@ -33,6 +33,15 @@ struct ConsoleOptions {
     bool ghost = true;  // the ghost display of where the robots are believed to be (radio studies)
 };
 
+// A situation-awareness probe (studies/README.md): at `at_s` seconds of simulated time into the
+// trial (> 0, before its time limit) the trial freezes, the map is hidden, and the participant
+// answers what the probe asks; each answer is scored against the state at that tick.
+struct SituationProbe {
+    double at_s = 0;      // s
+    bool cut_off = true;  // how many robots are cut off from the swarm (outside its largest group)
+    bool centre = true;   // where the swarm's centre is: a click on the empty arena
+};
+
 struct StudyCondition {
     std::string name;
     std::string scenario;  // a shipped scenario's name
@@ -40,6 +49,7 @@ struct StudyCondition {
     int fail_links = 0;  // robots whose links are down from the start, chosen from the seed
     TrialEnd end;
     ConsoleOptions console;
+    std::vector<SituationProbe> probes;  // in time order, at most 10
     sim::Scenario resolved;  // the scenario with the seed, robot count and link model applied
 };
 
@@ -95,6 +105,7 @@ struct StudyProtocol {
     std::vector<StudyBlock> blocks;
     Questionnaires questionnaires;
     std::vector<Form> forms;
+    std::vector<FormItem> demographics;  // asked with the consent; none unless the protocol asks
     std::optional<BetweenFactor> between;
     std::string hash;  // of the protocol's canonical JSON, 16 hex digits: stored with every trial
 };

@@ -52,6 +52,9 @@ export class MapView {
     this.trails = new TrailBuffer();
     this.radio = new RadioOverlay();
     this.goTarget = null; // click-to-go's target [x, y] in m
+    // A situation-awareness probe: the robots are not drawn, only the world and `mark` (the
+    // participant's answer [x, y] in m, or null).
+    this.probe = null; // { mark }
     this.dirty = true;
     bindGestures(canvas, {
       pan: (dx, dy) => { this.camera.panBy(dx, dy); this.dirty = true; },
@@ -88,8 +91,12 @@ export class MapView {
 
   // A crosshair at click-to-go's target.
   drawGoTarget(ctx) {
-    const [sx, sy] = this.toScreen(this.goTarget[0], this.goTarget[1]);
-    ctx.strokeStyle = '#ffe066';
+    this.drawCrosshair(ctx, this.goTarget, '#ffe066');
+  }
+
+  drawCrosshair(ctx, [x, y], colour) {
+    const [sx, sy] = this.toScreen(x, y);
+    ctx.strokeStyle = colour;
     ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.arc(sx, sy, 9, 0, 2 * Math.PI);
@@ -177,6 +184,11 @@ export class MapView {
     if (this.world) this.drawWorld(ctx);
     const link = this.world?.link;
     if (link) this.radio.drawBase(ctx, link, (x, y) => this.toScreen(x, y), this.camera.scale);
+    if (this.probe) {
+      if (this.probe.mark) this.drawCrosshair(ctx, this.probe.mark, '#ff8fd0');
+      this.drawScaleBar(ctx, height);
+      return true;
+    }
     if (this.frame?.view) this.drawDensity(ctx);
     if (this.frame) {
       const size = this.robotSizePx();

@@ -1,6 +1,7 @@
 // The experimenter's page of a study (#/studies/ID, with the operator token): every participant's
 // progress and trials, the trial in flight with an abort (the last done one with a redo) that asks
-// for a reason, a new participant with a personal invitation, and the export files
+// for a reason, another order of a participant's trials before their first, a new participant
+// with a personal invitation, and the export files
 // (GET /api/studies/ID..., PROTOCOL.md "Studies"). Refreshed every two seconds.
 
 import { $, el } from './dom.js';
@@ -52,6 +53,8 @@ export class StudyAdminView {
     $('study-admin-title').textContent = study.title;
     $('study-invitation').textContent = `${location.origin}${study.invitation}`;
     $('study-summary').textContent = `${study.participants} participant(s), ${study.completed} completed · protocol ${study.protocol_hash}`;
+    // Not while the experimenter types a reason or an order: the rows would be made again.
+    if (document.activeElement?.matches('#study-participants input')) return;
     $('study-participants').replaceChildren(...study.participant_list.map((p) => this.row(p)));
   }
 
@@ -76,9 +79,41 @@ export class StudyAdminView {
       const redo = el('button', { type: 'button', class: 'redo', text: `Redo trial ${lastDone.position + 1}` });
       redo.onclick = () => this.act('redo', lastDone.trial, reason.value.trim());
       action.append(reason, redo);
+    } else if (p.trials.length === 0) {
+      action.append(...this.orderControl(p));
     }
     cells.push(action);
     return el('tr', { 'data-pid': p.pid }, ...cells);
+  }
+
+  // Before a participant's first trial: their trials' conditions in order, to be given another
+  // order of the same trials (each block's trials among themselves; the server says what not).
+  orderControl(p) {
+    const order = el('input', {
+      type: 'text', class: 'order', size: '48', value: p.plan.map((t) => t.condition).join(', '),
+      'aria-label': `order of ${p.pid}'s trials`,
+    });
+    const set = el('button', { type: 'button', class: 'reorder', text: 'Set order' });
+    set.onclick = () => this.reorder(p, order.value);
+    return [order, set];
+  }
+
+  async reorder(p, text) {
+    const names = text.split(',').map((name) => name.trim()).filter(Boolean);
+    if (names.length !== p.plan.length) {
+      $('study-admin-error').textContent = `List ${p.plan.length} conditions, as many as ${p.pid}'s trials.`;
+      return;
+    }
+    const plan = p.plan.map((trial, i) => ({ ...trial, condition: names[i] }));
+    const moved = misplaced(p.plan, plan);
+    if (moved) {
+      $('study-admin-error').textContent = moved;
+      return;
+    }
+    const response = await this.request('/plan', { method: 'POST', body: JSON.stringify({ pid: p.pid, plan }) });
+    $('study-admin-error').textContent = response.ok ? '' : (await response.json()).error;
+    document.activeElement?.blur();
+    await this.refresh();
   }
 
   // Each attempt as "position.attempt state", a link to its recorded session's review.
@@ -100,6 +135,7 @@ export class StudyAdminView {
     }
     const response = await this.request(`/${what}`, { method: 'POST', body: JSON.stringify({ trial, reason }) });
     $('study-admin-error').textContent = response.ok ? '' : (await response.json()).error;
+    document.activeElement?.blur();
     await this.refresh();
   }
 
@@ -122,4 +158,18 @@ export class StudyAdminView {
     link.click();
     URL.revokeObjectURL(link.href);
   }
+}
+
+// Why `plan` is not a reordering of `before` within each block (and repetition), or null. The
+// server checks it too; this spares a request that would be refused.
+function misplaced(before, plan) {
+  const key = (t) => `${t.block}/${t.repetition}`;
+  const left = new Map();
+  for (const t of before) left.set(`${key(t)}:${t.condition}`, (left.get(`${key(t)}:${t.condition}`) ?? 0) + 1);
+  for (const [i, t] of plan.entries()) {
+    const slot = `${key(t)}:${t.condition}`;
+    if (!left.get(slot)) return `Trial ${i + 1}: ${t.condition} is not a trial of ${t.block === 'training' ? 'the training' : `block ${t.block}`} there; an order may only reorder each block's trials.`;
+    left.set(slot, left.get(slot) - 1);
+  }
+  return null;
 }

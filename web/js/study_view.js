@@ -95,15 +95,20 @@ export class StudyView {
 
   consent(state) {
     const agree = el('input', { type: 'checkbox', id: 'consent-agree', required: '' });
-    const age = el('input', { type: 'number', id: 'consent-age', min: '16', max: '120' });
+    const items = state.demographics ?? [];
     const form = el('form', { id: 'consent-form' },
       el('div', { class: 'consent-text', text: state.consent }),
-      el('p', {}, el('label', {}, agree, ' I have read this and agree to take part.')),
-      el('p', {}, el('label', {}, 'Age (optional) ', age)),
-      el('button', { type: 'submit', text: 'Continue' }));
+      el('p', {}, el('label', {}, agree, ' I have read this and agree to take part.')));
+    if (items.length > 0) form.append(el('h3', { text: 'About you' }));
+    for (const item of items) form.append(itemField('demographics', item));
+    form.append(el('button', { type: 'submit', text: 'Continue' }));
     form.onsubmit = async (e) => {
       e.preventDefault();
-      const demographics = age.value ? { age: Number(age.value) } : {};
+      const demographics = {};
+      for (const item of items) {
+        const value = answerOf(form, 'demographics', item);
+        if (value !== null) demographics[item.id] = value;
+      }
       try {
         this.show(await this.post('consent', { demographics }));
       } catch (err) {
@@ -142,12 +147,53 @@ export class StudyView {
   fly(trial) {
     $('study-view').hidden = true;
     $('mission-view').hidden = false;
-    const view = new TrialView({ trial, name: `participant ${this.c.pid}`, ended: (reason) => this.trialEnded(reason) });
+    const view = new TrialView({
+      trial,
+      name: `participant ${this.c.pid}`,
+      ended: (reason) => this.trialEnded(reason),
+      probed: (probe, trialView) => this.probe(probe, trialView),
+    });
     view.setWorld(trial.scenario_json);
     view.start();
   }
 
+  // A situation-awareness probe over the hidden map: the number of robots cut off, and the
+  // swarm's centre clicked on the map, as the probe asks; sent, the trial goes on.
+  probe(probe, view) {
+    const asks = (what) => probe.ask.includes(what);
+    const count = el('input', { type: 'number', id: 'probe-cut-off', min: '0', max: '100000', step: '1', required: '' });
+    const note = el('p', { class: 'note', id: 'probe-note' });
+    const form = el('form', { id: 'probe', class: 'probe', 'data-index': String(probe.index) },
+      el('h3', { text: 'The trial is paused: answer from memory' }));
+    if (asks('cut_off')) form.append(el('p', {}, el('label', {}, 'How many robots are cut off from the swarm? ', count)));
+    if (asks('centre')) form.append(el('p', { text: 'Click on the map where the centre of the swarm is.' }));
+    form.append(note, el('button', { type: 'submit', text: 'Send and go on' }));
+    form.onsubmit = async (e) => {
+      e.preventDefault();
+      const answers = {};
+      if (asks('cut_off')) answers.cut_off = Number(count.value);
+      if (asks('centre')) {
+        const mark = view.probeMark();
+        if (!mark) {
+          note.textContent = 'Click on the map first, where you think the swarm\'s centre is.';
+          return;
+        }
+        answers.centre = mark;
+      }
+      try {
+        await this.post('probe', { probe: probe.index, answers });
+        form.remove();
+        view.answered();
+      } catch (err) {
+        note.textContent = err.message;
+      }
+    };
+    document.querySelector('#mission-view .stage').append(form);
+    (asks('cut_off') ? count : $('map')).focus();
+  }
+
   trialEnded(reason) {
+    document.getElementById('probe')?.remove();
     const banner = $('banner');
     banner.hidden = false;
     banner.replaceChildren(el('span', { text: `${REASONS[reason] ?? reason} ` }));

@@ -8,6 +8,7 @@
 #include "live/api/study_context.hpp"
 #include "live/operator_token.hpp"
 #include "study/questionnaires.hpp"
+#include "study/situation_probe.hpp"
 #include "study/study_records.hpp"
 
 namespace server {
@@ -61,6 +62,7 @@ json participant_state(StudyContext& c, const db::StudyRecord& study, const Stud
                   {"done", progress.done},   {"step", step_name(step.kind)}};
     if (step.kind == NextStep::Kind::consent) {
         state["consent"] = protocol.consent;
+        state["demographics"] = items_json(protocol.demographics);
     } else if (step.kind == NextStep::Kind::questionnaire) {
         json forms = json::array();
         for (const auto& name : step.questionnaires)
@@ -161,6 +163,7 @@ ApiReply start_trial(StudyContext& c, Participant& p, const json& body) {
     config.end_at_goal = condition.end.goal;
     config.last_tick = static_cast<std::uint64_t>(
         std::llround(condition.end.time_limit_s / condition.resolved.dt));
+    config.probes = condition.probes;
     Hub& hub = c.hub;
     config.on_end = [&hub, trial_id = trial.id, mission_id](const std::string& reason,
                                                             std::int64_t) {
@@ -185,11 +188,30 @@ ApiReply start_trial(StudyContext& c, Participant& p, const json& body) {
                           {"pilot_key", config.pilot_key},
                           {"training", planned.training},
                           {"time_limit_s", condition.end.time_limit_s},
+                          {"probes", condition.probes.size()},
                           {"console", {{"ghost", console.ghost}}},
                           {"scenario_json", json::parse(condition.resolved.source_json)}});
 }
 
 // --- a participant's answers ---------------------------------------------------------------------
+
+// A questionnaire's answers as sent (item -> a number, or a choice's text), or the error reply.
+std::variant<ApiReply, std::map<std::string, std::string>> given_answers(const json& answers,
+                                                                         const std::string& key) {
+    if (!answers.is_object() || answers.size() > 100)
+        return api_error(400, key + ": must be an object of at most 100 items");
+    std::map<std::string, std::string> given;
+    for (const auto& [item, value] : answers.items()) {
+        if (value.is_string() && value.get<std::string>().size() <= 200)
+            given[item] = value.get<std::string>();
+        else if (value.is_number())
+            given[item] = value.dump();
+        else
+            return api_error(
+                400, key + "." + item.substr(0, 64) + ": must be a number or a choice's text");
+    }
+    return given;
+}
 
 ApiReply store_answers(StudyContext& c, Participant& p, const json& body) {
     const auto step = next_step(c.store, p.protocol, p.record);
@@ -200,20 +222,12 @@ ApiReply store_answers(StudyContext& c, Participant& p, const json& body) {
                   name.get<std::string>()) == step.questionnaires.end())
         return api_error(409, "scope, questionnaire: not what the participant is asked now (" +
                                   std::string(step_name(step.kind)) + ")");
-    if (!answers.is_object() || answers.size() > 100)
-        return api_error(400, "answers: must be an object of at most 100 items");
-    std::map<std::string, std::string> given;
-    for (const auto& [item, value] : answers.items()) {
-        if (value.is_string() && value.get<std::string>().size() <= 200)
-            given[item] = value.get<std::string>();
-        else if (value.is_number())
-            given[item] = value.dump();
-        else
-            return api_error(
-                400, "answers." + item.substr(0, 64) + ": must be a number or a choice's text");
-    }
+    auto given = given_answers(answers, "answers");
+    if (auto* refused = std::get_if<ApiReply>(&given))
+        return *refused;
     try {
-        const auto scored = score_answers(name.get<std::string>(), p.protocol, given);
+        const auto scored = score_answers(name.get<std::string>(), p.protocol,
+                                          std::get<std::map<std::string, std::string>>(given));
         c.store.store_answers(p.record.id, step.scope, step.trial_id, name.get<std::string>(),
                               scored.items);
         json reply = participant_state(c, p.study, p.protocol, p.record);
@@ -224,30 +238,88 @@ ApiReply store_answers(StudyContext& c, Participant& p, const json& body) {
     }
 }
 
+// The consent, with the protocol's demographic items answered (scored as a questionnaire, so an
+// item it does not ask, or a required one missing, is refused and nothing is stored).
 ApiReply consent(StudyContext& c, Participant& p, const json& body) {
     const json demographics = body.value("demographics", json::object());
-    if (!demographics.is_object() || demographics.size() > 20 || demographics.dump().size() > 4000)
-        return api_error(400, "demographics: must be an object of at most 20 short answers");
-    for (const auto& [key, value] : demographics.items()) {
-        if (!value.is_string() && !value.is_number())
-            return api_error(400,
-                             "demographics." + key.substr(0, 64) + ": must be text or a number");
+    auto given = given_answers(demographics, "demographics");
+    if (auto* refused = std::get_if<ApiReply>(&given))
+        return *refused;
+    if (!p.record.consent_at) {
+        try {
+            const auto scored = score_answers("demographics", p.protocol,
+                                              std::get<std::map<std::string, std::string>>(given));
+            // The answers first: a crash between the two leaves them to be replaced when the
+            // participant consents again, never a consent without its answers.
+            if (!scored.items.empty())
+                c.store.store_answers(p.record.id, "demographics", std::nullopt, "demographics",
+                                      scored.items);
+            c.store.consent(p.record.id, demographics.empty() ? std::nullopt
+                                                              : std::optional(demographics.dump()));
+        } catch (const StudyError& e) {
+            return api_error(400, e.what());
+        }
     }
-    if (!p.record.consent_at)
-        c.store.consent(p.record.id,
-                        demographics.empty() ? std::nullopt : std::optional(demographics.dump()));
     return api_json(200, participant_state(c, p.study, p.protocol,
                                            *c.store.participant(p.study.id, p.record.pid)));
+}
+
+// --- a situation-awareness probe -------------------------------------------------------------
+
+std::optional<sim::Vec2> point_of(const json& value) {
+    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
+        return std::nullopt;
+    return sim::Vec2(value[0].get<double>(), value[1].get<double>());
+}
+
+// The answers to the probe the participant's trial is frozen for: scored against the state it
+// froze at, stored with the trial, and the trial goes on.
+ApiReply answer_probe(StudyContext& c, Participant& p, const json& body) {
+    const auto progress = progress_of(c.store, p.protocol, p.record);
+    const auto mission_id =
+        progress.flying ? c.hub.trial_flights().mission_of(progress.flying->id) : std::nullopt;
+    const auto mission = mission_id ? c.hub.missions().find(*mission_id) : nullptr;
+    const auto frozen = mission ? mission->frozen_probe() : std::nullopt;
+    const json index = body.value("probe", json()), answers = body.value("answers", json());
+    if (!frozen || index != frozen->index)
+        return api_error(409, "probe: the participant's trial is not frozen for this probe");
+    if (!answers.is_object())
+        return api_error(400, "answers: must be an object (cut_off, centre)");
+    ProbeAnswer answer;
+    for (const auto& [item, value] : answers.items()) {
+        if (item == "cut_off" && value.is_number())
+            answer.cut_off = value.get<double>();
+        else if (item == "centre" && point_of(value))
+            answer.centre = point_of(value);
+        else
+            return api_error(400, "answers." + item.substr(0, 64) +
+                                      ": must be cut_off (a number) or centre ([x, y] in m)");
+    }
+    const PlannedTrial& planned =
+        progress.plan[static_cast<std::size_t>(progress.flying->position)];
+    const StudyCondition& condition =
+        p.protocol.conditions[static_cast<std::size_t>(planned.condition)];
+    try {
+        const auto items =
+            score_probe(frozen->index, condition.probes.at(static_cast<std::size_t>(frozen->index)),
+                        frozen->truth, answer);
+        c.store.store_answers(p.record.id, "trial:" + std::to_string(progress.flying->id),
+                              progress.flying->id, probe_questionnaire(frozen->index), items);
+    } catch (const StudyError& e) {
+        return api_error(400, e.what());
+    }
+    mission->resume_after_probe(frozen->index);
+    return api_json(200, {{"probe", frozen->index}, {"stored", true}});
 }
 
 }  // namespace
 
 bool is_participant_action(const std::string& action) {
     return action == "join" || action == "state" || action == "consent" || action == "start" ||
-           action == "answers";
+           action == "answers" || action == "probe";
 }
 
-// POST /api/studies/ID/{join,state,consent,start,answers}: the participant's own steps.
+// POST /api/studies/ID/{join,state,consent,start,answers,probe}: the participant's own steps.
 ApiReply participant_route(StudyContext& c, std::int64_t study_id, const std::string& action,
                            const ApiRequest& request) {
     if (request.method != "POST")
@@ -272,6 +344,8 @@ ApiReply participant_route(StudyContext& c, std::int64_t study_id, const std::st
         return consent(c, p, body);
     if (action == "start")
         return start_trial(c, p, body);
+    if (action == "probe")
+        return answer_probe(c, p, body);
     return store_answers(c, p, body);
 }
 

@@ -91,6 +91,15 @@ void Mission::abort_trial(const std::string& reason) {
     asio::post(impl_->strand, [impl = impl_, reason] { impl->end_trial(reason); });
 }
 
+std::optional<FrozenProbe> Mission::frozen_probe() const {
+    std::lock_guard lock(impl_->status_mutex);
+    return impl_->frozen;
+}
+
+void Mission::resume_after_probe(int index) {
+    asio::post(impl_->strand, [impl = impl_, index] { impl->resume_after_probe(index); });
+}
+
 // --- applying the rules' outcomes ----------------------------------------------------------
 
 void Mission::Impl::apply(MissionMember& from, const RuleOutcome& outcome) {

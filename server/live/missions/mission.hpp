@@ -16,6 +16,7 @@
 #include "live/missions/live_frame.hpp"
 #include "proto/messages.hpp"
 #include "sim/scenario.hpp"
+#include "study/situation_probe.hpp"
 
 namespace db {
 class Recorder;
@@ -75,6 +76,9 @@ struct TrialConfig {
     std::string pilot_key;        // 32 hex digits, fresh for each trial
     bool end_at_goal = true;      // every robot in the scenario's goal (when it has one)
     std::uint64_t last_tick = 0;  // the time limit, in ticks (> 0)
+    // Situation-awareness probes, in time order: at each, the trial freezes (no tick) until
+    // resume_after_probe(); the event `probe` says which and what it asks.
+    std::vector<SituationProbe> probes;
     // Called once, on the mission's strand, when it ends ("goal", "time_limit", "aborted", or
     // "interrupted" when its pilot left), after the recorded session's last rows are committed
     // and before the event `trial_end` goes out: it should store the end at once (a short write).
@@ -106,6 +110,12 @@ struct MissionStatus {
     std::size_t clients = 0;
     std::optional<std::int64_t> pilot;
     std::optional<std::string> trial_end;  // a study trial that has ended: why
+};
+
+// A trial frozen for its situation-awareness probe `index` (from 0), with the state it froze at.
+struct FrozenProbe {
+    int index = 0;
+    ProbeTruth truth;
 };
 
 class Mission {
@@ -145,6 +155,10 @@ public:
     bool is_trial() const;
     bool accepts_pilot_key(std::string_view key) const;
     void abort_trial(const std::string& reason);
+    // The probe the trial is frozen for, if any (thread-safe); and the trial going on once probe
+    // `index` is answered (nothing when it is not the one frozen).
+    std::optional<FrozenProbe> frozen_probe() const;
+    void resume_after_probe(int index);
 
 private:
     struct Impl;

@@ -143,6 +143,8 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         tick_seconds.observe(std::chrono::duration<double>(Clock::now() - began).count());
         if (const auto reason = trial_end_due())
             return end_trial(*reason);
+        if (probe_due())
+            return freeze_for_probe();
         schedule();
     }
 
@@ -180,6 +182,46 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         announce("trial_end", {{"reason", reason}, {"session", session}});
         std::lock_guard lock(status_mutex);
         status.trial_end = reason;
+    }
+
+    // --- a trial's situation-awareness probes ------------------------------------------------
+
+    bool probe_due() const {
+        if (!config.trial || next_probe >= config.trial->probes.size())
+            return false;
+        const double at_s = config.trial->probes[next_probe].at_s;
+        return simulation->tick() >=
+               static_cast<std::uint64_t>(std::llround(at_s / config.scenario.dt));
+    }
+
+    // No tick until the probe is answered. The recorded event keeps the truth the answers are
+    // scored against; the announced one says only what is asked.
+    void freeze_for_probe() {
+        const int index = static_cast<int>(next_probe++);
+        const SituationProbe& probe = config.trial->probes[static_cast<std::size_t>(index)];
+        const ProbeTruth truth =
+            probe_truth(simulation->robots(), config.scenario, simulation->tick());
+        {
+            std::lock_guard lock(status_mutex);
+            frozen = FrozenProbe{index, truth};
+        }
+        const json ask = asked_by(probe);
+        record_event("probe", {{"index", index},
+                               {"ask", ask},
+                               {"cut_off", truth.cut_off},
+                               {"centre", {truth.centre.x(), truth.centre.y()}}});
+        announce("probe", {{"index", index}, {"ask", ask}});
+    }
+
+    void resume_after_probe(int index) {
+        {
+            std::lock_guard lock(status_mutex);
+            if (trial_ended || !frozen || frozen->index != index)
+                return;
+            frozen.reset();
+        }
+        event("probe_answered", {{"index", index}});
+        restart_schedule();
     }
 
     // --- sending -----------------------------------------------------------------------------
@@ -306,10 +348,11 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     }
 
     // Presence goes out with the next tick, so that a crowd joining at once costs one message a
-    // tick rather than one per join; a paused mission has no ticks and sends it at once.
+    // tick rather than one per join; a paused mission, or a trial frozen for a probe, has no
+    // ticks and sends it at once (frozen is written on this strand alone: no lock to read it).
     void presence_changed() {
         presence_dirty = true;
-        if (steering.paused)
+        if (steering.paused || frozen)
             broadcast_presence();
     }
 
@@ -439,7 +482,9 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
     bool keyframe_due = false;
     bool stopped = false;
     bool trial_ended = false;
-    DriftFreeSchedule schedule_times;  // the tick timer's expiries
+    std::size_t next_probe = 0;         // of config.trial->probes
+    std::optional<FrozenProbe> frozen;  // under status_mutex
+    DriftFreeSchedule schedule_times;   // the tick timer's expiries
     std::uint64_t generation = 0;
 
     Histogram tick_seconds;

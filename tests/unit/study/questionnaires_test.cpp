@@ -83,3 +83,20 @@ TEST(Questionnaires, AFormOfTheProtocolChecksItsItemsAndHasNoScore) {
               "delay.strategy: must be one of the item's choices, not 'luck'");
     EXPECT_EQ(questionnaire_items("delay", radio).size(), 2u);
 }
+
+TEST(Questionnaires, DemographicsAreTheProtocolsOwnItemsCheckedAsAForm) {
+    const auto fig6 = load_study(kStudies + "fig6_links_down.json");
+    const auto scored =
+        score_answers("demographics", fig6, {{"age", "31"}, {"games", "every week"}});
+    EXPECT_EQ(scored.items.at("age"), 31);
+    EXPECT_EQ(scored.items.at("games"), 2) << "a choice is kept as its index";
+    EXPECT_FALSE(scored.score);
+    EXPECT_TRUE(score_answers("demographics", fig6, {}).items.empty()) << "both are optional";
+    EXPECT_EQ(refusal("demographics", fig6, {{"age", "200"}}).rfind("demographics.age: ", 0), 0u);
+    EXPECT_EQ(refusal("demographics", fig6, {{"name", "Ana"}}),
+              "demographics.name: is not an item of this questionnaire");
+    const StudyProtocol none;
+    EXPECT_EQ(refusal("demographics", none, {{"age", "31"}}),
+              "demographics.age: is not an item of this questionnaire")
+        << "a protocol without demographic items asks for none";
+}

@@ -61,6 +61,38 @@ TEST(StudyProtocol, TheShippedExamplesReadWithTheirConditionsBlocksAndDesign) {
     ASSERT_NE(slow, radio.conditions.end());
     ASSERT_TRUE(slow->resolved.control.link);
     EXPECT_NE(fig6.hash, radio.hash);
+
+    ASSERT_EQ(fig6.demographics.size(), 2u);
+    EXPECT_EQ(fig6.demographics[0].id, "age");
+    EXPECT_FALSE(fig6.demographics[0].required);
+    for (const auto& c : fig6.conditions)
+        EXPECT_TRUE(c.probes.empty()) << c.name;
+    for (const auto& c : radio.conditions) {
+        ASSERT_EQ(c.probes.size(), 2u) << c.name << ": the protocol's probes, in every condition";
+        EXPECT_EQ(c.probes[0].at_s, 40);
+        EXPECT_TRUE(c.probes[1].cut_off && c.probes[1].centre);
+    }
+}
+
+TEST(StudyProtocol, AConditionsOwnProbesReplaceTheProtocolsAndAnEmptyListHasNone) {
+    json doc = minimal();
+    doc["probes"] = {{{"at_s", 30}, {"ask", {"cut_off", "centre"}}}};
+    doc["conditions"]["a"]["probes"] = json::array();
+    doc["conditions"]["b"]["probes"] = {{{"at_s", 5.5}, {"ask", {"centre"}}},
+                                        {{"at_s", 60}, {"ask", {"cut_off"}}}};
+    doc["conditions"]["c"] = {{"scenario", "open_field"}, {"seed", 2}};
+    doc["blocks"][0]["conditions"] = {"a", "b", "c"};
+    const auto p = parse_study(doc.dump());
+    ASSERT_EQ(p.conditions.size(), 3u);
+    EXPECT_TRUE(p.conditions[0].probes.empty());
+    ASSERT_EQ(p.conditions[1].probes.size(), 2u);
+    EXPECT_EQ(p.conditions[1].probes[0].at_s, 5.5);
+    EXPECT_FALSE(p.conditions[1].probes[0].cut_off);
+    EXPECT_TRUE(p.conditions[1].probes[0].centre);
+    EXPECT_TRUE(p.conditions[1].probes[1].cut_off);
+    EXPECT_FALSE(p.conditions[1].probes[1].centre);
+    ASSERT_EQ(p.conditions[2].probes.size(), 1u);
+    EXPECT_EQ(p.conditions[2].probes[0].at_s, 30);
 }
 
 TEST(StudyProtocol, EveryMistakeIsNamedByItsPath) {
@@ -124,6 +156,54 @@ TEST(StudyProtocol, EveryMistakeIsNamedByItsPath) {
              d["between"] = {{"name", "g"}, {"groups", {{"only", json::object()}}}};
          },
          "between.groups: must hold 2 to 8"},
+        {[](json& d) {
+             d["forms"] = {{"demographics", {{{"id", "q"}, {"kind", "likert"}, {"text", "?"}}}}};
+         },
+         "forms.demographics"},
+        {[](json& d) {
+             d["demographics"] = {{{"id", "age"}, {"kind", "number"}, {"text", "?"}, {"min", 1}}};
+         },
+         "demographics[0].max"},
+        {[](json& d) {
+             d["demographics"] = {{{"id", "a"}, {"kind", "likert"}, {"text", "?"}},
+                                  {{"id", "a"}, {"kind", "likert"}, {"text", "?"}}};
+         },
+         "demographics: has the item id \"a\" twice"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 0}, {"ask", {"centre"}}}};
+         },
+         "probes[0].at_s"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 9}, {"ask", {"centre"}}}, {{"at_s", 8}, {"ask", {"centre"}}}};
+         },
+         "probes[1].at_s: must be later than the probe before"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 9}, {"ask", json::array()}}};
+         },
+         "probes[0].ask"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 9}, {"ask", {"centre", "centre"}}}};
+         },
+         "probes[0].ask: must list \"cut_off\" and/or \"centre\", each once"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 9}, {"ask", {"speed"}}}};
+         },
+         "probes[0].ask"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 9}, {"ask", {"centre"}}, {"hide", 1}}};
+         },
+         "probes[0].hide"},
+        {[](json& d) { d["probes"] = json::array({json::object()}); }, "probes[0].at_s"},
+        {[](json& d) {
+             d["probes"] = {{{"at_s", 200}, {"ask", {"centre"}}}};  // the default limit is 180 s
+         },
+         "conditions.a.probes: a probe at 200 s is not before the trial's time limit of 180 s"},
+        {[](json& d) {
+             d["conditions"]["b"]["probes"] = json::array();
+             for (int k = 1; k <= 11; ++k)
+                 d["conditions"]["b"]["probes"].push_back({{"at_s", k}, {"ask", {"centre"}}});
+         },
+         "conditions.b.probes: must hold at most 10"},
     };
     for (const auto& c : cases) {
         json doc = minimal();
