@@ -1,14 +1,19 @@
 #include "db/keyframe.hpp"
 
+#include <algorithm>
+
 #include "proto/little_endian.hpp"
 
 namespace db {
 namespace {
 
 // Version 1: the robots. Version 2 follows them with the link model's state (only for scenarios
-// with control.link, so that keyframes without one stay byte for byte as they were).
+// with control.link, so that keyframes without one stay byte for byte as they were). Versions 3
+// and 4 are 1 and 2 with each robot's group (2 bytes a robot) right after the robots, written
+// only when a robot is outside the first group.
 constexpr std::uint8_t kVersion = 1;
-constexpr std::uint8_t kVersionWithLink = 2;
+constexpr std::uint8_t kWithLink = 1;    // added to the version
+constexpr std::uint8_t kWithGroups = 2;  // added to the version
 constexpr std::size_t kPacketBytes = 8 + 4 + 3 * 8;
 constexpr std::size_t kHeaderBytes =
     1 + 8 + 8 + 8 + 8;  // version, tick, wall, robot contacts, count
@@ -79,7 +84,9 @@ std::string encode_keyframe(const sim::SimulationState& state) {
     std::string out;
     out.reserve(kHeaderBytes + kRobotBytes * state.robots.size());
     const bool link = !state.link.bursting.empty();
-    put<std::uint8_t>(out, link ? kVersionWithLink : kVersion);
+    const bool grouped = std::any_of(state.robots.begin(), state.robots.end(),
+                                     [](const sim::RobotState& r) { return r.group != 0; });
+    put<std::uint8_t>(out, kVersion + (link ? kWithLink : 0) + (grouped ? kWithGroups : 0));
     put<std::uint64_t>(out, state.tick);
     put<std::uint64_t>(out, state.contacts.wall);
     put<std::uint64_t>(out, state.contacts.robot);
@@ -93,16 +100,24 @@ std::string encode_keyframe(const sim::SimulationState& state) {
         put<std::uint8_t>(out, static_cast<std::uint8_t>(r.link_up | r.touching_wall << 1 |
                                                          r.touching_robot << 2));
     }
+    if (grouped) {
+        for (const auto& r : state.robots)
+            put<std::uint16_t>(out, r.group);
+    }
     if (link)
         encode_link(state.link, out);
     return out;
 }
 
 std::optional<sim::SimulationState> decode_keyframe(std::string_view in, std::size_t robots) {
+    const int version = in.empty() ? 0 : static_cast<std::uint8_t>(in[0]);
+    if (version < kVersion || version > kVersion + kWithLink + kWithGroups)
+        return std::nullopt;
+    const bool link = (version - kVersion) & kWithLink;
+    const bool grouped = (version - kVersion) & kWithGroups;
     const std::size_t robot_end = kHeaderBytes + kRobotBytes * robots;
-    const bool link = !in.empty() && in[0] == kVersionWithLink;
-    if (in.empty() || (in[0] != kVersion && !link) || in.size() < robot_end ||
-        (!link && in.size() != robot_end))
+    const std::size_t groups_end = robot_end + (grouped ? 2 * robots : 0);
+    if (in.size() < groups_end || (!link && in.size() != groups_end))
         return std::nullopt;
     std::size_t at = 1;
     sim::SimulationState state;
@@ -124,8 +139,10 @@ std::optional<sim::SimulationState> decode_keyframe(std::string_view in, std::si
         r.touching_wall = flags & 2;
         r.touching_robot = flags & 4;
     }
+    for (std::size_t i = 0; grouped && i < robots; ++i)
+        state.robots[i].group = get<std::uint16_t>(in, at);
     if (link) {
-        auto link_state = decode_link(in, robot_end, robots);
+        auto link_state = decode_link(in, groups_end, robots);
         if (!link_state)
             return std::nullopt;
         state.link = std::move(*link_state);

@@ -69,7 +69,7 @@ std::unique_ptr<sim::Pilot> make_pilot(const std::string& spec, const sim::Scena
     std::ostringstream text;
     text << in.rdbuf();
     try {
-        return std::make_unique<sim::ScriptPilot>(text.str());
+        return std::make_unique<sim::ScriptPilot>(text.str(), scenario.swarm);
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error(file + ": " + e.what());
     }

@@ -19,9 +19,11 @@ TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : file_(pa
 
 void TrajectoryWriter::write(const sim::Simulation& simulation) {
     const sim::RadioLink* radio = simulation.radio();
+    const sim::SwarmDef& swarm = simulation.scenario().swarm;
+    const bool grouped = !swarm.groups.empty();
     if (!header_written_) {
-        file_.write(radio ? "tick,robot,x,y,heading,speed,mu,link,hops\n"
-                          : "tick,robot,x,y,heading,speed,mu,link\n");
+        file_.write(std::string("tick,robot,x,y,heading,speed,mu,link") + (radio ? ",hops" : "") +
+                    (grouped ? ",group" : "") + "\n");
         header_written_ = true;
     }
     const auto robots = simulation.robots();
@@ -39,6 +41,8 @@ void TrajectoryWriter::write(const sim::Simulation& simulation) {
         line += robots[i].link_up ? ",1" : ",0";
         if (radio)
             line += "," + std::to_string(radio->hops()[i]);
+        if (grouped)
+            line += "," + sim::group_name(swarm, robots[i].group);
         line += '\n';
         file_.write(line);
     }

@@ -97,7 +97,7 @@ void ContactSolver::index_positions(double radius, std::span<const Vec2> before,
     const std::size_t n = positions.size();
     const double contact = 2.0 * radius + kTouchMargin_m;
     robots_box_ = bounding_box(positions);
-    Box extent = robots_box_;
+    Box extent = fixed_bounds_.value_or(robots_box_);
     extent.x1 = std::max(extent.x1, extent.x0 + contact);
     extent.y1 = std::max(extent.y1, extent.y0 + contact);
     grid_.rebuild(positions, extent, contact_cell(positions, extent, contact), parallel_for);

@@ -57,12 +57,12 @@ RunReport run_headless(Simulation& simulation, const RunLimits& limits, Pilot* p
     measure();
     const std::uint64_t end =
         limits.until_goal ? std::min(limits.max_ticks, meter.last_goal_tick()) : limits.ticks;
-    std::optional<ManualCommand> command;
+    std::vector<AddressedCommand> commands;
     OperatorPicture picture;
     while (simulation.tick() < end && !(limits.until_goal && meter.goal_tick())) {
         if (pilot)
-            command = pilot->command(picture.next(simulation));
-        simulation.step(command.value_or(ManualCommand{}));
+            commands = pilot->commands(picture.next(simulation));
+        simulation.step(commands);
         measure();
     }
     return meter.report(simulation);

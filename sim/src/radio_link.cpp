@@ -129,13 +129,15 @@ std::uint64_t RadioLink::delay_ticks(const LinkDelay& delay, double extra_ms, do
     return static_cast<std::uint64_t>(std::llround(ms / 1000.0 / dt_));
 }
 
-void RadioLink::transmit(std::uint64_t tick, const ManualCommand& command, LinkState& state,
-                         std::vector<std::uint8_t>& missed) const {
+void RadioLink::transmit(std::uint64_t tick, std::span<const ManualCommand> by_group,
+                         const std::function<std::size_t(std::uint32_t)>& group_of,
+                         LinkState& state, std::vector<std::uint8_t>& missed) const {
     const std::size_t n = hops_.size();
     missed.assign(n, 0);
-    const bool sent =
-        command.d_speed != 0.0 || command.d_zones != 0.0 || command.d_angle_deg != 0.0;
-    if (!sent)
+    const auto is_sent = [](const ManualCommand& c) {
+        return c.d_speed != 0.0 || c.d_zones != 0.0 || c.d_angle_deg != 0.0;
+    };
+    if (std::none_of(by_group.begin(), by_group.end(), is_sent))
         return;
     ++state.commands_sent;
     const double hop_ms = def_.relay ? def_.relay->hop_latency_ms : 0.0;
@@ -158,7 +160,9 @@ void RadioLink::transmit(std::uint64_t tick, const ManualCommand& command, LinkS
             continue;
         const double unit = random_uniform({seed_, tick, i, RandomPurpose::link_jitter});
         const std::uint64_t delay = delay_ticks(def_.uplink, hops_[i] * hop_ms, unit);
-        state.in_flight.push_back({tick + delay, i, command});
+        const ManualCommand& command = by_group[by_group.size() == 1 ? 0 : group_of(i)];
+        if (is_sent(command))
+            state.in_flight.push_back({tick + delay, i, command});
     }
 }
 

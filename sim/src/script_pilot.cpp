@@ -20,9 +20,25 @@ double field_or_zero(const nlohmann::json& line, const char* key, std::size_t nu
     return line[key].get<double>();
 }
 
+// The group a line names: -1 for none (every group).
+int group_of(const nlohmann::json& line, const SwarmDef& swarm, const std::string& where) {
+    if (!line.contains("group"))
+        return -1;
+    const auto& name = line["group"];
+    const int index = name.is_string() ? group_index(swarm, name.get<std::string>()) : -1;
+    if (index < 0) {
+        std::string known;
+        for (int g = 0; g < group_count(swarm); ++g)
+            known += (g == 0 ? "" : ", ") + group_name(swarm, g);
+        throw std::invalid_argument(where + "group: names no group of the scenario (" + known +
+                                    "), got " + name.dump());
+    }
+    return index;
+}
+
 }  // namespace
 
-ScriptPilot::ScriptPilot(const std::string& jsonl_text) {
+ScriptPilot::ScriptPilot(const std::string& jsonl_text, const SwarmDef& swarm) {
     std::istringstream in(jsonl_text);
     std::string text;
     for (std::size_t number = 1; std::getline(in, text); ++number) {
@@ -34,7 +50,8 @@ ScriptPilot::ScriptPilot(const std::string& jsonl_text) {
             throw std::invalid_argument(where + "must be a JSON object");
         for (const auto& item : line.items()) {
             const auto& k = item.key();
-            if (k != "tick" && k != "d_speed" && k != "d_zones" && k != "d_angle_deg") {
+            if (k != "tick" && k != "d_speed" && k != "d_zones" && k != "d_angle_deg" &&
+                k != "group") {
                 throw std::invalid_argument(where + k + ": unknown key");
             }
         }
@@ -48,7 +65,8 @@ ScriptPilot::ScriptPilot(const std::string& jsonl_text) {
             throw std::invalid_argument(where + problem);
         }
         const auto tick = line["tick"].get<std::uint64_t>();
-        const auto [it, fresh] = commands_.try_emplace(tick, command);
+        auto& of_tick = commands_[tick];
+        const auto [it, fresh] = of_tick.try_emplace(group_of(line, swarm, where), command);
         if (!fresh)
             it->second = merge_commands(it->second, command);
     }
@@ -56,9 +74,19 @@ ScriptPilot::ScriptPilot(const std::string& jsonl_text) {
 
 std::optional<ManualCommand> ScriptPilot::command(const SwarmView& view) {
     const auto it = commands_.find(view.tick);
-    if (it == commands_.end())
+    if (it == commands_.end() || !it->second.contains(-1))
         return std::nullopt;
-    return it->second;
+    return it->second.at(-1);
+}
+
+std::vector<AddressedCommand> ScriptPilot::commands(const SwarmView& view) {
+    std::vector<AddressedCommand> out;
+    const auto it = commands_.find(view.tick);
+    if (it == commands_.end())
+        return out;
+    for (const auto& [group, command] : it->second)
+        out.push_back({command, group < 0 ? std::nullopt : std::optional<int>(group)});
+    return out;
 }
 
 }  // namespace sim

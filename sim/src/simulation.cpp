@@ -65,6 +65,40 @@ private:
     std::unordered_map<long long, std::vector<Vec2>> cells_;
 };
 
+// Where robot i, the k-th of `group`, starts: at its spawn point, or uniformly in its spawn box
+// clear of walls and of every robot placed before (robots are solid). The random keys are the
+// robot's index, so a swarm without groups spawns as it always did. `path` names the spawn in
+// errors.
+Vec2 spawn_spot(const World& world, const Scenario& scenario, std::uint32_t i,
+                const GroupDef& group, int k, const std::string& path, SpawnOccupancy& occupancy) {
+    const double radius = scenario.swarm.robot_radius;
+    if (!group.spawn_points.empty()) {
+        const Vec2& p = group.spawn_points[static_cast<std::size_t>(k)];
+        if (!world.is_free(p, radius) || occupancy.overlaps(p)) {
+            throw ScenarioError(path + ".points[" + std::to_string(k) + "]: robot " +
+                                std::to_string(i) + " would touch a wall or another robot there");
+        }
+        occupancy.add(p);
+        return p;
+    }
+    const Box& box = group.spawn;
+    // The attempt number takes the tick's place in the key: spawning precedes tick 0.
+    for (std::uint64_t attempt = 0; attempt < kSpawnAttempts; ++attempt) {
+        const RandomKey kx{scenario.seed, attempt, i, RandomPurpose::spawn_x};
+        const RandomKey ky{scenario.seed, attempt, i, RandomPurpose::spawn_y};
+        const Vec2 p(box.x0 + random_uniform(kx) * box.width(),
+                     box.y0 + random_uniform(ky) * box.height());
+        if (world.is_free(p, radius) && !occupancy.overlaps(p)) {
+            occupancy.add(p);
+            return p;
+        }
+    }
+    throw ScenarioError(path + ".box: no room for robot " + std::to_string(i) +
+                        " clear of walls and of the other robots (" +
+                        std::to_string(scenario.swarm.count) + " robots of radius " +
+                        std::to_string(radius) + " m)");
+}
+
 }  // namespace
 
 std::vector<int> pick_robots(std::uint64_t seed, int count, int k) {
@@ -108,6 +142,11 @@ Simulation::Simulation(Scenario scenario, SimulationOptions options)
     moved_to_.resize(n);
     wall_touch_.resize(n);
     began_wall_.resize(n);
+    sent_.resize(static_cast<std::size_t>(group_count(swarm)));
+    fixed_grids_ = !swarm.groups.empty();
+    if (fixed_grids_)
+        contacts_.fix_grid(scenario_.world.bounds);
+    unheard_.resize(sent_.size());
     if (scenario_.control.link) {
         link_.emplace(*scenario_.control.link, scenario_.dt, scenario_.seed);
         state_.link = RadioLink::initial_state(n);
@@ -128,64 +167,50 @@ void Simulation::update_reach() {
     link_->update_reach(world_, positions_, link_flags_);
 }
 
-void Simulation::transmit(const ManualCommand& command) {
+void Simulation::transmit() {
     const ControlDef& control = scenario_.control;
-    unheard_ = {control.lost_speed ? 0.0 : command.d_speed,
-                control.lost_zones ? 0.0 : command.d_zones, 0.0};
+    for (std::size_t g = 0; g < sent_.size(); ++g) {
+        unheard_[g] = {control.lost_speed ? 0.0 : sent_[g].d_speed,
+                       control.lost_zones ? 0.0 : sent_[g].d_zones, 0.0};
+    }
     if (!link_)
         return;
-    link_->transmit(state_.tick, command, state_.link, missed_);
+    link_->transmit(
+        state_.tick, sent_, [&](std::uint32_t i) { return state_.robots[i].group; }, state_.link,
+        missed_);
     link_->deliver(state_.tick, state_.link, heard_, arrived_);
-    if (unheard_.d_speed == 0.0 && unheard_.d_zones == 0.0)
-        return;
     for (std::size_t i = 0; i < heard_.size(); ++i) {
-        if (missed_[i])
-            heard_[i] = arrived_[i] ? merge_commands(heard_[i], unheard_) : unheard_;
+        const ManualCommand& unheard = unheard_[state_.robots[i].group];
+        if (missed_[i] && (unheard.d_speed != 0.0 || unheard.d_zones != 0.0))
+            heard_[i] = arrived_[i] ? merge_commands(heard_[i], unheard) : unheard;
     }
 }
 
 void Simulation::spawn() {
     const SwarmDef& swarm = scenario_.swarm;
-    const Box& box = swarm.spawn;
+    // Without groups, one of every robot spawned as the swarm says.
+    const std::vector<GroupDef> groups =
+        swarm.groups.empty() ? std::vector<GroupDef>{{"all", swarm.count, swarm.spawn,
+                                                      swarm.spawn_points, swarm.heading_deg}}
+                             : swarm.groups;
     SpawnOccupancy occupancy(swarm.robot_radius);
     state_.robots.resize(static_cast<std::size_t>(swarm.count));
-    for (std::uint32_t i = 0; i < state_.robots.size(); ++i) {
-        // The attempt number takes the tick's place in the key: spawning precedes tick 0.
-        // Robots are solid: a spot must be clear of walls and of every robot placed before.
-        std::optional<Vec2> free_spot;
-        if (!swarm.spawn_points.empty()) {
-            const Vec2& p = swarm.spawn_points[i];
-            if (!world_.is_free(p, swarm.robot_radius) || occupancy.overlaps(p)) {
-                throw ScenarioError("swarm.spawn.points[" + std::to_string(i) + "]: robot " +
-                                    std::to_string(i) +
-                                    " would touch a wall or another robot there");
-            }
-            free_spot = p;
+    std::uint32_t i = 0;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        const std::string path =
+            swarm.groups.empty() ? "swarm.spawn" : "swarm.groups[" + std::to_string(g) + "].spawn";
+        for (int k = 0; k < groups[g].count; ++k, ++i) {
+            RobotState& robot = state_.robots[i];
+            robot.position = spawn_spot(world_, scenario_, i, groups[g], k, path, occupancy);
+            robot.heading = groups[g].heading_deg
+                                ? wrap_angle(deg_to_rad(*groups[g].heading_deg))
+                                : wrap_angle(2.0 * std::numbers::pi *
+                                             random_uniform({scenario_.seed, 0, i,
+                                                             RandomPurpose::spawn_heading}));
+            robot.speed = swarm.speed;
+            robot.zone_scale = 1.0;
+            robot.group = static_cast<std::uint16_t>(g);
         }
-        for (std::uint64_t attempt = 0; attempt < kSpawnAttempts && !free_spot; ++attempt) {
-            const RandomKey kx{scenario_.seed, attempt, i, RandomPurpose::spawn_x};
-            const RandomKey ky{scenario_.seed, attempt, i, RandomPurpose::spawn_y};
-            const Vec2 p(box.x0 + random_uniform(kx) * box.width(),
-                         box.y0 + random_uniform(ky) * box.height());
-            if (world_.is_free(p, swarm.robot_radius) && !occupancy.overlaps(p))
-                free_spot = p;
-        }
-        if (!free_spot) {
-            throw ScenarioError("swarm.spawn.box: no room for robot " + std::to_string(i) +
-                                " clear of walls and of the other robots (" +
-                                std::to_string(swarm.count) + " robots of radius " +
-                                std::to_string(swarm.robot_radius) + " m)");
-        }
-        occupancy.add(*free_spot);
-        RobotState& robot = state_.robots[i];
-        robot.position = *free_spot;
-        robot.heading =
-            swarm.heading_deg
-                ? wrap_angle(deg_to_rad(*swarm.heading_deg))
-                : wrap_angle(2.0 * std::numbers::pi *
-                             random_uniform({scenario_.seed, 0, i, RandomPurpose::spawn_heading}));
-        robot.speed = swarm.speed;
-        robot.zone_scale = 1.0;
     }
     for (int robot : scenario_.control.failed_links) {
         state_.robots[static_cast<std::size_t>(robot)].link_up = false;
@@ -245,7 +270,7 @@ void Simulation::sense(std::size_t q, ZoneSums& sums, Perceived& perceived) cons
     sums.add_in_range({perceived.offsets.data(), n}, {perceived.directions.data(), n});
 }
 
-void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand& command) {
+void Simulation::decide(std::size_t begin, std::size_t end) {
     const SwarmDef& swarm = scenario_.swarm;
     Perceived perceived;
     // In slot order, reading the slot copies, so that consecutive robots read the same
@@ -281,6 +306,7 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
         // Eq. 10 weighs the operator's wish against the swarm's, so it acts only on a tick with
         // an angle command that reaches the robot; otherwise the swarm steers alone (eq. 5). The
         // turning rate bounds the result too: no command turns a robot faster than it can.
+        const ManualCommand& command = sent_[state_.robots[i].group];
         const double d_angle = link_               ? deg_to_rad(heard_[i].d_angle_deg)
                                : slots_.link_up[q] ? deg_to_rad(command.d_angle_deg)
                                                    : 0.0;
@@ -293,12 +319,14 @@ void Simulation::decide(std::size_t begin, std::size_t end, const ManualCommand&
     }
 }
 
-void Simulation::act(std::size_t begin, std::size_t end, const ManualCommand& command) {
+void Simulation::act(std::size_t begin, std::size_t end) {
     const SwarmDef& swarm = scenario_.swarm;
     for (std::size_t i = begin; i < end; ++i) {
         RobotState& robot = state_.robots[i];
         robot.heading = wrap_angle(robot.heading + decisions_[i].alpha);
-        const ManualCommand& heard = link_ ? heard_[i] : robot.link_up ? command : unheard_;
+        const ManualCommand& heard = link_           ? heard_[i]
+                                     : robot.link_up ? sent_[robot.group]
+                                                     : unheard_[robot.group];
         if (heard.d_speed != 0.0) {
             robot.speed = std::clamp(robot.speed * (1.0 + heard.d_speed), swarm.min_speed,
                                      swarm.max_speed);  // eq. 6
@@ -331,6 +359,26 @@ void Simulation::settle(std::size_t begin, std::size_t end) {
 }
 
 void Simulation::step(const ManualCommand& command) {
+    const AddressedCommand everyone{command, std::nullopt};
+    step(std::span(&everyone, 1));
+}
+
+void Simulation::step(std::span<const AddressedCommand> commands) {
+    // A group's first command is taken as it is: merging it with nothing would round it.
+    std::fill(sent_.begin(), sent_.end(), ManualCommand{});
+    given_.assign(sent_.size(), 0);
+    for (const AddressedCommand& c : commands) {
+        const auto take = [&](std::size_t g) {
+            sent_[g] = given_[g] ? merge_commands(sent_[g], c.command) : c.command;
+            given_[g] = 1;
+        };
+        if (c.group) {
+            take(static_cast<std::size_t>(*c.group));
+            continue;
+        }
+        for (std::size_t g = 0; g < sent_.size(); ++g)
+            take(g);
+    }
     const std::size_t n = state_.robots.size();
     double scale = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -339,8 +387,12 @@ void Simulation::step(const ManualCommand& command) {
     }
     if (options_.search == NeighborSearch::grid) {
         // Over the swarm's extent, not the world's: a small swarm in a huge world stays cheap.
-        const double cell = scale * scenario_.swarm.zones.zoa;
-        Box extent = bounding_box(positions_);
+        // With groups, over the world with the largest cell the zones can need: the order in
+        // which a robot's neighbours are summed then depends on its neighbourhood alone, so a
+        // command to one group never changes another group's bits from afar.
+        const double cell =
+            (fixed_grids_ ? scenario_.swarm.zone_scale_max : scale) * scenario_.swarm.zones.zoa;
+        Box extent = fixed_grids_ ? scenario_.world.bounds : bounding_box(positions_);
         extent.x1 = std::max(extent.x1, extent.x0 + cell);
         extent.y1 = std::max(extent.y1, extent.y0 + cell);
         grid_.rebuild(positions_, extent, cell, options_.parallel_for);
@@ -351,10 +403,10 @@ void Simulation::step(const ManualCommand& command) {
         std::iota(slots_.robot.begin(), slots_.robot.end(), 0u);
     }
     slots_.gather(state_.robots, directions_, options_.parallel_for);
-    transmit(command);
+    transmit();
     const ParallelFor& parallel = options_.parallel_for;
-    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e, command); });
-    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e, command); });
+    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { decide(b, e); });
+    run_ranges(parallel, n, [&](std::size_t b, std::size_t e) { act(b, e); });
     if (options_.solid_robots) {
         state_.contacts.robot += contacts_.resolve(world_, scenario_.swarm.robot_radius, positions_,
                                                    moved_to_, parallel);
@@ -389,7 +441,9 @@ bool Simulation::set_link_conditions(const LinkConditions& conditions) {
 
 bool Simulation::restore(const SimulationState& state) {
     if (state.robots.size() != state_.robots.size() ||
-        state.link.bursting.size() != state_.link.bursting.size())
+        state.link.bursting.size() != state_.link.bursting.size() ||
+        std::any_of(state.robots.begin(), state.robots.end(),
+                    [&](const RobotState& r) { return r.group >= sent_.size(); }))
         return false;
     state_ = state;
     refresh_directions();
@@ -407,6 +461,8 @@ std::uint64_t Simulation::state_hash() const {
         h.add(r.speed);
         h.add(r.zone_scale);
         h.add(static_cast<std::uint8_t>(r.link_up | r.touching_wall << 1 | r.touching_robot << 2));
+        if (r.group != 0)
+            h.add(r.group);
     }
     h.add(state_.contacts.wall);
     h.add(state_.contacts.robot);

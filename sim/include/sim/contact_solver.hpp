@@ -12,6 +12,7 @@
 // result is what the full pass would compute again: the outcome is the same, bit for bit.
 #include <compare>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -42,6 +43,11 @@ public:
     // touching now and not at the start of the tick, each pair counted once.
     std::uint64_t resolve(const World& world, double radius, std::span<const Vec2> before,
                           std::span<Vec2> positions, const ParallelFor& parallel_for);
+
+    // Indexes robots over `bounds` (m, holding every robot) with a cell that depends on the
+    // robot count alone, instead of over the robots' extent: a robot's candidates are then
+    // visited in an order that robots far from it cannot change (a swarm with groups).
+    void fix_grid(const Box& bounds) { fixed_bounds_ = bounds; }
 
     // After resolve(), per robot: 1 when it touches another robot.
     std::span<const std::uint8_t> touching() const { return touching_; }
@@ -86,6 +92,7 @@ private:
     std::int64_t overlapping_count_ = 0;              // robots whose overlapping_ flag is set
     Box robots_box_;  // the bounding box of the positions the grid was built over
     std::vector<std::uint8_t> listed_;
+    std::optional<Box> fixed_bounds_;
 };
 
 }  // namespace sim

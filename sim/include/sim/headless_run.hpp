@@ -44,6 +44,13 @@ public:
     virtual ~Pilot() = default;
     // Called once per tick; what it returns is broadcast and applied in the next step.
     virtual std::optional<ManualCommand> command(const SwarmView& view) = 0;
+    // The same, for a pilot that addresses groups (sim/scenario.hpp): by default command(),
+    // to every group.
+    virtual std::vector<AddressedCommand> commands(const SwarmView& view) {
+        const auto c = command(view);
+        return c ? std::vector<AddressedCommand>{{*c, std::nullopt}}
+                 : std::vector<AddressedCommand>{};
+    }
 };
 
 struct RunLimits {

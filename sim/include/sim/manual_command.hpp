@@ -1,6 +1,7 @@
 #pragma once
 // The operator's broadcast (paper section III-A, ARCHITECTURE.md section 2): speed and zone radii
 // as fractional changes (eq. 6-9), heading as a relative angle that eq. 10 weighs by mu.
+#include <optional>
 #include <string>
 
 namespace sim {
@@ -12,6 +13,13 @@ struct ManualCommand {
 };
 
 inline constexpr double kMaxCommandAngleDeg = 45.0;
+
+// A command for the robots of one group (an index into the scenario's groups, sim/scenario.hpp),
+// or, without a group, for every group.
+struct AddressedCommand {
+    ManualCommand command;
+    std::optional<int> group;
+};
 
 // "" when the command is acceptable, else what is wrong with which field, e.g.
 // "d_angle_deg: must be within [-45, 45], got 50". Nothing is ever clamped into range.

@@ -7,6 +7,7 @@
 // Everything is drawn from the scenario's seed, keyed by tick and robot (sim/random.hpp), so a
 // replay loses and delays exactly the packets the run did.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -107,10 +108,14 @@ public:
                       std::span<const std::uint8_t> link_up);
     std::span<const int> hops() const { return hops_; }
 
-    // Sends `command` on `tick` to every robot: draws each one's loss and delay, queues what
-    // survives; `missed[i]` is set for a robot that will never get it. Then takes from the queue
-    // every packet that acts on `tick`: `arrived[i]` set, `heard[i]` their merge.
-    void transmit(std::uint64_t tick, const ManualCommand& command, LinkState& state,
+    // Broadcasts `tick`'s commands, `by_group[g]` for the robots of group g (`group_of(i)`), as
+    // one packet that every robot may hear: draws each one's loss and delay, queues what survives
+    // for a robot whose group was sent something; `missed[i]` is set for a robot that will never
+    // get it. Nothing is sent (and nothing drawn) on a tick without a command. Then deliver()
+    // takes from the queue every packet that acts on `tick`: `arrived[i]` set, `heard[i]` their
+    // merge.
+    void transmit(std::uint64_t tick, std::span<const ManualCommand> by_group,
+                  const std::function<std::size_t(std::uint32_t)>& group_of, LinkState& state,
                   std::vector<std::uint8_t>& missed) const;
     void deliver(std::uint64_t tick, LinkState& state, std::vector<ManualCommand>& heard,
                  std::vector<std::uint8_t>& arrived) const;

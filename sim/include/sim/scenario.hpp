@@ -23,6 +23,19 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// A group of the swarm (swarm.groups, sim/scenarios/README.md): robots that a command addresses
+// together. Robots are numbered group by group, in the order listed; the model is the same inside
+// and across groups (they see, repel and align with one another), only commands tell them apart.
+struct GroupDef {
+    std::string name;                        // 1-32 of a-z, 0-9, '_', '-'
+    int count = 0;                           // robots, >= 1
+    Box spawn;                               // robots start uniformly at random in this box
+    std::vector<Vec2> spawn_points;          // or here, one a robot, when not empty
+    std::optional<double> heading_deg = 90;  // start heading; nullopt: uniformly random
+};
+
+inline constexpr int kMaxGroups = 32;
+
 struct SwarmDef {
     int count = 10;  // robots, 1 .. 1,000,000
     Box spawn;       // robots start uniformly at random in this box
@@ -41,7 +54,16 @@ struct SwarmDef {
     double fov_deg = 360;                    // field of view, (0, 360]; the rest is blind, behind
     double noise_rad = 0.0;                  // s.d. of the rotational noise per tick, radians, >= 0
     Combination combine = Combination::paper;  // "paper" (eq. 4) or "couzin" (validation)
+    // The groups, when the scenario has them (1 .. kMaxGroups; their counts add up to `count`);
+    // empty: one group, "all", of every robot, spawned as above.
+    std::vector<GroupDef> groups;
 };
+
+// How many groups the swarm has (>= 1), and the name of group `index` ("all" without groups).
+int group_count(const SwarmDef& swarm);
+std::string group_name(const SwarmDef& swarm, int index);
+// The index of the group called `name`, or -1.
+int group_index(const SwarmDef& swarm, const std::string& name);
 
 // Which manual channels a robot with its link down loses: by default all three (a dead radio
 // loses everything); `control.lost_channels: ["angle"]` is the paper's literal reading, where a

@@ -33,6 +33,7 @@ struct RobotState {
     bool link_up = true;    // receives the operator's broadcast
     bool touching_wall = false;
     bool touching_robot = false;  // another robot's disc within kTouchMargin_m
+    std::uint16_t group = 0;      // its group: an index into the scenario's swarm.groups
 };
 
 // What phase 1 decided for a robot in the last tick (for metrics, plots and frames).
@@ -96,7 +97,12 @@ public:
     // Advances one tick; `command` is what the operator sends this tick: without a link model
     // the robots with a working link hear it now, with one each robot hears it when and if the
     // radio delivers it (sim/radio_link.hpp). The command must have passed validate_command().
+    // It goes to every group.
     void step(const ManualCommand& command = {});
+    // The same, with commands addressed to groups: a robot obeys what was sent to its group and
+    // to every group (merged, as two commands within a tick are), and nothing else. Each group
+    // index is < group_count(scenario().swarm).
+    void step(std::span<const AddressedCommand> commands);
 
     std::uint64_t tick() const { return state_.tick; }
     double time() const { return static_cast<double>(state_.tick) * scenario_.dt; }
@@ -123,19 +129,22 @@ public:
 
     const SimulationState& state() const { return state_; }
     // Resumes from a state taken from a simulation of the same scenario; false (and nothing
-    // changes) when the robot count differs.
+    // changes) when the robot count differs or a robot's group is not the scenario's.
     bool restore(const SimulationState& state);
 
-    // 64-bit FNV-1a over the whole state (tick, every robot's every field, contact counts).
+    // 64-bit FNV-1a over the whole state (tick, every robot's every field, contact counts); a
+    // robot's group only when it is not the first, so hashes of runs without groups stay as
+    // they were.
     std::uint64_t state_hash() const;
 
 private:
     void spawn();
     void refresh_directions();
-    void decide(std::size_t begin, std::size_t end, const ManualCommand& command);
-    void act(std::size_t begin, std::size_t end, const ManualCommand& command);
-    // Sends this tick's command over the link model and works out what each robot hears now.
-    void transmit(const ManualCommand& command);
+    void decide(std::size_t begin, std::size_t end);
+    void act(std::size_t begin, std::size_t end);
+    // Sends this tick's commands (sent_) over the link model and works out what each robot hears
+    // now.
+    void transmit();
     void update_reach();
     void record_contacts_begun();
     // Takes the positions the contact solver left, and the contact flags.
@@ -175,7 +184,10 @@ private:
     std::optional<RadioLink> link_;
     std::vector<ManualCommand> heard_;  // with a link model: what each robot hears this tick
     std::vector<std::uint8_t> arrived_, missed_, link_flags_;
-    ManualCommand unheard_;  // the part of this tick's command that a robot out of touch obeys
+    // This tick's command for each group, and the part of it that a robot out of touch obeys.
+    std::vector<ManualCommand> sent_, unheard_;
+    std::vector<std::uint8_t> given_;  // whether sent_[g] holds a command this tick
+    bool fixed_grids_ = false;         // the neighbour grids over the world (with groups)
     double max_turn_ = 0;
     double cos_half_fov_ = -1;
 };

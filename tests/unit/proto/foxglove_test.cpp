@@ -110,7 +110,7 @@ TEST(Foxglove, TheCommandPayloadIsValidatedLikeANativeCommand) {
 
 TEST(Foxglove, TheRobotsCloudHoldsEveryRobotAtFloat32Precision) {
     sim::Simulation simulation(small_scenario());
-    simulation.step({});
+    simulation.step();
     simulation.set_link(4, false);
     std::string points;
     fg::pack_robot_points(simulation, points);
