@@ -89,8 +89,9 @@ std::int64_t Recorder::begin_session(const SessionStart& start) {
 }
 
 void Recorder::command(std::int64_t session, std::uint64_t tick, std::int64_t seq,
-                       const std::string& client, const sim::ManualCommand& c) {
-    enqueue({session, Command{tick, seq, client, c}});
+                       const std::string& client, const sim::ManualCommand& c,
+                       const std::optional<std::string>& group) {
+    enqueue({session, Command{tick, seq, client, c, group}});
 }
 
 void Recorder::link_change(std::int64_t session, std::uint64_t tick, LinkChange change) {
@@ -284,7 +285,7 @@ std::map<std::int64_t, std::uint64_t> Recorder::write_batch(Database& database,
                     "tick_hz, started_at, robots, model) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     Statement command(database,
                       "INSERT INTO commands (session_id, tick, seq, client, d_speed, d_zones, "
-                      "d_angle_deg) VALUES (?, ?, ?, ?, ?, ?, ?)");
+                      "d_angle_deg, group_name) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     Statement event(database,
                     "INSERT INTO events (session_id, tick, kind, payload) VALUES (?, ?, ?, ?)");
     Statement hash(database,
@@ -324,8 +325,12 @@ std::map<std::int64_t, std::uint64_t> Recorder::write_batch(Database& database,
                         .bind(4, c.client)
                         .bind(5, c.command.d_speed)
                         .bind(6, c.command.d_zones)
-                        .bind(7, c.command.d_angle_deg)
-                        .run();
+                        .bind(7, c.command.d_angle_deg);
+                    if (c.group)
+                        command.bind(8, *c.group);
+                    else
+                        command.bind_null(8);
+                    command.run();
                 },
                 [&](const Links& l) {
                     write_event(id, l.tick, "links", link_change_payload(l.change));

@@ -61,7 +61,7 @@ bool ReplayCursor::step() {
         return false;
     apply_link_changes(tick());
     apply_link_conditions(tick());
-    simulation_->step(command_for(tick() + 1));
+    simulation_->step(commands_for(tick() + 1).addressed());
     check_hash();
     return true;
 }
@@ -118,14 +118,25 @@ void ReplayCursor::restore_link_conditions(std::uint64_t tick) {
     simulation_->set_link_conditions(conditions);
 }
 
-sim::ManualCommand ReplayCursor::command_for(std::uint64_t tick) const {
-    // Merged in the order they arrived, as the mission merged them.
-    sim::ManualCommand merged;
+sim::TickCommands ReplayCursor::commands_for(std::uint64_t tick) const {
+    // Merged per group in the order they arrived, as the mission merged them. A group the
+    // scenario does not have was never accepted live: such a row cannot replay.
+    sim::TickCommands merged;
     const auto first =
         std::lower_bound(log_.commands.begin(), log_.commands.end(), tick,
                          [](const RecordedCommand& c, std::uint64_t t) { return c.tick < t; });
-    for (auto it = first; it != log_.commands.end() && it->tick == tick; ++it)
-        merged = sim::merge_commands(merged, it->command);
+    for (auto it = first; it != log_.commands.end() && it->tick == tick; ++it) {
+        std::optional<int> group;
+        if (it->group) {
+            const int index = sim::group_index(scenario_.swarm, *it->group);
+            if (index < 0)
+                throw std::runtime_error("session " + std::to_string(log_.session.id) +
+                                         ": a command at tick " + std::to_string(tick) +
+                                         " names no group of its scenario: " + *it->group);
+            group = index;
+        }
+        merged.add(it->command, group);
+    }
     return merged;
 }
 

@@ -8,7 +8,7 @@ namespace {
 
 // Migration k takes a database from version k to k + 1. Never edit one that has shipped: add a
 // new one, and say in it why (a change that breaks replay of old recordings must say so here).
-constexpr std::array<const char*, 4> kMigrations = {
+constexpr std::array<const char*, 5> kMigrations = {
     // 0 -> 1: the first schema.
     R"sql(
     CREATE TABLE sessions (
@@ -128,6 +128,11 @@ constexpr std::array<const char*, 4> kMigrations = {
         answered_at    TEXT    NOT NULL,
         PRIMARY KEY (participant_id, scope, questionnaire, item)
     );
+    )sql",
+    // 4 -> 5: shared control (swarm.groups): the group a command was addressed to, NULL for every
+    // group (as every command before it was). Replay of older recordings is unchanged.
+    R"sql(
+    ALTER TABLE commands ADD COLUMN group_name TEXT;
     )sql",
 };
 

@@ -111,14 +111,16 @@ std::optional<SessionLog> SessionStore::load(std::int64_t id) {
     SessionLog log;
     log.session = std::move(*session);
     Statement commands(database_,
-                       "SELECT tick, seq, client, d_speed, d_zones, d_angle_deg FROM commands "
-                       "WHERE session_id = ? ORDER BY tick, rowid");
+                       "SELECT tick, seq, client, d_speed, d_zones, d_angle_deg, group_name "
+                       "FROM commands WHERE session_id = ? ORDER BY tick, rowid");
     commands.bind(1, id);
     while (commands.step()) {
-        log.commands.push_back({static_cast<std::uint64_t>(commands.int64(0)),
-                                commands.int64(1),
-                                commands.text(2),
-                                {commands.real(3), commands.real(4), commands.real(5)}});
+        log.commands.push_back(
+            {static_cast<std::uint64_t>(commands.int64(0)),
+             commands.int64(1),
+             commands.text(2),
+             {commands.real(3), commands.real(4), commands.real(5)},
+             commands.is_null(6) ? std::nullopt : std::optional<std::string>(commands.text(6))});
     }
     Statement events(database_,
                      "SELECT tick, kind, payload FROM events WHERE session_id = ? "

@@ -8,6 +8,7 @@
 #include "proto/messages.hpp"
 #include "sim/json_fields.hpp"
 #include "sim/metrics.hpp"
+#include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 
 namespace proto::foxglove {
@@ -344,7 +345,7 @@ std::string command_message(std::uint64_t tick, std::int64_t seq, std::string_vi
         .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-std::variant<sim::ManualCommand, std::string> parse_command_payload(std::string_view payload) {
+std::variant<Command, std::string> parse_command_payload(std::string_view payload) {
     if (payload.size() > kMaxTextMessageBytes) {
         return "/swarm/command: " + std::to_string(payload.size()) + " bytes, over the limit of " +
                std::to_string(kMaxTextMessageBytes);
@@ -356,17 +357,23 @@ std::variant<sim::ManualCommand, std::string> parse_command_payload(std::string_
         return std::string("/swarm/command: must be a JSON object");
     try {
         sim::JsonFields f(j, "/swarm/command", "field");
-        sim::ManualCommand c;
+        Command teleop;
+        sim::ManualCommand& c = teleop.command;
         if (f.has("d_angle_deg"))
             c.d_angle_deg = f.number("d_angle_deg");
         if (f.has("d_speed"))
             c.d_speed = f.number("d_speed");
         if (f.has("d_zones"))
             c.d_zones = f.number("d_zones");
+        if (f.has("group")) {
+            teleop.group = f.string("group", 64);
+            if (!sim::valid_group_name(*teleop.group))
+                return std::string("/swarm/command.group: must be 1-32 of a-z, 0-9, '_' and '-'");
+        }
         f.finish();
         if (auto problem = sim::validate_command(c); !problem.empty())
             return "/swarm/command." + problem;
-        return c;
+        return teleop;
     } catch (const sim::JsonFieldError& e) {
         return e.text();
     }

@@ -6,6 +6,7 @@
 
 #include "json_text.hpp"
 #include "sim/json_fields.hpp"
+#include "sim/scenario.hpp"
 
 namespace proto {
 
@@ -117,6 +118,12 @@ Command parse_command(Fields& f) {
         c.command.d_zones = f.number("d_zones");
     if (f.has("d_angle_deg"))
         c.command.d_angle_deg = f.number("d_angle_deg");
+    if (f.has("group")) {
+        c.group = f.string("group", 64);
+        if (!sim::valid_group_name(*c.group))
+            fail(ErrorCode::bad_value, "command.group: must be 1-32 of a-z, 0-9, '_' and '-'",
+                 c.seq);
+    }
     f.finish();
     if (auto problem = sim::validate_command(c.command); !problem.empty()) {
         fail(ErrorCode::bad_value, "command." + problem, c.seq);
@@ -356,6 +363,8 @@ std::string encode_client_message(const ClientMessage& message) {
                      {"d_speed", number(m.command.d_speed)},
                      {"d_zones", number(m.command.d_zones)},
                      {"d_angle_deg", number(m.command.d_angle_deg)}};
+                if (m.group)
+                    j["group"] = *m.group;
             } else if constexpr (std::is_same_v<T, TakeControl>) {
                 j["type"] = "take_control";
             } else if constexpr (std::is_same_v<T, ReleaseControl>) {

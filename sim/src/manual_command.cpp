@@ -40,4 +40,23 @@ ManualCommand merge_commands(const ManualCommand& first, const ManualCommand& se
             first.d_angle_deg + second.d_angle_deg};
 }
 
+void TickCommands::add(const ManualCommand& command, std::optional<int> group) {
+    ManualCommand& merged = by_address_[group.value_or(-1)];
+    merged = merge_commands(merged, command);
+}
+
+ManualCommand TickCommands::for_group(int group) const {
+    const auto all = by_address_.find(-1), own = by_address_.find(group);
+    if (all == by_address_.end())
+        return own == by_address_.end() ? ManualCommand{} : own->second;
+    return own == by_address_.end() ? all->second : merge_commands(all->second, own->second);
+}
+
+std::vector<AddressedCommand> TickCommands::addressed() const {
+    std::vector<AddressedCommand> out;
+    for (const auto& [address, command] : by_address_)
+        out.push_back({command, address < 0 ? std::nullopt : std::optional<int>(address)});
+    return out;
+}
+
 }  // namespace sim

@@ -28,8 +28,8 @@ int group_of(const nlohmann::json& line, const SwarmDef& swarm, const std::strin
     const int index = name.is_string() ? group_index(swarm, name.get<std::string>()) : -1;
     if (index < 0) {
         std::string known;
-        for (int g = 0; g < group_count(swarm); ++g)
-            known += (g == 0 ? "" : ", ") + group_name(swarm, g);
+        for (const auto& g : group_names(swarm))
+            known += (known.empty() ? "" : ", ") + g;
         throw std::invalid_argument(where + "group: names no group of the scenario (" + known +
                                     "), got " + name.dump());
     }

@@ -92,8 +92,10 @@ public:
     // All thread-safe and quick. `tick` is the mission's tick: for a command the tick it acts on
     // (the step that produces it), for the others the tick when it happened.
     std::int64_t begin_session(const SessionStart& start);  // the new session's id, at once
+    // `group`: the group the command was addressed to, none for every group.
     void command(std::int64_t session, std::uint64_t tick, std::int64_t seq,
-                 const std::string& client, const sim::ManualCommand& command);
+                 const std::string& client, const sim::ManualCommand& command,
+                 const std::optional<std::string>& group = std::nullopt);
     void link_change(std::int64_t session, std::uint64_t tick, LinkChange change);
     void mission_action(std::int64_t session, std::uint64_t tick, MissionAction action,
                         std::int64_t by);
@@ -120,6 +122,7 @@ private:
         std::int64_t seq;
         std::string client;
         sim::ManualCommand command;
+        std::optional<std::string> group;
     };
     struct Links {
         std::uint64_t tick;

@@ -54,7 +54,7 @@ private:
     // After a restore at `tick`: the conditions in force then (the last change before it, else
     // the scenario's).
     void restore_link_conditions(std::uint64_t tick);
-    sim::ManualCommand command_for(std::uint64_t tick) const;
+    sim::TickCommands commands_for(std::uint64_t tick) const;
     void check_hash();
 
     SessionLog log_;

@@ -32,6 +32,7 @@ struct RecordedCommand {
     std::int64_t seq = 0;
     std::string client;
     sim::ManualCommand command;
+    std::optional<std::string> group;  // the group it was addressed to; none: every group
 };
 
 // Every event row as stored, for the review and the replay's viewers (recorded_inputs.hpp).

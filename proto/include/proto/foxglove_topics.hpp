@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "proto/foxglove_protocol.hpp"
+#include "proto/messages.hpp"
 #include "sim/manual_command.hpp"
 #include "sim/scenario.hpp"
 
@@ -88,8 +89,9 @@ std::string command_message(std::uint64_t tick, std::int64_t seq, std::string_vi
 
 // --- /swarm/command (published by an operator) -------------------------------------------------
 
-// {"d_angle_deg": deg, "d_speed": fraction, "d_zones": fraction}, each optional (0), nothing
-// else; validated like the native `command` message. Never throws: a string says what is wrong.
-std::variant<sim::ManualCommand, std::string> parse_command_payload(std::string_view payload);
+// {"d_angle_deg": deg, "d_speed": fraction, "d_zones": fraction, "group": name}, each optional
+// (0; no group: every group the operator pilots), nothing else; validated like the native
+// `command` message (seq left 0). Never throws: a string says what is wrong.
+std::variant<Command, std::string> parse_command_payload(std::string_view payload);
 
 }  // namespace proto::foxglove

@@ -43,6 +43,9 @@ struct Hello {
 struct Command {
     std::int64_t seq = 0;
     sim::ManualCommand command;
+    // The group it is meant for (a name of the scenario's swarm.groups); none: every group the
+    // sender pilots.
+    std::optional<std::string> group;
 };
 struct TakeControl {};
 struct ReleaseControl {};

@@ -256,7 +256,9 @@ private:
         auto parsed = fg::parse_command_payload(m.payload);
         if (auto* problem = std::get_if<std::string>(&parsed))
             return refuse(proto::ErrorCode::bad_value, *problem);
-        setup_.mission->teleop(id(), {++commands_sent_, std::get<sim::ManualCommand>(parsed)});
+        proto::Command command = std::get<proto::Command>(parsed);
+        command.seq = ++commands_sent_;
+        setup_.mission->teleop(id(), std::move(command));
     }
 
     void on(const fg::Unsupported& u) {

@@ -152,7 +152,7 @@ void Mission::Impl::record(const RecordedRow& row) {
         [&](const auto& r) {
             using Row = std::decay_t<decltype(r)>;
             if constexpr (std::is_same_v<Row, CommandRow>)
-                recorder->command(session, r.tick, r.seq, r.client, r.command);
+                recorder->command(session, r.tick, r.seq, r.client, r.command, r.group);
             else if constexpr (std::is_same_v<Row, LinkChangeRow>)
                 recorder->link_change(session, r.tick, r.change);
             else if constexpr (std::is_same_v<Row, ActionRow>)

@@ -131,7 +131,7 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
         if (schedule_times.late(began))
             ticks_late.fetch_add(1, std::memory_order_relaxed);
         schedule_times.catch_up(began);
-        simulation->step(steering.pending);
+        simulation->step(steering.pending.addressed());
         steering.pending = {};
         record_tick();
         ticks.fetch_add(1, std::memory_order_relaxed);
@@ -439,9 +439,12 @@ struct Mission::Impl : std::enable_shared_from_this<Impl> {
 
     MissionFacts facts() const {
         const sim::RadioLink* radio = simulation->radio();
-        return {simulation->tick(), simulation->robots().size(),
+        return {simulation->tick(),
+                simulation->robots().size(),
                 radio ? std::optional(radio->conditions()) : std::nullopt,
-                config.scenario.world.bounds, config.trial.has_value()};
+                config.scenario.world.bounds,
+                config.trial.has_value(),
+                sim::group_names(config.scenario.swarm)};
     }
 
     // The outcome of a member's message, in the order mission_rules.hpp gives (mission.cpp).

@@ -1,6 +1,7 @@
 // The command rules of a live mission, one per message (mission_rules.hpp).
 #include "live/missions/mission_rules.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace server {
@@ -23,19 +24,37 @@ public:
     void on(const proto::Command& c) {
         if (!require_pilot("command", c.seq))
             return;
-        const sim::ManualCommand merged = sim::merge_commands(state_.pending, c.command);
-        if (const auto problem = sim::validate_command(merged); !problem.empty()) {
-            refuse(proto::ErrorCode::bad_value,
-                   "command: together with the commands already taken for tick " +
-                       std::to_string(facts_.tick + 1) + ", " + problem,
-                   c.seq);
-            return;
+        std::optional<int> group;
+        if (c.group) {
+            const auto named = std::find(facts_.groups.begin(), facts_.groups.end(), *c.group);
+            if (named == facts_.groups.end()) {
+                std::string known;
+                for (const auto& g : facts_.groups)
+                    known += (known.empty() ? "" : ", ") + g;
+                refuse(proto::ErrorCode::bad_value,
+                       "command.group: names no group of this mission (" + known + ")", c.seq);
+                return;
+            }
+            group = static_cast<int>(named - facts_.groups.begin());
+        }
+        sim::TickCommands merged = state_.pending;
+        merged.add(c.command, group);
+        for (int g = 0; g < static_cast<int>(facts_.groups.size()); ++g) {
+            if (const auto problem = sim::validate_command(merged.for_group(g)); !problem.empty()) {
+                refuse(proto::ErrorCode::bad_value,
+                       "command: together with the commands already taken for tick " +
+                           std::to_string(facts_.tick + 1) +
+                           (facts_.groups.size() > 1 ? " to group " + facts_.groups[g] : "") +
+                           ", " + problem,
+                       c.seq);
+                return;
+            }
         }
         state_.pending = merged;
         out_.rows.emplace_back(
             std::in_place_type<CommandRow>,
             CommandRow{facts_.tick + 1, c.seq, std::to_string(sender_.id) + " " + sender_.name,
-                       c.command});
+                       c.command, c.group});
         out_.command_accepted = true;
         reply(proto::make_ack(c.seq, facts_.tick + 1));
     }

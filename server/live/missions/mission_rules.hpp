@@ -23,7 +23,7 @@ namespace server {
 // What the rules keep between messages.
 struct SteeringState {
     PilotSeat seat;
-    sim::ManualCommand pending;  // what the next tick applies
+    sim::TickCommands pending;  // what the next tick applies
     bool paused = false;
 };
 
@@ -35,6 +35,7 @@ struct MissionFacts {
     sim::Box world;                           // m, the scenario's bounds
     // A study's trial: it runs to its end rule, so no one pauses, resets or changes its links.
     bool study_trial = false;
+    std::vector<std::string> groups = {"all"};  // the swarm's groups, by index
 };
 
 // Who sent the message.
@@ -50,6 +51,7 @@ struct CommandRow {
     std::int64_t seq = 0;
     std::string client;  // "<id> <name>"
     sim::ManualCommand command;
+    std::optional<std::string> group;  // none: every group
 };
 struct LinkChangeRow {
     std::uint64_t tick = 0;

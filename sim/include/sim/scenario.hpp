@@ -62,6 +62,9 @@ struct SwarmDef {
 // How many groups the swarm has (>= 1), and the name of group `index` ("all" without groups).
 int group_count(const SwarmDef& swarm);
 std::string group_name(const SwarmDef& swarm, int index);
+std::vector<std::string> group_names(const SwarmDef& swarm);  // by index
+// Whether `name` may name a group: 1-32 of a-z, 0-9, '_' and '-'.
+bool valid_group_name(const std::string& name);
 // The index of the group called `name`, or -1.
 int group_index(const SwarmDef& swarm, const std::string& name);
 

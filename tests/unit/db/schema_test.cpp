@@ -68,11 +68,14 @@ TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
         database.execute(
             "INSERT INTO sessions (mission_name, scenario_json, seed, build_id, tick_hz, "
             "started_at) VALUES ('old', '{}', 5, 'b', 30, 'then')");
+        database.execute(
+            "INSERT INTO commands (session_id, tick, seq, client, d_speed, d_zones, d_angle_deg) "
+            "VALUES (1, 3, 0, '1 ana', 0, 0, 5)");
     }
     db::Database reopened(path.string());
     EXPECT_EQ(reopened.user_version(), 1);
     db::migrate(reopened);
-    EXPECT_EQ(reopened.user_version(), 4);
+    EXPECT_EQ(reopened.user_version(), 5);
     db::Statement row(reopened, "SELECT mission_name, seed, robots, model FROM sessions");
     ASSERT_TRUE(row.step());
     EXPECT_EQ(row.text(0), "old");
@@ -82,5 +85,9 @@ TEST(Schema, AVersionOneDatabaseIsMigratedAndKeepsItsSessions) {
     EXPECT_NO_THROW(reopened.execute("SELECT session_id, every, json FROM series"));
     EXPECT_NO_THROW(reopened.execute("SELECT id, link_token FROM studies"));
     EXPECT_NO_THROW(reopened.execute("SELECT session_id, state FROM study_trials"));
+    db::Statement command(reopened, "SELECT d_angle_deg, group_name IS NULL FROM commands");
+    ASSERT_TRUE(command.step());
+    EXPECT_EQ(command.real(0), 5);
+    EXPECT_EQ(command.int64(1), 1) << "an older command was to every group";
     std::filesystem::remove(path);
 }

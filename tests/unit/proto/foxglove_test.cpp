@@ -94,11 +94,17 @@ TEST(Foxglove, ClientMessagesParseAndBadOnesNameTheField) {
 }
 
 TEST(Foxglove, TheCommandPayloadIsValidatedLikeANativeCommand) {
-    const auto command = std::get<sim::ManualCommand>(
+    const auto teleop = std::get<proto::Command>(
         fg::parse_command_payload(R"({"d_angle_deg":-4.5,"d_zones":0.02})"));
+    const auto& command = teleop.command;
     EXPECT_EQ(command.d_angle_deg, -4.5);
     EXPECT_EQ(command.d_zones, 0.02);
     EXPECT_EQ(command.d_speed, 0.0);
+    EXPECT_FALSE(teleop.group);
+    EXPECT_EQ(
+        std::get<proto::Command>(fg::parse_command_payload(R"({"d_angle_deg":3,"group":"a"})"))
+            .group,
+        "a");
     const auto problem = [](std::string_view p) {
         return std::get<std::string>(fg::parse_command_payload(p));
     };
@@ -106,6 +112,8 @@ TEST(Foxglove, TheCommandPayloadIsValidatedLikeANativeCommand) {
               "/swarm/command.d_angle_deg: must be within [-45, 45], got 50");
     EXPECT_NE(problem(R"({"d_angle_deg":1,"turbo":1})").find("turbo"), std::string::npos);
     EXPECT_EQ(problem("[1]"), "/swarm/command: must be a JSON object");
+    EXPECT_EQ(problem(R"({"d_angle_deg":1,"group":"Room A"})"),
+              "/swarm/command.group: must be 1-32 of a-z, 0-9, '_' and '-'");
 }
 
 TEST(Foxglove, TheRobotsCloudHoldsEveryRobotAtFloat32Precision) {

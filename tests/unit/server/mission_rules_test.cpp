@@ -66,7 +66,7 @@ TEST(MissionRules, ACommandFromThePilotIsTakenForTheNextTickRecordedAndAcked) {
     const auto out = apply_rule(state, facts_at(41), kPilot, command(7, 20));
     EXPECT_TRUE(out.command_accepted);
     EXPECT_FALSE(out.refused);
-    EXPECT_DOUBLE_EQ(state.pending.d_angle_deg, 20);
+    EXPECT_DOUBLE_EQ(state.pending.for_group(0).d_angle_deg, 20);
     ASSERT_EQ(out.rows.size(), 1u);
     const auto& row = std::get<CommandRow>(out.rows[0]);
     EXPECT_EQ(row.tick, 42u);
@@ -83,12 +83,38 @@ TEST(MissionRules, CommandsOfOneTickAddUpAndTheirSumIsHeldToTheLimits) {
     apply_rule(state, facts_at(5), kPilot, command(1, 30));
     const auto out = apply_rule(state, facts_at(5), kPilot, command(2, 30));
     EXPECT_EQ(out.refused, ErrorCode::bad_value);
-    EXPECT_DOUBLE_EQ(state.pending.d_angle_deg, 30) << "the refused command changed nothing";
+    EXPECT_DOUBLE_EQ(state.pending.for_group(0).d_angle_deg, 30)
+        << "the refused command changed nothing";
     expect_nothing_happened(out);
     const auto error = only_reply(out);
     EXPECT_EQ(error["ref_seq"], 2);
     EXPECT_NE(error["message"].get<std::string>().find("tick 6"), std::string::npos);
     EXPECT_NE(error["message"].get<std::string>().find("d_angle_deg"), std::string::npos);
+}
+
+TEST(MissionRules, ACommandMayNameAGroupAndEachGroupsSumIsHeldToTheLimits) {
+    auto state = piloted();
+    auto facts = facts_at(9);
+    facts.groups = {"a", "b"};
+    auto to = [](std::int64_t seq, double deg, std::optional<std::string> group) {
+        proto::Command c = command(seq, deg);
+        c.group = std::move(group);
+        return c;
+    };
+    EXPECT_TRUE(apply_rule(state, facts, kPilot, to(1, 30, "a")).command_accepted);
+    const auto out = apply_rule(state, facts, kPilot, to(2, 20, std::nullopt));
+    EXPECT_EQ(out.refused, ErrorCode::bad_value) << "a's 30 and every group's 20 make 50";
+    EXPECT_NE(only_reply(out)["message"].get<std::string>().find("to group a"), std::string::npos);
+    const auto b = apply_rule(state, facts, kPilot, to(3, 40, "b"));
+    ASSERT_TRUE(b.command_accepted);
+    EXPECT_EQ(std::get<CommandRow>(b.rows[0]).group, "b");
+    EXPECT_DOUBLE_EQ(state.pending.for_group(0).d_angle_deg, 30);
+    EXPECT_DOUBLE_EQ(state.pending.for_group(1).d_angle_deg, 40);
+    const auto unknown = apply_rule(state, facts, kPilot, to(4, 5, "c"));
+    EXPECT_EQ(unknown.refused, ErrorCode::bad_value);
+    EXPECT_EQ(only_reply(unknown)["message"],
+              "command.group: names no group of this mission (a, b)");
+    expect_nothing_happened(unknown);
 }
 
 TEST(MissionRules, OnlyThePilotSteers) {
@@ -113,14 +139,14 @@ TEST(MissionRules, OnlyThePilotSteers) {
 
 TEST(MissionRules, TakingTheSeatNeedsAnOperatorAndDropsThePreviousPilotsCommands) {
     auto state = piloted();
-    state.pending.d_angle_deg = 10;
+    state.pending.add({.d_angle_deg = 10}, std::nullopt);
     const auto refused = apply_rule(state, facts_at(0), kObserver, proto::TakeControl{});
     EXPECT_EQ(refused.refused, ErrorCode::forbidden);
     EXPECT_EQ(state.seat.pilot(), kPilot.id);
 
     const auto out = apply_rule(state, facts_at(9), kOtherOperator, proto::TakeControl{});
     EXPECT_EQ(state.seat.pilot(), kOtherOperator.id);
-    EXPECT_DOUBLE_EQ(state.pending.d_angle_deg, 0);
+    EXPECT_DOUBLE_EQ(state.pending.for_group(0).d_angle_deg, 0);
     ASSERT_EQ(out.rows.size(), 1u);
     const auto& row = std::get<EventRow>(out.rows[0]);
     EXPECT_EQ(row.kind, "take_control");
@@ -168,12 +194,12 @@ TEST(MissionRules, PauseResumeAndResetChangeTheRunOnceEachAndAreRecorded) {
     expect_nothing_happened(
         apply_rule(state, facts_at(12), kPilot, proto::MissionAction{proto::MissionVerb::resume}));
 
-    state.pending.d_speed = 0.1;
+    state.pending.add({.d_speed = 0.1}, std::nullopt);
     const auto reset =
         apply_rule(state, facts_at(30), kPilot, proto::MissionAction{proto::MissionVerb::reset});
     EXPECT_EQ(reset.run, RunChange::reset);
     EXPECT_TRUE(reset.show_now);
-    EXPECT_DOUBLE_EQ(state.pending.d_speed, 0);
+    EXPECT_DOUBLE_EQ(state.pending.for_group(0).d_speed, 0);
     const auto& row = std::get<ActionRow>(reset.rows.at(0));
     EXPECT_EQ(row.tick, 30u) << "recorded in the ended session, at its last tick";
     EXPECT_EQ(row.by, 1);
