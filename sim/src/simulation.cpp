@@ -176,11 +176,10 @@ void Simulation::transmit() {
     if (!link_)
         return;
     link_->transmit(
-        state_.tick, sent_, [&](std::uint32_t i) { return state_.robots[i].group; }, state_.link,
-        missed_);
+        state_.tick, sent_, [&](std::uint32_t i) { return group_of(i); }, state_.link, missed_);
     link_->deliver(state_.tick, state_.link, heard_, arrived_);
     for (std::size_t i = 0; i < heard_.size(); ++i) {
-        const ManualCommand& unheard = unheard_[state_.robots[i].group];
+        const ManualCommand& unheard = unheard_[group_of(i)];
         if (missed_[i] && (unheard.d_speed != 0.0 || unheard.d_zones != 0.0))
             heard_[i] = arrived_[i] ? merge_commands(heard_[i], unheard) : unheard;
     }
@@ -306,7 +305,7 @@ void Simulation::decide(std::size_t begin, std::size_t end) {
         // Eq. 10 weighs the operator's wish against the swarm's, so it acts only on a tick with
         // an angle command that reaches the robot; otherwise the swarm steers alone (eq. 5). The
         // turning rate bounds the result too: no command turns a robot faster than it can.
-        const ManualCommand& command = sent_[state_.robots[i].group];
+        const ManualCommand& command = sent_[group_of(i)];
         const double d_angle = link_               ? deg_to_rad(heard_[i].d_angle_deg)
                                : slots_.link_up[q] ? deg_to_rad(command.d_angle_deg)
                                                    : 0.0;

@@ -287,10 +287,11 @@ ApiReply answer_probe(StudyContext& c, Participant& p, const json& body) {
         return api_error(400, "answers: must be an object (cut_off, centre)");
     ProbeAnswer answer;
     for (const auto& [item, value] : answers.items()) {
+        const auto point = item == "centre" ? point_of(value) : std::nullopt;
         if (item == "cut_off" && value.is_number())
             answer.cut_off = value.get<double>();
-        else if (item == "centre" && point_of(value))
-            answer.centre = point_of(value);
+        else if (point)
+            answer.centre = point;
         else
             return api_error(400, "answers." + item.substr(0, 64) +
                                       ": must be cut_off (a number) or centre ([x, y] in m)");

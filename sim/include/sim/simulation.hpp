@@ -146,6 +146,11 @@ private:
     // now.
     void transmit();
     void update_reach();
+    // Robot i's group; without groups 0 at once, so that a swarm without them reads no robot's
+    // state out of order for it (phase 1 visits robots in grid order).
+    std::size_t group_of(std::uint32_t i) const {
+        return sent_.size() == 1 ? 0 : state_.robots[i].group;
+    }
     void record_contacts_begun();
     // Takes the positions the contact solver left, and the contact flags.
     void settle(std::size_t begin, std::size_t end);
